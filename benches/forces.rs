@@ -1,0 +1,57 @@
+//! Throughput of the paper-size system: one force evaluation (springs and contact) and one
+//! fourth-order step. Run: `cargo bench --bench forces`. Springs per second = springs / time.
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use restitution::impact::prepare;
+use restitution::integrator::Scheme;
+use restitution::params::{IntegratorKind, ModelParams, UnitsReading};
+use std::hint::black_box;
+
+fn paper_system() -> restitution::system::System {
+    let params = ModelParams {
+        reading: UnitsReading::WallSound,
+        ..ModelParams::default()
+    };
+    let (_, mut sys) = prepare(&params, 3.0, 1).expect("paper-size system");
+    // Deform the lattice a little so the springs are not all at rest.
+    for k in 0..sys.len() {
+        if sys.inv_mass[k] > 0.0 {
+            sys.x[k] += 1e-3 * ((k * 7919) % 13) as f64 / 13.0;
+            sys.y[k] -= 1e-3 * ((k * 104729) % 17) as f64 / 17.0;
+        }
+    }
+    sys
+}
+
+fn bench_forces(c: &mut Criterion) {
+    let mut sys = paper_system();
+    let springs = sys.springs() as u64;
+    let mut group = c.benchmark_group("paper_size");
+    group.throughput(Throughput::Elements(springs));
+    group.bench_function("force_evaluation", |b| {
+        b.iter(|| {
+            sys.compute_forces();
+            black_box(sys.fx[0]);
+        })
+    });
+    for kind in [IntegratorKind::ForestRuth, IntegratorKind::Verlet] {
+        let scheme = Scheme::new(kind);
+        let mut s = paper_system();
+        group.throughput(Throughput::Elements(springs * scheme.evaluations_per_step() as u64));
+        group.bench_function(format!("step_{kind:?}"), |b| {
+            b.iter(|| {
+                scheme.step(&mut s, 1e-4);
+                black_box(s.x[0]);
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group! {
+    name = benches;
+    // No plots: they need system fonts, which a fresh machine may lack.
+    config = Criterion::default().without_plots();
+    targets = bench_forces
+}
+criterion_main!(benches);

@@ -1,0 +1,383 @@
+//! One oblique impact of the disk on the wall, and what it yields (MODEL.md §5).
+//!
+//! Frame: n = +y (out of the wall), t = +x; the disk moves to the right and down, so
+//! Ψ1 = -(v(0)·t)/(v(0)·n) = tan γ ≥ 0. Measured from the disk's centre-of-mass velocity:
+//! - e = -(v(τc)·n)/(v(0)·n) (eq. 1);
+//! - μ = |J·t|/|J·n| with J = M (v(τc) - v(0));
+//! - the spin ω about the centre of mass (counter-clockwise positive, c/R), the contact time τc
+//!   (first to last step with a disk point within l_th), the slide length (centre's travel in x
+//!   during contact), and the energy budget at the end.
+//!
+//! The disk starts undeformed and not spinning, its lowest point 1.05 l_th above the wall's highest
+//! surface point, centred horizontally on its estimated path. The collision is over when no point
+//! is in contact, the disk recedes (v·n > 0), and the clearance between the disk's lowest point
+//! and the wall's highest surface point exceeds l_th + `release_gap`: with no contact the centre of
+//! mass moves at constant velocity, so e and μ no longer change.
+//!
+//! A run stops with an [`ImpactError`] naming the step when the relative energy error passes
+//! `energy_bound`, a value is not finite, the disk comes within [`END_CLEARANCE`] of a fixed end
+//! of the wall, or the disk is still on the wall at `max_time`.
+
+use crate::integrator::Scheme;
+use crate::lattice::{Lattice, LatticeError};
+use crate::params::{validate_psi1, ModelParams, ParamsError};
+use crate::system::{DiskMotion, System};
+use serde::Serialize;
+use std::time::Instant;
+
+/// Closest the disk's centre may come to a fixed side of the wall (R): within about one radius
+/// of the clamped end the wall answers as a clamped plate, not as the paper's half-space.
+pub const END_CLEARANCE: f64 = 1.0;
+
+/// Vertical start clearance of the disk above the wall's highest point, in units of l_th.
+pub const START_CLEARANCE: f64 = 1.05;
+
+/// Why an impact could not be measured.
+#[derive(Debug, thiserror::Error)]
+pub enum ImpactError {
+    #[error(transparent)]
+    Params(#[from] ParamsError),
+    #[error(transparent)]
+    Lattice(#[from] LatticeError),
+    #[error("energy error {relative_error:.3e} passed the bound {bound:.1e} at step {step} (τ = {time:.3} R/c): the run is not trustworthy (time step too large?)")]
+    EnergyBound {
+        step: u64,
+        time: f64,
+        relative_error: f64,
+        bound: f64,
+    },
+    #[error("a position or velocity became non-finite at step {step} (τ = {time:.3} R/c)")]
+    NonFinite { step: u64, time: f64 },
+    #[error("the disk slid to x = {x:.3} R, within {clearance} R of a fixed end of the wall, at step {step} (τ = {time:.3} R/c)")]
+    SlidOff {
+        step: u64,
+        time: f64,
+        x: f64,
+        clearance: f64,
+    },
+    #[error("the disk was still on the wall at τ = {time:.1} R/c (step {step}): captured")]
+    Captured { step: u64, time: f64 },
+    #[error("the disk never touched the wall before τ = {time:.1} R/c (step {step})")]
+    NoContact { step: u64, time: f64 },
+}
+
+impl ImpactError {
+    /// Short status word for result tables.
+    pub fn status(&self) -> &'static str {
+        match self {
+            Self::Params(_) | Self::Lattice(_) => "invalid",
+            Self::EnergyBound { .. } => "energy-bound",
+            Self::NonFinite { .. } => "non-finite",
+            Self::SlidOff { .. } => "slid-off",
+            Self::Captured { .. } => "captured",
+            Self::NoContact { .. } => "no-contact",
+        }
+    }
+
+    /// The step at which the run stopped, where there is one.
+    pub fn step(&self) -> Option<u64> {
+        match self {
+            Self::EnergyBound { step, .. }
+            | Self::NonFinite { step, .. }
+            | Self::SlidOff { step, .. }
+            | Self::Captured { step, .. }
+            | Self::NoContact { step, .. } => Some(*step),
+            _ => None,
+        }
+    }
+}
+
+/// Where the energy went (m c²), at the end of the run.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct EnergyBudget {
+    pub initial: f64,
+    pub disk_translation: f64,
+    pub disk_rotation: f64,
+    /// Disk kinetic energy beyond rigid motion, plus disk spring energy.
+    pub disk_vibration: f64,
+    /// Wall kinetic plus spring energy.
+    pub wall: f64,
+    pub contact: f64,
+}
+
+/// The state at maximum compression (the step where v·n of the centre of mass turns positive).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct MaxCompression {
+    pub time: f64,
+    /// Horizontal extent of the contact: x_a (rear) and x_b (front), R.
+    pub x_a: f64,
+    pub x_b: f64,
+    /// x of the disk's lowest contact point (the paper's x_c), R.
+    pub x_c: f64,
+    /// Points in contact.
+    pub points: usize,
+}
+
+/// Everything measured in one impact.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct ImpactOutcome {
+    pub psi1: f64,
+    pub seed: u64,
+    /// Coefficient of normal restitution, eq. (1).
+    pub e: f64,
+    /// Impulse ratio |J·t|/|J·n|.
+    pub mu: f64,
+    /// Spin after the impact (c/R), counter-clockwise positive.
+    pub omega: f64,
+    /// Contact duration (R/c).
+    pub tau_c: f64,
+    /// Travel of the disk's centre along t during contact (R).
+    pub slide_length: f64,
+    /// Largest relative error |E - E0|/E0 of the total energy seen during the run.
+    pub energy_error: f64,
+    pub steps: u64,
+    pub force_evaluations: u64,
+    pub springs: usize,
+    pub points: usize,
+    pub wall_seconds: f64,
+    /// Initial and final centre-of-mass velocity (v_t, v_n), c.
+    pub v_initial: [f64; 2],
+    pub v_final: [f64; 2],
+    pub budget: EnergyBudget,
+    /// Smallest distance of the disk's centre from a fixed end of the wall during the run (R).
+    pub end_margin: f64,
+    pub max_compression: Option<MaxCompression>,
+    /// Mean rest lengths of disk and wall springs (R).
+    pub disk_mean_rest: f64,
+    pub wall_mean_rest: f64,
+    /// Spring constants k_a of disk and wall (m c²/R²) under the reading used.
+    pub disk_ka: f64,
+    pub wall_ka: f64,
+}
+
+/// Positions of every point at one moment, for pictures.
+#[derive(Clone, Debug)]
+pub struct Snapshot {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+}
+
+/// Options of one run beyond the model parameters.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RunOptions {
+    /// Keep the positions at maximum compression.
+    pub keep_snapshot: bool,
+}
+
+/// The system placed for an impact at Ψ1, and its lattice.
+pub fn prepare(params: &ModelParams, psi1: f64, seed: u64) -> Result<(Lattice, System), ImpactError> {
+    params.validate()?;
+    validate_psi1(psi1)?;
+    let lattice = Lattice::build(params, seed)?;
+    let (vt, vn) = params.initial_velocity(psi1);
+    let cutoff = params.cutoff_factor * lattice.disk.mean_rest_length();
+    let wall_top = lattice
+        .wall
+        .surface
+        .iter()
+        .map(|&k| lattice.wall.y[k as usize])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let disk_bottom = lattice
+        .disk_contact
+        .iter()
+        .map(|&k| lattice.disk.y[k as usize])
+        .fold(f64::INFINITY, f64::min);
+    let cy = wall_top + START_CLEARANCE * cutoff - disk_bottom;
+    // Centre the estimated path: approach, plus a contact time of about twice eq. (10)'s τc.
+    let approach = START_CLEARANCE * cutoff / -vn;
+    let tau_estimate = 2.0 * std::f64::consts::PI * (4.0 * params.speed / -vn).ln().max(1.0).sqrt();
+    let room = params.wall_width / 2.0 - END_CLEARANCE - 0.25;
+    let cx = -(0.5 * vt * (approach + tau_estimate)).min(room);
+    let sys = System::new(&lattice, params, (cx, cy), (vt, vn));
+    Ok((lattice, sys))
+}
+
+/// Runs one impact at Ψ1 = tan γ on realisation `seed`.
+pub fn run_impact(
+    params: &ModelParams,
+    psi1: f64,
+    seed: u64,
+) -> Result<ImpactOutcome, ImpactError> {
+    run_impact_with(params, psi1, seed, RunOptions::default()).map(|(o, _)| o)
+}
+
+/// [`run_impact`] with options; also returns the snapshot at maximum compression if asked.
+pub fn run_impact_with(
+    params: &ModelParams,
+    psi1: f64,
+    seed: u64,
+    options: RunOptions,
+) -> Result<(ImpactOutcome, Option<Snapshot>), ImpactError> {
+    let started = Instant::now();
+    let (lattice, mut sys) = prepare(params, psi1, seed)?;
+    let scheme = Scheme::new(params.integrator);
+    let dt = params.time_step;
+    let cutoff = sys.contact.cutoff;
+    let half_width = params.wall_width / 2.0;
+    let initial = sys.disk_motion();
+    let e0 = sys.energy().total();
+    let mut energy_error: f64 = 0.0;
+    let mut end_margin = half_width - initial.x.abs();
+    let mut first_contact: Option<(f64, f64)> = None; // (time, centre x)
+    let mut last_contact: (f64, f64) = (0.0, 0.0);
+    let mut max_compression: Option<MaxCompression> = None;
+    let mut snapshot = None;
+    let max_steps = (params.max_time / dt).ceil() as u64;
+    let check = params.check_interval as u64;
+    let mut step: u64 = 0;
+    let nd = sys.n_disk as f64;
+    loop {
+        scheme.step(&mut sys, dt);
+        step += 1;
+        let time = step as f64 * dt;
+        let in_contact = sys.last_contact.points_in_contact > 0;
+        if in_contact {
+            let cx = sys.x[..sys.n_disk].iter().sum::<f64>() / nd;
+            if first_contact.is_none() {
+                first_contact = Some((time, cx));
+            }
+            last_contact = (time, cx);
+        }
+        if first_contact.is_some() && max_compression.is_none() {
+            let vy = sys.vy[..sys.n_disk].iter().sum::<f64>() / nd;
+            if vy >= 0.0 {
+                max_compression = Some(compression_state(&mut sys, time));
+                if options.keep_snapshot {
+                    snapshot = Some(Snapshot {
+                        x: sys.x.clone(),
+                        y: sys.y.clone(),
+                    });
+                }
+            }
+        }
+        if step % check != 0 && step < max_steps {
+            continue;
+        }
+        let total = sys.energy().total();
+        let err = ((total - e0) / e0).abs();
+        if !err.is_finite() {
+            return Err(ImpactError::NonFinite { step, time });
+        }
+        energy_error = energy_error.max(err);
+        if err > params.energy_bound {
+            return Err(ImpactError::EnergyBound {
+                step,
+                time,
+                relative_error: err,
+                bound: params.energy_bound,
+            });
+        }
+        let motion = sys.disk_motion();
+        end_margin = end_margin.min(half_width - motion.x.abs());
+        if half_width - motion.x.abs() < END_CLEARANCE {
+            return Err(ImpactError::SlidOff {
+                step,
+                time,
+                x: motion.x,
+                clearance: END_CLEARANCE,
+            });
+        }
+        let (wall_top, disk_bottom) = sys.contact.extremes(&sys.y);
+        let clear = disk_bottom - wall_top > cutoff + params.release_gap;
+        if first_contact.is_some() && !in_contact && motion.vy > 0.0 && clear {
+            let first = first_contact.expect("checked above");
+            let outcome = measure(
+                psi1,
+                seed,
+                &lattice,
+                &mut sys,
+                &initial,
+                &motion,
+                Measured {
+                    tau_c: last_contact.0 - first.0 + dt,
+                    slide_length: last_contact.1 - first.1,
+                    energy_error,
+                    steps: step,
+                    end_margin,
+                    max_compression,
+                    seconds: started.elapsed().as_secs_f64(),
+                },
+            );
+            return Ok((outcome, snapshot));
+        }
+        if step >= max_steps {
+            return Err(if first_contact.is_some() {
+                ImpactError::Captured { step, time }
+            } else {
+                ImpactError::NoContact { step, time }
+            });
+        }
+    }
+}
+
+fn compression_state(sys: &mut System, time: f64) -> MaxCompression {
+    let points = sys.contact.points_within_cutoff(&sys.x, &sys.y);
+    let xs: Vec<f64> = points.iter().map(|&k| sys.x[k as usize]).collect();
+    let lowest = points
+        .iter()
+        .copied()
+        .min_by(|&a, &b| sys.y[a as usize].total_cmp(&sys.y[b as usize]));
+    MaxCompression {
+        time,
+        x_a: xs.iter().cloned().fold(f64::INFINITY, f64::min),
+        x_b: xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+        x_c: lowest.map_or(f64::NAN, |k| sys.x[k as usize]),
+        points: points.len(),
+    }
+}
+
+struct Measured {
+    tau_c: f64,
+    slide_length: f64,
+    energy_error: f64,
+    steps: u64,
+    end_margin: f64,
+    max_compression: Option<MaxCompression>,
+    seconds: f64,
+}
+
+#[allow(clippy::too_many_arguments)]
+fn measure(
+    psi1: f64,
+    seed: u64,
+    lattice: &Lattice,
+    sys: &mut System,
+    initial: &DiskMotion,
+    last: &DiskMotion,
+    m: Measured,
+) -> ImpactOutcome {
+    let energy = sys.energy();
+    let disk_total = energy.disk_kinetic + energy.disk_springs;
+    let (jt, jn) = (last.vx - initial.vx, last.vy - initial.vy);
+    ImpactOutcome {
+        psi1,
+        seed,
+        e: -last.vy / initial.vy,
+        mu: (jt / jn).abs(),
+        omega: last.omega,
+        tau_c: m.tau_c,
+        slide_length: m.slide_length,
+        energy_error: m.energy_error,
+        steps: m.steps,
+        force_evaluations: sys.force_evaluations,
+        springs: sys.springs(),
+        points: sys.len(),
+        wall_seconds: m.seconds,
+        v_initial: [initial.vx, initial.vy],
+        v_final: [last.vx, last.vy],
+        budget: EnergyBudget {
+            initial: initial.translational,
+            disk_translation: last.translational,
+            disk_rotation: last.rotational,
+            disk_vibration: disk_total - last.translational - last.rotational,
+            wall: energy.wall_kinetic + energy.wall_springs,
+            contact: energy.contact,
+        },
+        end_margin: m.end_margin,
+        max_compression: m.max_compression,
+        disk_mean_rest: lattice.disk.mean_rest_length(),
+        wall_mean_rest: lattice.wall.mean_rest_length(),
+        disk_ka: sys.disk_springs.ka,
+        wall_ka: sys.wall_springs.ka,
+    }
+}

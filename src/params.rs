@@ -1,0 +1,388 @@
+//! Model parameters: every number of the paper's model, and every choice the paper leaves open.
+//!
+//! Units throughout: m (mass of one point), c (the "one-dimensional velocity of sound" of
+//! Kuninaka & Hayakawa, PRL 93, 154301 (2004), DOI 10.1103/PhysRevLett.93.154301), and R (mean
+//! radius of the undeformed disk). Lengths are in R, times in R/c, spring constants in m c²/R².
+//!
+//! Paper values (eq. 2 and the text around it): 800 disk points, 4000 wall points, wall 8R × 2R,
+//! k_a^(d) = 1.0, k_a^(w) = 1.0×10⁻² (so the wall/disk ratio is 10⁻²), k_b = k_a × 10⁻³/R²,
+//! roughness σ = 0.03R, contact a = 300/R and V0 = a m c² R/2, l_th = mean rest length of the
+//! disk's springs, |v(0)| = 0.1c, Δτ = 10⁻³ R/c, a fourth-order symplectic integrator.
+//!
+//! Open choices (MODEL.md §1, §3, §6) are named fields: [`UnitsReading`], [`Placement`],
+//! [`RoughnessDirection`], [`ContactForm`], [`Incidence`]. A [`ModelParams`] loads from TOML with
+//! every field defaulting to the paper's value and is checked by [`ModelParams::validate`].
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::Path;
+use std::str::FromStr;
+
+/// Errors in the parameters: each names the field and says what is allowed.
+#[derive(Debug, thiserror::Error)]
+pub enum ParamsError {
+    #[error("parameter `{field}` = {value} is invalid: {reason}")]
+    Invalid {
+        field: &'static str,
+        value: String,
+        reason: &'static str,
+    },
+    #[error("cannot read config file {path}: {source}")]
+    Read {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("malformed config file {path}: {message}")]
+    Malformed { path: String, message: String },
+    #[error("unknown units reading `{0}`: expected literal, lattice-sound, wall-sound or scale:<s> with s > 0")]
+    UnknownReading(String),
+}
+
+/// How the paper's "k_a^(d) = 1.0 m c²/R²" is read (MODEL.md §6).
+///
+/// The disk's spring constant is `disk_spring × unit`, the wall's is `wall_spring_ratio` times
+/// that, where the unit is:
+/// - `Literal`: m c²/R² (c is only a unit; the lattice's own sound speed is then ≈ 0.07c and an
+///   impact at 0.1c is supersonic);
+/// - `LatticeSound`: m c²/l̄_d², l̄_d the disk's mean rest length (c is the disk lattice's 1D sound
+///   speed l̄ √(k/m));
+/// - `WallSound`: m c²/(wall_spring_ratio · l̄_w²), so that c is the *wall* lattice's 1D sound
+///   speed and the disk is 1/ratio stiffer (the "s = 100" reading of MODEL.md);
+/// - `Scale(s)`: s · m c²/l̄_d², a free stiffness scale (s = 1 is `LatticeSound`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "String", into = "String")]
+pub enum UnitsReading {
+    Literal,
+    LatticeSound,
+    WallSound,
+    Scale(f64),
+}
+
+impl FromStr for UnitsReading {
+    type Err = ParamsError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "literal" => Ok(Self::Literal),
+            "lattice-sound" => Ok(Self::LatticeSound),
+            "wall-sound" => Ok(Self::WallSound),
+            _ => {
+                let scale = s
+                    .strip_prefix("scale:")
+                    .and_then(|v| v.parse::<f64>().ok())
+                    .filter(|v| v.is_finite() && *v > 0.0);
+                scale
+                    .map(Self::Scale)
+                    .ok_or_else(|| ParamsError::UnknownReading(s.to_string()))
+            }
+        }
+    }
+}
+
+impl TryFrom<String> for UnitsReading {
+    type Error = ParamsError;
+    fn try_from(s: String) -> Result<Self, Self::Error> {
+        s.parse()
+    }
+}
+
+impl From<UnitsReading> for String {
+    fn from(r: UnitsReading) -> String {
+        r.to_string()
+    }
+}
+
+impl fmt::Display for UnitsReading {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Literal => write!(f, "literal"),
+            Self::LatticeSound => write!(f, "lattice-sound"),
+            Self::WallSound => write!(f, "wall-sound"),
+            Self::Scale(s) => write!(f, "scale:{s}"),
+        }
+    }
+}
+
+/// How the random points inside each body are drawn (the paper says only "at random").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Placement {
+    /// Boundary points first, then random sequential addition with a minimum distance of
+    /// `min_distance_factor` × the triangular spacing: no slivers, no near-zero springs.
+    RandomSequential,
+    /// Boundary points first, then independent uniform points (gives very short springs).
+    Uniform,
+}
+
+/// Direction in which the surface points are moved by the roughness (not stated in the paper).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RoughnessDirection {
+    /// Radial for the disk, vertical for the wall's top edge.
+    Normal,
+    /// Both coordinates independently, each with standard deviation σ.
+    Isotropic,
+}
+
+/// Form of the disk–wall repulsion (eq. 2, last term; MODEL.md §3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactForm {
+    /// Exact gradient of U = Σ V0 exp(-a l_i), l_i the distance to the nearest wall surface
+    /// segment; conserves energy and momentum (the default).
+    Gradient,
+    /// The paper's literal a V0 exp(-a l) n_s along the segment normal (not conservative).
+    Literal,
+}
+
+/// How the initial velocity follows Ψ1 = tan γ.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Incidence {
+    /// |v(0)| = `speed`, v_n = speed cos γ, v_t = speed sin γ (the paper's main runs).
+    FixedSpeed,
+    /// v_n = `speed`, v_t = Ψ1 v_n (the variant of claim C9).
+    FixedNormal,
+}
+
+/// The time integrator (MODEL.md §4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorKind {
+    /// Yoshida's triple jump (Forest–Ruth), fourth order, 3 force evaluations a step.
+    ForestRuth,
+    /// Omelyan–Mryglod–Folk optimised fourth-order scheme (PEFRL), 4 evaluations a step.
+    Pefrl,
+    /// Velocity Verlet, second order, 1 evaluation a step.
+    Verlet,
+}
+
+/// Every parameter of one impact. Defaults are the paper's values; see the module docs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ModelParams {
+    /// Number of disk points (paper: 800).
+    pub disk_points: usize,
+    /// Number of wall points (paper: 4000).
+    pub wall_points: usize,
+    /// Wall width in R (paper: 8).
+    pub wall_width: f64,
+    /// Wall height in R (paper: 2).
+    pub wall_height: f64,
+    /// Coefficient of the disk's k_a in the unit given by `reading` (paper: 1.0).
+    pub disk_spring: f64,
+    /// k_a^(w) / k_a^(d) (paper: 10⁻²; hard-wall variant: 10).
+    pub wall_spring_ratio: f64,
+    /// k_b = k_a × `cubic_factor` / R² (paper: 10⁻³).
+    pub cubic_factor: f64,
+    /// Standard deviation of the surface roughness in R (paper: 0.03).
+    pub roughness: f64,
+    pub roughness_direction: RoughnessDirection,
+    pub placement: Placement,
+    /// Minimum distance of random sequential addition, in units of the triangular spacing.
+    pub min_distance_factor: f64,
+    /// Contact decay a in 1/R (paper: 300).
+    pub contact_decay: f64,
+    /// V0 in units of a m c² R (paper: 1/2).
+    pub contact_strength: f64,
+    /// Cutoff l_th in units of the disk's mean rest length (paper: 1).
+    pub cutoff_factor: f64,
+    pub contact_form: ContactForm,
+    pub reading: UnitsReading,
+    /// Impact speed in c (paper: 0.1); |v(0)| or v_n, see `incidence`.
+    pub speed: f64,
+    pub incidence: Incidence,
+    /// Time step in R/c (paper: 10⁻³).
+    pub time_step: f64,
+    pub integrator: IntegratorKind,
+    /// Largest allowed relative error of the total energy before the run is stopped.
+    pub energy_bound: f64,
+    /// Steps between two checks of the total energy and of the disk's position.
+    pub check_interval: usize,
+    /// Clearance (in R, beyond l_th) between the disk's lowest point and the wall's highest
+    /// surface point, with the disk receding, at which the collision is declared over.
+    pub release_gap: f64,
+    /// Longest simulated time in R/c before a disk still in contact is reported captured.
+    pub max_time: f64,
+}
+
+impl Default for ModelParams {
+    fn default() -> Self {
+        Self {
+            disk_points: 800,
+            wall_points: 4000,
+            wall_width: 8.0,
+            wall_height: 2.0,
+            disk_spring: 1.0,
+            wall_spring_ratio: 1e-2,
+            cubic_factor: 1e-3,
+            roughness: 0.03,
+            roughness_direction: RoughnessDirection::Normal,
+            placement: Placement::RandomSequential,
+            min_distance_factor: 0.7,
+            contact_decay: 300.0,
+            contact_strength: 0.5,
+            cutoff_factor: 1.0,
+            contact_form: ContactForm::Gradient,
+            reading: UnitsReading::LatticeSound,
+            speed: 0.1,
+            incidence: Incidence::FixedSpeed,
+            time_step: 1e-3,
+            integrator: IntegratorKind::ForestRuth,
+            energy_bound: 1e-2,
+            check_interval: 50,
+            release_gap: 0.1,
+            max_time: 400.0,
+        }
+    }
+}
+
+/// Fewest points a body may have and still be a triangulated solid with an interior.
+pub const MIN_DISK_POINTS: usize = 30;
+/// Fewest wall points (the wall has a four-sided boundary and an interior).
+pub const MIN_WALL_POINTS: usize = 60;
+/// Most points a body may have (memory and time guard against typos such as 8e9).
+pub const MAX_POINTS: usize = 2_000_000;
+
+fn invalid(field: &'static str, value: impl fmt::Display, reason: &'static str) -> ParamsError {
+    ParamsError::Invalid {
+        field,
+        value: value.to_string(),
+        reason,
+    }
+}
+
+fn positive(field: &'static str, v: f64) -> Result<(), ParamsError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, v, "must be a finite number > 0"))
+    }
+}
+
+impl ModelParams {
+    /// Reads a TOML file; fields it omits keep the paper's values. The result is validated.
+    pub fn from_toml_file(path: &Path) -> Result<Self, ParamsError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ParamsError::Read {
+            path: path.display().to_string(),
+            source,
+        })?;
+        let params: Self = toml::from_str(&text).map_err(|e| ParamsError::Malformed {
+            path: path.display().to_string(),
+            message: e.message().to_string(),
+        })?;
+        params.validate()?;
+        Ok(params)
+    }
+
+    /// Checks every field; the first violation is returned with the field's name.
+    pub fn validate(&self) -> Result<(), ParamsError> {
+        if self.disk_points < MIN_DISK_POINTS || self.disk_points > MAX_POINTS {
+            return Err(invalid(
+                "disk_points",
+                self.disk_points,
+                "must be between 30 and 2000000 (a triangulated disk needs an interior)",
+            ));
+        }
+        if self.wall_points < MIN_WALL_POINTS || self.wall_points > MAX_POINTS {
+            return Err(invalid(
+                "wall_points",
+                self.wall_points,
+                "must be between 60 and 2000000 (a triangulated wall needs an interior)",
+            ));
+        }
+        positive("wall_width", self.wall_width)?;
+        positive("wall_height", self.wall_height)?;
+        if self.wall_width < 2.5 {
+            return Err(invalid(
+                "wall_width",
+                self.wall_width,
+                "must be at least 2.5 R so that the disk fits on the wall",
+            ));
+        }
+        positive("disk_spring", self.disk_spring)?;
+        positive("wall_spring_ratio", self.wall_spring_ratio)?;
+        if !(self.cubic_factor.is_finite() && self.cubic_factor >= 0.0) {
+            return Err(invalid("cubic_factor", self.cubic_factor, "must be finite and >= 0"));
+        }
+        if !(self.roughness.is_finite() && (0.0..0.2).contains(&self.roughness)) {
+            return Err(invalid(
+                "roughness",
+                self.roughness,
+                "must be in [0, 0.2) R (larger folds the surface over itself)",
+            ));
+        }
+        if !(self.min_distance_factor.is_finite() && (0.0..=0.85).contains(&self.min_distance_factor))
+        {
+            return Err(invalid(
+                "min_distance_factor",
+                self.min_distance_factor,
+                "must be in [0, 0.85] (random sequential addition jams near 0.9)",
+            ));
+        }
+        positive("contact_decay", self.contact_decay)?;
+        positive("contact_strength", self.contact_strength)?;
+        positive("cutoff_factor", self.cutoff_factor)?;
+        if let UnitsReading::Scale(s) = self.reading {
+            positive("reading", s)?;
+        }
+        positive("speed", self.speed)?;
+        if self.speed >= 1.0 {
+            return Err(invalid("speed", self.speed, "must be below 1 c"));
+        }
+        positive("time_step", self.time_step)?;
+        if self.time_step > 0.1 {
+            return Err(invalid("time_step", self.time_step, "must be at most 0.1 R/c"));
+        }
+        positive("energy_bound", self.energy_bound)?;
+        if self.check_interval == 0 {
+            return Err(invalid("check_interval", 0, "must be at least 1 step"));
+        }
+        positive("release_gap", self.release_gap)?;
+        positive("max_time", self.max_time)?;
+        if self.max_time / self.time_step > 1e9 {
+            return Err(invalid(
+                "max_time",
+                self.max_time,
+                "max_time / time_step must stay below 1e9 steps",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The disk's k_a in m c²/R², given the mean rest lengths of disk and wall springs (in R).
+    pub fn disk_spring_constant(&self, disk_mean_rest: f64, wall_mean_rest: f64) -> f64 {
+        let unit = match self.reading {
+            UnitsReading::Literal => 1.0,
+            UnitsReading::LatticeSound => 1.0 / (disk_mean_rest * disk_mean_rest),
+            UnitsReading::WallSound => {
+                1.0 / (self.wall_spring_ratio * wall_mean_rest * wall_mean_rest)
+            }
+            UnitsReading::Scale(s) => s / (disk_mean_rest * disk_mean_rest),
+        };
+        self.disk_spring * unit
+    }
+
+    /// The initial centre-of-mass velocity (v_t, v_n) for Ψ1 = tan γ, with t = +x and n = +y
+    /// (the disk moves to the right and down): v_t ≥ 0, v_n < 0.
+    pub fn initial_velocity(&self, psi1: f64) -> (f64, f64) {
+        match self.incidence {
+            Incidence::FixedSpeed => {
+                let cos = 1.0 / (1.0 + psi1 * psi1).sqrt();
+                (self.speed * psi1 * cos, -self.speed * cos)
+            }
+            Incidence::FixedNormal => (self.speed * psi1, -self.speed),
+        }
+    }
+}
+
+/// Largest Ψ1 accepted: beyond it the normal speed is so small that an impact takes too long.
+pub const MAX_PSI1: f64 = 100.0;
+
+/// Checks Ψ1 = tan γ: finite, ≥ 0 and at most [`MAX_PSI1`].
+pub fn validate_psi1(psi1: f64) -> Result<(), ParamsError> {
+    if psi1.is_finite() && (0.0..=MAX_PSI1).contains(&psi1) {
+        Ok(())
+    } else {
+        Err(invalid("psi", psi1, "Ψ1 = tan γ must be a finite number in [0, 100]"))
+    }
+}
