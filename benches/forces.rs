@@ -37,7 +37,9 @@ fn bench_forces(c: &mut Criterion) {
     for kind in [IntegratorKind::ForestRuth, IntegratorKind::Verlet] {
         let scheme = Scheme::new(kind);
         let mut s = paper_system();
-        group.throughput(Throughput::Elements(springs * scheme.evaluations_per_step() as u64));
+        group.throughput(Throughput::Elements(
+            springs * scheme.evaluations_per_step() as u64,
+        ));
         group.bench_function(format!("step_{kind:?}"), |b| {
             b.iter(|| {
                 scheme.step(&mut s, 1e-4);

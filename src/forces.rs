@@ -194,12 +194,24 @@ pub struct Contact {
 }
 
 /// What one contact evaluation found.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactStats {
     /// Disk points within l_th of the wall.
     pub points_in_contact: usize,
     /// Total contact energy Σ V0 e^{-a l} (m c²).
     pub energy: f64,
+    /// Smallest distance l of a disk point to the wall surface (R); infinite without contact.
+    pub min_distance: f64,
+}
+
+impl Default for ContactStats {
+    fn default() -> Self {
+        Self {
+            points_in_contact: 0,
+            energy: 0.0,
+            min_distance: f64::INFINITY,
+        }
+    }
 }
 
 impl Contact {
@@ -299,7 +311,10 @@ impl Contact {
         let mut best_d2 = self.cutoff * self.cutoff;
         for &k in &self.bin_items[lo..hi] {
             let k = k as usize;
-            let (a, bb) = (self.wall_surface[k] as usize, self.wall_surface[k + 1] as usize);
+            let (a, bb) = (
+                self.wall_surface[k] as usize,
+                self.wall_surface[k + 1] as usize,
+            );
             let (dx, dy) = (x[bb] - x[a], y[bb] - y[a]);
             let (px, py) = (x[p] - x[a], y[p] - y[a]);
             let len2 = dx * dx + dy * dy;
@@ -329,6 +344,9 @@ impl Contact {
         }
         self.rebuild_bins(x);
         let reach = wall_top + self.cutoff;
+        if self.form == ContactForm::SegmentSum {
+            return self.add_segment_sum_forces(x, y, fx, fy, reach);
+        }
         for idx in 0..self.disk_points.len() {
             let p = self.disk_points[idx] as usize;
             if y[p] > reach {
@@ -360,6 +378,62 @@ impl Contact {
             fy[b] -= s * gy;
             stats.points_in_contact += 1;
             stats.energy += u;
+            stats.min_distance = stats.min_distance.min(dist);
+        }
+        stats
+    }
+
+    /// [`ContactForm::SegmentSum`]: every segment within l_th of a point pushes it.
+    fn add_segment_sum_forces(
+        &mut self,
+        x: &[f64],
+        y: &[f64],
+        fx: &mut [f64],
+        fy: &mut [f64],
+        reach: f64,
+    ) -> ContactStats {
+        let mut stats = ContactStats::default();
+        let c2 = self.cutoff * self.cutoff;
+        for idx in 0..self.disk_points.len() {
+            let p = self.disk_points[idx] as usize;
+            if y[p] > reach {
+                continue;
+            }
+            let bin = self.bin_of(x[p]);
+            let (lo, hi) = (
+                self.bin_start[bin] as usize,
+                self.bin_start[bin + 1] as usize,
+            );
+            let mut touched = false;
+            for item in lo..hi {
+                let k = self.bin_items[item] as usize;
+                let (a, b) = (
+                    self.wall_surface[k] as usize,
+                    self.wall_surface[k + 1] as usize,
+                );
+                let (dx, dy) = (x[b] - x[a], y[b] - y[a]);
+                let (px, py) = (x[p] - x[a], y[p] - y[a]);
+                let s = ((px * dx + py * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+                let (rx, ry) = (px - s * dx, py - s * dy);
+                let d2 = rx * rx + ry * ry;
+                if d2 > c2 || d2 < 1e-24 {
+                    continue;
+                }
+                let dist = d2.sqrt();
+                let u = self.strength * (-self.decay * dist).exp();
+                let f = self.decay * u / dist;
+                let (gx, gy) = (f * rx, f * ry);
+                fx[p] += gx;
+                fy[p] += gy;
+                fx[a] -= (1.0 - s) * gx;
+                fy[a] -= (1.0 - s) * gy;
+                fx[b] -= s * gx;
+                fy[b] -= s * gy;
+                stats.energy += u;
+                stats.min_distance = stats.min_distance.min(dist);
+                touched = true;
+            }
+            stats.points_in_contact += usize::from(touched);
         }
         stats
     }
@@ -372,6 +446,10 @@ impl Contact {
             return stats;
         }
         self.rebuild_bins(x);
+        if self.form == ContactForm::SegmentSum {
+            let (mut fx, mut fy) = (vec![0.0; x.len()], vec![0.0; x.len()]);
+            return self.add_segment_sum_forces(x, y, &mut fx, &mut fy, f64::INFINITY);
+        }
         for idx in 0..self.disk_points.len() {
             let p = self.disk_points[idx] as usize;
             if let Some((_, _, dist, _, _)) = self.nearest(p, x, y) {

@@ -165,7 +165,11 @@ pub struct RunOptions {
 }
 
 /// The system placed for an impact at Ψ1, and its lattice.
-pub fn prepare(params: &ModelParams, psi1: f64, seed: u64) -> Result<(Lattice, System), ImpactError> {
+pub fn prepare(
+    params: &ModelParams,
+    psi1: f64,
+    seed: u64,
+) -> Result<(Lattice, System), ImpactError> {
     params.validate()?;
     validate_psi1(psi1)?;
     let lattice = Lattice::build(params, seed)?;
@@ -225,12 +229,14 @@ pub fn run_impact_with(
     let max_steps = (params.max_time / dt).ceil() as u64;
     let check = params.check_interval as u64;
     let mut step: u64 = 0;
+    let mut closest = f64::INFINITY;
     let nd = sys.n_disk as f64;
     loop {
         scheme.step(&mut sys, dt);
         step += 1;
         let time = step as f64 * dt;
         let in_contact = sys.last_contact.points_in_contact > 0;
+        closest = closest.min(sys.last_contact.min_distance);
         if in_contact {
             let cx = sys.x[..sys.n_disk].iter().sum::<f64>() / nd;
             if first_contact.is_none() {
@@ -259,6 +265,10 @@ pub fn run_impact_with(
             return Err(ImpactError::NonFinite { step, time });
         }
         energy_error = energy_error.max(err);
+        if std::env::var_os("RESTITUTION_TRACE").is_some() {
+            eprintln!("trace {step} err {err:.3e} closest {closest:.4}");
+            closest = f64::INFINITY;
+        }
         if err > params.energy_bound {
             return Err(ImpactError::EnergyBound {
                 step,

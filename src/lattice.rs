@@ -138,7 +138,8 @@ impl Body {
             for c in 0..3 {
                 let (a, b, o) = (p[(c + 1) % 3], p[(c + 2) % 3], p[c]);
                 let (ux, uy, vx, vy) = (a.0 - o.0, a.1 - o.1, b.0 - o.0, b.1 - o.1);
-                let cos = (ux * vx + uy * vy) / ((ux * ux + uy * uy).sqrt() * (vx * vx + vy * vy).sqrt());
+                let cos =
+                    (ux * vx + uy * vy) / ((ux * ux + uy * uy).sqrt() * (vx * vx + vy * vy).sqrt());
                 smallest = smallest.min(cos.clamp(-1.0, 1.0).acos());
             }
         }
@@ -262,11 +263,13 @@ fn build_disk(
         pts.push((phi.cos(), phi.sin()));
         roles.push(Role::Surface(k));
     }
-    let interior = place_interior(params, "disk", spacing, &pts, n - n_boundary, rng, |r| loop {
-        let x = 2.0 * r.random::<f64>() - 1.0;
-        let y = 2.0 * r.random::<f64>() - 1.0;
-        if x * x + y * y < 1.0 {
-            break (x, y);
+    let interior = place_interior(params, "disk", spacing, &pts, n - n_boundary, rng, |r| {
+        loop {
+            let x = 2.0 * r.random::<f64>() - 1.0;
+            let y = 2.0 * r.random::<f64>() - 1.0;
+            if x * x + y * y < 1.0 {
+                break (x, y);
+            }
         }
     })?;
     roles.extend(std::iter::repeat_n(Role::Interior, interior.len()));
@@ -300,49 +303,15 @@ fn build_disk(
 }
 
 fn build_wall(params: &ModelParams, rng: &mut ChaCha8Rng) -> Result<Body, LatticeError> {
-    let (w, h, n) = (params.wall_width, params.wall_height, params.wall_points);
-    let spacing = triangular_spacing(w * h, n);
-    let nx = ((w / spacing).round() as usize).max(2);
-    let ny = ((h / spacing).round() as usize).max(2);
-    let n_boundary = 2 * nx + 2 * ny;
-    if n < n_boundary + 4 {
-        return Err(LatticeError::TooFewPoints {
-            body: "wall",
-            points: n,
-            boundary: n_boundary,
-            needed: 4,
-        });
-    }
-    let mut pts = Vec::with_capacity(n);
-    let mut roles = Vec::with_capacity(n);
-    // Top edge, left to right, corners included: the wall's surface.
-    for k in 0..=nx {
-        pts.push((-w / 2.0 + w * k as f64 / nx as f64, 0.0));
-        let corner = k == 0 || k == nx;
-        roles.push(if corner {
-            Role::FixedSurface(k)
-        } else {
-            Role::Surface(k)
-        });
-    }
-    // Bottom edge, corners included; both sides without the corners. All fixed.
-    for k in 0..=nx {
-        pts.push((-w / 2.0 + w * k as f64 / nx as f64, -h));
-        roles.push(Role::Fixed);
-    }
-    for k in 1..ny {
-        let y = -h * k as f64 / ny as f64;
-        pts.push((-w / 2.0, y));
-        pts.push((w / 2.0, y));
-        roles.push(Role::Fixed);
-        roles.push(Role::Fixed);
-    }
-    let interior = place_interior(params, "wall", spacing, &pts, n - pts.len(), rng, |r| {
-        (w * (r.random::<f64>() - 0.5), -h * r.random::<f64>())
-    })?;
-    roles.extend(std::iter::repeat_n(Role::Interior, interior.len()));
-    pts.extend(interior);
-    let mut body = assemble("wall", pts, roles, nx + 1, spacing)?;
+    let mut body = rectangle_points(
+        params,
+        "wall",
+        params.wall_width,
+        params.wall_height,
+        params.wall_points,
+        true,
+        rng,
+    )?;
     let normal = Normal::new(0.0, params.roughness.max(0.0)).expect("finite roughness");
     for &k in &body.surface {
         let k = k as usize;
@@ -356,6 +325,83 @@ fn build_wall(params: &ModelParams, rng: &mut ChaCha8Rng) -> Result<Body, Lattic
     }
     finish(&mut body);
     Ok(body)
+}
+
+/// A smooth rectangle [-w/2, w/2] × [-h, 0] of `points` points placed like the wall (same
+/// boundary spacing, same placement rule), with no fixed points and no roughness: the specimen
+/// for measuring the elastic constants (paper: "stretch the rectangle of random lattice").
+/// Its `surface` is the top edge, left to right; boundary points lie exactly on the edges.
+pub fn rectangle(
+    params: &ModelParams,
+    width: f64,
+    height: f64,
+    points: usize,
+    seed: u64,
+) -> Result<Body, LatticeError> {
+    let mut rng = body_rng(seed, RECTANGLE_STREAM);
+    let mut body = rectangle_points(params, "rectangle", width, height, points, false, &mut rng)?;
+    finish(&mut body);
+    Ok(body)
+}
+
+const RECTANGLE_STREAM: u64 = 2;
+
+fn rectangle_points(
+    params: &ModelParams,
+    name: &'static str,
+    w: f64,
+    h: f64,
+    n: usize,
+    fix_sides_and_bottom: bool,
+    rng: &mut ChaCha8Rng,
+) -> Result<Body, LatticeError> {
+    let spacing = triangular_spacing(w * h, n);
+    let nx = ((w / spacing).round() as usize).max(2);
+    let ny = ((h / spacing).round() as usize).max(2);
+    let n_boundary = 2 * nx + 2 * ny;
+    if n < n_boundary + 4 {
+        return Err(LatticeError::TooFewPoints {
+            body: name,
+            points: n,
+            boundary: n_boundary,
+            needed: 4,
+        });
+    }
+    let (fixed, fixed_surface) = if fix_sides_and_bottom {
+        (Role::Fixed, Role::FixedSurface as fn(usize) -> Role)
+    } else {
+        (Role::Interior, Role::Surface as fn(usize) -> Role)
+    };
+    let mut pts = Vec::with_capacity(n);
+    let mut roles = Vec::with_capacity(n);
+    // Top edge, left to right, corners included: the surface.
+    for k in 0..=nx {
+        pts.push((-w / 2.0 + w * k as f64 / nx as f64, 0.0));
+        let corner = k == 0 || k == nx;
+        roles.push(if corner {
+            fixed_surface(k)
+        } else {
+            Role::Surface(k)
+        });
+    }
+    // Bottom edge, corners included; both sides without the corners.
+    for k in 0..=nx {
+        pts.push((-w / 2.0 + w * k as f64 / nx as f64, -h));
+        roles.push(fixed);
+    }
+    for k in 1..ny {
+        let y = -h * k as f64 / ny as f64;
+        pts.push((-w / 2.0, y));
+        pts.push((w / 2.0, y));
+        roles.push(fixed);
+        roles.push(fixed);
+    }
+    let interior = place_interior(params, name, spacing, &pts, n - pts.len(), rng, |r| {
+        (w * (r.random::<f64>() - 0.5), -h * r.random::<f64>())
+    })?;
+    roles.extend(std::iter::repeat_n(Role::Interior, interior.len()));
+    pts.extend(interior);
+    assemble(name, pts, roles, nx + 1, spacing)
 }
 
 /// Renumbers the points in horizontal strips, triangulates, and records springs and surface.

@@ -95,11 +95,14 @@ fn run(cli: Cli) -> Result<(), Failure> {
             json,
         } => {
             let params = model.params().map_err(Failure::Input)?;
-            let (outcome, _) = run_impact_with(&params, psi, seed, RunOptions::default())
-                .map_err(|e| match e {
-                    ImpactError::Params(_) | ImpactError::Lattice(_) => Failure::Input(e.to_string()),
+            let (outcome, _) = run_impact_with(&params, psi, seed, RunOptions::default()).map_err(
+                |e| match e {
+                    ImpactError::Params(_) | ImpactError::Lattice(_) => {
+                        Failure::Input(e.to_string())
+                    }
                     other => Failure::Run(other.to_string()),
-                })?;
+                },
+            )?;
             if json {
                 let obj = serde_json::json!({
                     "e": outcome.e,
@@ -116,14 +119,26 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     "params": params,
                     "version": env!("CARGO_PKG_VERSION"),
                 });
-                println!("{}", serde_json::to_string_pretty(&obj).expect("serialisable"));
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&obj).expect("serialisable")
+                );
             } else {
                 let o = &outcome;
-                println!("impact at Ψ1 = {} (seed {}, reading {})", o.psi1, o.seed, params.reading);
+                println!(
+                    "impact at Ψ1 = {} (seed {}, reading {})",
+                    o.psi1, o.seed, params.reading
+                );
                 println!("  e      = {:.4}   (normal restitution, eq. 1)", o.e);
                 println!("  μ      = {:.4}   (|J·t|/|J·n|)", o.mu);
-                println!("  ω      = {:.5} c/R (spin, counter-clockwise positive)", o.omega);
-                println!("  τc     = {:.3} R/c, slide {:.3} R", o.tau_c, o.slide_length);
+                println!(
+                    "  ω      = {:.5} c/R (spin, counter-clockwise positive)",
+                    o.omega
+                );
+                println!(
+                    "  τc     = {:.3} R/c, slide {:.3} R",
+                    o.tau_c, o.slide_length
+                );
                 let b = &o.budget;
                 println!(
                     "  energy (m c²): initial {:.4} → translation {:.4}, rotation {:.5}, disk vibration {:.4}, wall {:.4}",

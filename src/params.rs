@@ -132,6 +132,9 @@ pub enum ContactForm {
     Gradient,
     /// The paper's literal a V0 exp(-a l) n_s along the segment normal (not conservative).
     Literal,
+    /// Σ_k V0 exp(-a l_k) over every wall segment k within l_th, and its exact gradient: a soft
+    /// minimum of the distances that has no kink where the nearest segment changes.
+    SegmentSum,
 }
 
 /// How the initial velocity follows Ψ1 = tan γ.
@@ -302,7 +305,11 @@ impl ModelParams {
         positive("disk_spring", self.disk_spring)?;
         positive("wall_spring_ratio", self.wall_spring_ratio)?;
         if !(self.cubic_factor.is_finite() && self.cubic_factor >= 0.0) {
-            return Err(invalid("cubic_factor", self.cubic_factor, "must be finite and >= 0"));
+            return Err(invalid(
+                "cubic_factor",
+                self.cubic_factor,
+                "must be finite and >= 0",
+            ));
         }
         if !(self.roughness.is_finite() && (0.0..0.2).contains(&self.roughness)) {
             return Err(invalid(
@@ -311,7 +318,8 @@ impl ModelParams {
                 "must be in [0, 0.2) R (larger folds the surface over itself)",
             ));
         }
-        if !(self.min_distance_factor.is_finite() && (0.0..=0.85).contains(&self.min_distance_factor))
+        if !(self.min_distance_factor.is_finite()
+            && (0.0..=0.85).contains(&self.min_distance_factor))
         {
             return Err(invalid(
                 "min_distance_factor",
@@ -331,7 +339,11 @@ impl ModelParams {
         }
         positive("time_step", self.time_step)?;
         if self.time_step > 0.1 {
-            return Err(invalid("time_step", self.time_step, "must be at most 0.1 R/c"));
+            return Err(invalid(
+                "time_step",
+                self.time_step,
+                "must be at most 0.1 R/c",
+            ));
         }
         positive("energy_bound", self.energy_bound)?;
         if self.check_interval == 0 {
@@ -383,6 +395,10 @@ pub fn validate_psi1(psi1: f64) -> Result<(), ParamsError> {
     if psi1.is_finite() && (0.0..=MAX_PSI1).contains(&psi1) {
         Ok(())
     } else {
-        Err(invalid("psi", psi1, "Ψ1 = tan γ must be a finite number in [0, 100]"))
+        Err(invalid(
+            "psi",
+            psi1,
+            "Ψ1 = tan γ must be a finite number in [0, 100]",
+        ))
     }
 }

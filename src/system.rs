@@ -100,7 +100,8 @@ impl System {
         let (ld, lw) = (disk.mean_rest_length(), wall.mean_rest_length());
         let kd = params.disk_spring_constant(ld, lw);
         let kw = kd * params.wall_spring_ratio;
-        let disk_springs = SpringSet::new(&disk.springs, &disk.rest, n, kd, kd * params.cubic_factor);
+        let disk_springs =
+            SpringSet::new(&disk.springs, &disk.rest, n, kd, kd * params.cubic_factor);
         let offset = nd as u32;
         let wall_pairs: Vec<[u32; 2]> = wall
             .springs
