@@ -3,11 +3,13 @@
 //! DOI 10.1103/PhysRevLett.93.154301.
 //!
 //! Data flow, one module a stage: [`params`] → [`lattice`] → [`system`] → [`forces`] →
-//! [`integrator`] → [`impact`].
+//! [`integrator`] → [`impact`] → … → [`theory`] → [`fit`].
 
+pub mod fit;
 pub mod forces;
 pub mod impact;
 pub mod integrator;
 pub mod lattice;
 pub mod params;
 pub mod system;
+pub mod theory;

@@ -1,0 +1,743 @@
+//! Phenomenological theory of the oblique impact, eqs. (3)–(11) of Kuninaka & Hayakawa,
+//! Phys. Rev. Lett. 93, 154301 (2004).
+//!
+//! Units: lengths in R (undeformed disk radius), speeds in c (the 1D sound speed), times in R/c.
+//! Symbols: Ψ1 = tan γ (incidence angle γ from the wall normal), μ = |J·t|/|J·n| (impulse ratio),
+//! ν (Poisson's ratio), e (normal restitution along the undeformed normal n), α (rotation of the
+//! local normal).
+//!
+//! * eq. (4): θ(ν, μ) = (1/π) arctan[(1−2ν)/(μ(2−2ν))], the asymmetry of the contact AB,
+//!   (x_c − x_a)/l = 1 − θ;
+//! * eq. (5): tan α = (2θ−1)/(2−2θ) · |x_c−x_a|/R — with a sign question, see [`TanAlphaSign`];
+//! * eq. (6): e = (e_α + Ψ2^α tan α)/(1 − Ψ1^α tan α);
+//! * eq. (7): Ψ1^α = (Ψ1 − tan α)/(1 + Ψ1 tan α);
+//! * eq. (8): Ψ2^α = Ψ1^α − 3(1+e_α) μ_α (Walton's sliding 2D disk);
+//! * eq. (9): μ_α = (μ + tan α)/(1 − μ tan α);
+//! * eq. (11): the asperity toy model for μ(Ψ1) with parameters η0ρR and β;
+//! * τc = π (R/c) √ln(4c/v_n), the contact duration used inside eq. (11).
+//!
+//! The vector route ([`Frame`], [`observables_in_frame`]) computes e, Ψ1, Ψ2, μ from velocity
+//! vectors in any frame, so the closed forms (6), (7), (9) can be checked against plain
+//! projections. A natural cubic spline ([`CubicSpline`]) draws the smooth curve through the
+//! per-angle theory points, as the paper does for its Fig. 2.
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+use thiserror::Error;
+
+/// Paper's fitted e_α (fitting parameter of eqs. (6)–(8), solid line of Fig. 2).
+pub const E_ALPHA_PAPER: f64 = 0.95;
+/// Paper's fitted β of eq. (11) (solid line of Fig. 4).
+pub const BETA_PAPER: f64 = 0.21;
+/// Paper's fitted η0ρR of eq. (11) (solid line of Fig. 4).
+pub const ETA0_RHO_R_PAPER: f64 = 0.18;
+/// Paper's |x_c − x_a|/R in eq. (5), from the maximal compression of the disk.
+pub const XC_XA_PAPER: f64 = 0.55;
+/// Paper's Poisson ratio of the random lattice, ν = (7.50 ± 0.11)×10⁻².
+pub const NU_PAPER: f64 = 0.075;
+/// Paper's impact speed |v(0)|/c.
+pub const V0_PAPER: f64 = 0.1;
+/// Upper end of the Ψ1 axis of Figs. 2 and 4.
+pub const PSI1_MAX_PAPER: f64 = 10.0;
+/// Factor 1 + 1/K of eq. (8) for a uniform disk, K = I/(MR²) = 1/2 (Walton's sliding impact).
+pub const WALTON_FACTOR_DISK: f64 = 3.0;
+/// The 4 in τc = π (R/c) √ln(4c/v_n) (Hertz-like 2D contact time quoted with eq. (11)).
+pub const CONTACT_TIME_LOG_FACTOR: f64 = 4.0;
+
+/// Fixed point tolerance of [`closed_loop_restitution`]: far below any resolution of the
+/// simulation; the map e ↦ e(μ(e)) contracts strongly (|de/dμ · dμ/de| ≲ 0.1).
+pub const FIXED_POINT_TOL: f64 = 1e-13;
+/// Iteration cap of [`closed_loop_restitution`]; a contraction of ratio 0.1 needs ~15.
+pub const FIXED_POINT_MAX_ITER: usize = 500;
+
+/// Errors of the theory module (spline construction, fixed point, non-finite results).
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum TheoryError {
+    /// A spline needs at least two knots.
+    #[error("cubic spline needs at least 2 points, got {n}")]
+    SplineTooFewPoints { n: usize },
+    /// xs and ys differ in length.
+    #[error("cubic spline: {xs} x values but {ys} y values")]
+    SplineLengthMismatch { xs: usize, ys: usize },
+    /// Knots must be strictly increasing (no duplicates).
+    #[error(
+        "cubic spline: x values must increase strictly, but x[{index}] = {next} follows {prev}"
+    )]
+    SplineNotIncreasing { index: usize, prev: f64, next: f64 },
+    /// A knot is NaN or infinite.
+    #[error("cubic spline: point {index} is not finite")]
+    SplineNonFinite { index: usize },
+    /// The e ↦ e(μ(e)) iteration did not settle.
+    #[error(
+        "closed-loop restitution at Psi1 = {psi1}: no fixed point after {iterations} iterations"
+    )]
+    FixedPointNotReached { psi1: f64, iterations: usize },
+    /// A theory value came out NaN or infinite.
+    #[error("{what} is not finite at Psi1 = {psi1}")]
+    NonFinite { what: &'static str, psi1: f64 },
+}
+
+/// Which sign of tan α in eq. (5) is used.
+///
+/// **Conventions of the paper.** n is the unit normal out of the wall, so v(0)·n < 0 on approach,
+/// and Ψ1 = −(v(0)·t)/(v(0)·n) = tan γ ≥ 0 forces v(0)·t ≥ 0: t points along the sliding
+/// direction (Fig. 3, left to right). Take n = (0, 1), t = (1, 0). Eq. (6) then gives
+/// n_α = cos α n − sin α t = (−sin α, cos α) and t_α = sin α n + cos α t = (cos α, sin α):
+/// t_α is the contact chord with slope tan α measured along the motion, n_α its outward normal,
+/// and α > 0 tilts n_α backwards, against the motion. Eq. (7) is exact for these vectors and
+/// gives Ψ1^α < Ψ1 for α > 0: the disk meets a ramp and the impact looks less oblique.
+///
+/// **Geometry.** Friction drags the soft wall's surface forwards: it rises ahead of the disk and
+/// sinks behind it (the tangential-load surface displacement of a half plane, and Galin's sliding
+/// punch), so the contact reaches further ahead of the lowest point x_c than behind it. Eq. (4)
+/// gives |x_c − x_a| = (1−θ) l ≥ l/2 (θ ≤ 1/2), so A is the *leading* end. On the parabola (3)
+/// the leading end is then the higher one, the chord rises along the motion, and
+/// tan α = [f(x_A) − f(x_B)]/l = (1−2θ)/(2−2θ) · |x_c−x_a|/R ≥ 0.
+///
+/// Eq. (5) as printed, (2θ−1)/(2−2θ)·|x_c−x_a|/R ≤ 0, is the same chord with A at the trailing
+/// end (x_a < x_b along the motion): a contact zone lagging behind the lowest point, a normal
+/// tilted forwards, Ψ1^α > Ψ1, and e falling with Ψ1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum TanAlphaSign {
+    /// tan α = (2θ−1)/(2−2θ)·|x_c−x_a|/R ≤ 0, eq. (5) exactly as printed.
+    AsPrinted,
+    /// tan α = (1−2θ)/(2−2θ)·|x_c−x_a|/R ≥ 0: leading edge raised, n_α tilted backwards.
+    Derived,
+}
+
+impl TanAlphaSign {
+    /// Both readings, for reports that show them side by side.
+    pub const ALL: [TanAlphaSign; 2] = [TanAlphaSign::AsPrinted, TanAlphaSign::Derived];
+
+    /// +1 for [`TanAlphaSign::AsPrinted`], −1 for [`TanAlphaSign::Derived`].
+    pub fn factor(self) -> f64 {
+        match self {
+            TanAlphaSign::AsPrinted => 1.0,
+            TanAlphaSign::Derived => -1.0,
+        }
+    }
+}
+
+/// Which closed form of μ_α enters eq. (8).
+///
+/// With the vectors of eq. (6), J = M(v(τc) − v(0)) has J·n > 0 and J·t < 0, and
+/// −(J·t_α)/(J·n_α) = (μ − tan α)/(1 + μ tan α): the same structure as eq. (7). The printed
+/// eq. (9) has the opposite sign of tan α. Both are offered; the effect on e is small because μ_α
+/// enters e only through the product Ψ2^α tan α.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum MuAlphaForm {
+    /// μ_α = (μ + tan α)/(1 − μ tan α), eq. (9) as printed.
+    AsPrinted,
+    /// μ_α = (μ − tan α)/(1 + μ tan α), the projection of J on n_α, t_α of eq. (6).
+    FromVectors,
+}
+
+/// Eq. (4): θ = (1/π) arctan[(1−2ν)/(μ(2−2ν))], with (x_c − x_a)/l = 1 − θ.
+///
+/// μ is a magnitude (its absolute value is used); μ → 0 gives θ → 1/2 (symmetric contact),
+/// large μ gives θ → 0. For 0 ≤ ν < 1/2 the result lies in (0, 1/2].
+///
+/// ```
+/// use restitution::theory::theta;
+/// assert!((theta(0.075, 0.0) - 0.5).abs() < 1e-15);
+/// assert!((theta(0.075, 0.05) - 0.46550).abs() < 1e-5);
+/// ```
+pub fn theta(nu: f64, mu: f64) -> f64 {
+    // atan2 keeps μ = 0 finite: atan2(1−2ν, 0) = π/2.
+    (1.0 - 2.0 * nu).atan2(mu.abs() * (2.0 - 2.0 * nu)) / PI
+}
+
+/// Eq. (5): tan α = ±(2θ−1)/(2−2θ) · |x_c − x_a|/R, the sign chosen by `sign`
+/// (see [`TanAlphaSign`] for the derivation). `xc_minus_xa_over_r` is |x_c − x_a|/R
+/// (paper: [`XC_XA_PAPER`] = 0.55); its absolute value is used.
+pub fn tan_alpha(theta: f64, xc_minus_xa_over_r: f64, sign: TanAlphaSign) -> f64 {
+    sign.factor() * (2.0 * theta - 1.0) / (2.0 - 2.0 * theta) * xc_minus_xa_over_r.abs()
+}
+
+/// Eq. (7): Ψ1^α = (Ψ1 − tan α)/(1 + Ψ1 tan α), i.e. tan(γ − α).
+pub fn psi1_alpha(psi1: f64, tan_alpha: f64) -> f64 {
+    (psi1 - tan_alpha) / (1.0 + psi1 * tan_alpha)
+}
+
+/// Eq. (9) as printed: μ_α = (μ + tan α)/(1 − μ tan α).
+pub fn mu_alpha(mu: f64, tan_alpha: f64) -> f64 {
+    (mu + tan_alpha) / (1.0 - mu * tan_alpha)
+}
+
+/// μ_α = (μ − tan α)/(1 + μ tan α): the signed ratio −(J·t_α)/(J·n_α) for the vectors of
+/// eq. (6); the printed eq. (9) with tan α → −tan α (see [`MuAlphaForm`]).
+pub fn mu_alpha_from_vectors(mu: f64, tan_alpha: f64) -> f64 {
+    (mu - tan_alpha) / (1.0 + mu * tan_alpha)
+}
+
+/// Eq. (8): Ψ2^α = Ψ1^α − 3(1+e_α) μ_α, Walton's sliding 2D disk ([`WALTON_FACTOR_DISK`]).
+///
+/// The factor 3 = 1 + 1/K belongs to the velocity of the *contact point* of a disk that does not
+/// spin initially; the centre-of-mass velocity alone would give the factor 1.
+pub fn psi2_alpha(psi1_alpha: f64, e_alpha: f64, mu_alpha: f64) -> f64 {
+    psi1_alpha - WALTON_FACTOR_DISK * (1.0 + e_alpha) * mu_alpha
+}
+
+/// Eq. (6): e = (e_α + Ψ2^α tan α)/(1 − Ψ1^α tan α), exact for centre-of-mass velocities.
+pub fn restitution_from_alpha(
+    e_alpha: f64,
+    psi1_alpha: f64,
+    psi2_alpha: f64,
+    tan_alpha: f64,
+) -> f64 {
+    (e_alpha + psi2_alpha * tan_alpha) / (1.0 - psi1_alpha * tan_alpha)
+}
+
+/// Every intermediate of eqs. (4)–(9) at one Ψ1.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AlphaChain {
+    /// θ of eq. (4).
+    pub theta: f64,
+    /// tan α of eq. (5).
+    pub tan_alpha: f64,
+    /// Ψ1^α of eq. (7).
+    pub psi1_alpha: f64,
+    /// μ_α of eq. (9) (or its vector form).
+    pub mu_alpha: f64,
+    /// Ψ2^α of eq. (8).
+    pub psi2_alpha: f64,
+    /// e of eq. (6).
+    pub e: f64,
+}
+
+/// Eqs. (4)–(9) composed, keeping every intermediate; `mu_form` picks the μ_α closed form.
+pub fn theory_chain(
+    psi1: f64,
+    mu: f64,
+    nu: f64,
+    e_alpha: f64,
+    xc_xa_over_r: f64,
+    sign: TanAlphaSign,
+    mu_form: MuAlphaForm,
+) -> AlphaChain {
+    let th = theta(nu, mu);
+    let ta = tan_alpha(th, xc_xa_over_r, sign);
+    let p1a = psi1_alpha(psi1, ta);
+    let mua = match mu_form {
+        MuAlphaForm::AsPrinted => mu_alpha(mu, ta),
+        MuAlphaForm::FromVectors => mu_alpha_from_vectors(mu, ta),
+    };
+    let p2a = psi2_alpha(p1a, e_alpha, mua);
+    AlphaChain {
+        theta: th,
+        tan_alpha: ta,
+        psi1_alpha: p1a,
+        mu_alpha: mua,
+        psi2_alpha: p2a,
+        e: restitution_from_alpha(e_alpha, p1a, p2a, ta),
+    }
+}
+
+/// Eqs. (4)–(9) composed with the printed eq. (9): e as a function of Ψ1 and the measured μ.
+///
+/// ```
+/// use restitution::theory::*;
+/// // No friction: θ = 1/2, α = 0, e = e_α at any incidence.
+/// let e = theory_restitution(3.0, 0.0, NU_PAPER, 0.95, XC_XA_PAPER, TanAlphaSign::Derived);
+/// assert!((e - 0.95).abs() < 1e-14);
+/// ```
+pub fn theory_restitution(
+    psi1: f64,
+    mu: f64,
+    nu: f64,
+    e_alpha: f64,
+    xc_xa_over_r: f64,
+    sign: TanAlphaSign,
+) -> f64 {
+    theory_chain(
+        psi1,
+        mu,
+        nu,
+        e_alpha,
+        xc_xa_over_r,
+        sign,
+        MuAlphaForm::AsPrinted,
+    )
+    .e
+}
+
+/// e of eqs. (4)–(9) under both readings of the sign of eq. (5).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SignPair {
+    /// With [`TanAlphaSign::AsPrinted`].
+    pub as_printed: f64,
+    /// With [`TanAlphaSign::Derived`].
+    pub derived: f64,
+}
+
+/// [`theory_restitution`] for both signs of eq. (5), for reports that show both.
+pub fn theory_restitution_both(
+    psi1: f64,
+    mu: f64,
+    nu: f64,
+    e_alpha: f64,
+    xc_xa_over_r: f64,
+) -> SignPair {
+    SignPair {
+        as_printed: theory_restitution(
+            psi1,
+            mu,
+            nu,
+            e_alpha,
+            xc_xa_over_r,
+            TanAlphaSign::AsPrinted,
+        ),
+        derived: theory_restitution(psi1, mu, nu, e_alpha, xc_xa_over_r, TanAlphaSign::Derived),
+    }
+}
+
+/// Eq. (11), the asperity toy model:
+/// μ = [π η0ρR/(1+e)] · Ψ1/(1+βΨ1²) · √[Ψ1²/(1+Ψ1²) · ln((4/(|v(0)|/c)) √(1+Ψ1²))] · |v(0)|/c.
+///
+/// The paper's 40 is 4c/|v(0)| at |v(0)| = 0.1c; here it is 4/`v0_over_c`, which reduces to 40
+/// at [`V0_PAPER`]. The logarithm is ln(4c/v_n(0)) of τc with v_n(0) = |v(0)| cos γ.
+/// Odd in Ψ1; for small Ψ1 it grows as Ψ1² (the sliding length is itself ∝ v_t).
+///
+/// ```
+/// use restitution::theory::*;
+/// let mu = toy_friction(3.0, 1.0, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER);
+/// assert!((mu - 0.061259).abs() < 1e-6);
+/// ```
+pub fn toy_friction(psi1: f64, e: f64, eta0_rho_r: f64, beta: f64, v0_over_c: f64) -> f64 {
+    let p2 = psi1 * psi1;
+    let log_term = (CONTACT_TIME_LOG_FACTOR / v0_over_c * (1.0 + p2).sqrt()).ln();
+    PI * eta0_rho_r / (1.0 + e) * psi1 / (1.0 + beta * p2)
+        * (p2 / (1.0 + p2) * log_term).sqrt()
+        * v0_over_c
+}
+
+/// τc = π (R/c) √ln(4c/v_n), in units of R/c; `v_n_over_c` is the normal speed v_n(0)/c.
+/// Defined for 0 < v_n/c < 4 (NaN otherwise).
+///
+/// ```
+/// let tc = restitution::theory::contact_duration(0.1);
+/// assert!((tc - 6.0339).abs() < 1e-4);
+/// ```
+pub fn contact_duration(v_n_over_c: f64) -> f64 {
+    PI * (CONTACT_TIME_LOG_FACTOR / v_n_over_c).ln().sqrt()
+}
+
+// ---------------------------------------------------------------------------------------------
+// Vector route
+// ---------------------------------------------------------------------------------------------
+
+/// A plane vector (x, y).
+pub type Vec2 = [f64; 2];
+
+/// Scalar product.
+pub fn dot(a: Vec2, b: Vec2) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+/// An orthonormal pair (n, t): n the normal out of the wall, t the tangent along the motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    /// Unit normal.
+    pub n: Vec2,
+    /// Unit tangent, n rotated by −90°.
+    pub t: Vec2,
+}
+
+impl Frame {
+    /// The undeformed wall of Fig. 3: n = (0, 1) upwards, t = (1, 0) along the motion.
+    pub fn wall() -> Frame {
+        Frame {
+            n: [0.0, 1.0],
+            t: [1.0, 0.0],
+        }
+    }
+
+    /// Frame from a normal (normalised here); t = n rotated by −90°, so (0,1) gives t = (1,0).
+    pub fn from_normal(n: Vec2) -> Frame {
+        let norm = dot(n, n).sqrt();
+        let n = [n[0] / norm, n[1] / norm];
+        Frame {
+            n,
+            t: [n[1], -n[0]],
+        }
+    }
+
+    /// Eq. (6) rotation: n_α = cos α n − sin α t, t_α = sin α n + cos α t.
+    pub fn rotated(&self, alpha: f64) -> Frame {
+        let (s, c) = alpha.sin_cos();
+        Frame {
+            n: [c * self.n[0] - s * self.t[0], c * self.n[1] - s * self.t[1]],
+            t: [s * self.n[0] + c * self.t[0], s * self.n[1] + c * self.t[1]],
+        }
+    }
+}
+
+/// Collision observables projected on one frame (eqs. (1), (6) and the definitions of Ψ1, Ψ2, μ).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameObservables {
+    /// e = −(v(τc)·n)/(v(0)·n), eq. (1) (e_α in the rotated frame).
+    pub e: f64,
+    /// Ψ1 = −(v(0)·t)/(v(0)·n).
+    pub psi1: f64,
+    /// Ψ2 = −(v(τc)·t)/(v(0)·n).
+    pub psi2: f64,
+    /// μ = |J·t|/|J·n| with J ∝ v(τc) − v(0).
+    pub mu: f64,
+    /// −(J·t)/(J·n): equals μ when friction opposes the sliding.
+    pub mu_signed: f64,
+}
+
+/// Projects v(0) and v(τc) (centre-of-mass velocities; the mass cancels in μ) on a frame.
+pub fn observables_in_frame(frame: &Frame, v0: Vec2, v1: Vec2) -> FrameObservables {
+    let v0n = dot(v0, frame.n);
+    let j = [v1[0] - v0[0], v1[1] - v0[1]];
+    let jn = dot(j, frame.n);
+    let jt = dot(j, frame.t);
+    FrameObservables {
+        e: -dot(v1, frame.n) / v0n,
+        psi1: -dot(v0, frame.t) / v0n,
+        psi2: -dot(v1, frame.t) / v0n,
+        mu: jt.abs() / jn.abs(),
+        mu_signed: -jt / jn,
+    }
+}
+
+/// Velocity of a body point at offset `r` from the centre: v + ω ẑ × r = (v_x − ω r_y, v_y + ω r_x).
+pub fn contact_point_velocity(v: Vec2, omega: f64, r: Vec2) -> Vec2 {
+    [v[0] - omega * r[1], v[1] + omega * r[0]]
+}
+
+// ---------------------------------------------------------------------------------------------
+// Natural cubic spline
+// ---------------------------------------------------------------------------------------------
+
+/// Natural cubic spline (s'' = 0 at both ends), the "cubic spline interpolation" of the paper's
+/// Fig. 2 curve. On [x_i, x_{i+1}], with h_i = x_{i+1} − x_i and knot second derivatives M_i,
+/// s(x) = M_i (x_{i+1}−x)³/(6h_i) + M_{i+1} (x−x_i)³/(6h_i) + (y_i − M_i h_i²/6)(x_{i+1}−x)/h_i
+///        + (y_{i+1} − M_{i+1} h_i²/6)(x−x_i)/h_i,
+/// and the M_i solve h_{i−1} M_{i−1} + 2(h_{i−1}+h_i) M_i + h_i M_{i+1}
+/// = 6[(y_{i+1}−y_i)/h_i − (y_i−y_{i−1})/h_{i−1}] (tridiagonal, strictly diagonally dominant).
+/// Outside [x_0, x_n] it continues linearly (which keeps s'' = 0 there).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CubicSpline {
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    m: Vec<f64>,
+}
+
+impl CubicSpline {
+    /// Builds the natural spline through (xs, ys). Errors: fewer than 2 points, lengths differ,
+    /// non-finite values, x not strictly increasing (unsorted or duplicate).
+    ///
+    /// ```
+    /// use restitution::theory::CubicSpline;
+    /// let s = CubicSpline::natural(&[0.0, 1.0, 2.0], &[0.0, 2.0, 4.0]).unwrap();
+    /// assert!((s.eval(1.5) - 3.0).abs() < 1e-14);
+    /// ```
+    pub fn natural(xs: &[f64], ys: &[f64]) -> Result<CubicSpline, TheoryError> {
+        if xs.len() != ys.len() {
+            return Err(TheoryError::SplineLengthMismatch {
+                xs: xs.len(),
+                ys: ys.len(),
+            });
+        }
+        let n = xs.len();
+        if n < 2 {
+            return Err(TheoryError::SplineTooFewPoints { n });
+        }
+        for i in 0..n {
+            if !xs[i].is_finite() || !ys[i].is_finite() {
+                return Err(TheoryError::SplineNonFinite { index: i });
+            }
+            if i > 0 && xs[i] <= xs[i - 1] {
+                return Err(TheoryError::SplineNotIncreasing {
+                    index: i,
+                    prev: xs[i - 1],
+                    next: xs[i],
+                });
+            }
+        }
+        let mut m = vec![0.0; n];
+        if n > 2 {
+            // Thomas algorithm on the interior unknowns M_1..M_{n-2}.
+            let k = n - 2;
+            let h: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
+            let mut diag = vec![0.0; k];
+            let mut rhs = vec![0.0; k];
+            for j in 0..k {
+                let i = j + 1;
+                diag[j] = 2.0 * (h[i - 1] + h[i]);
+                rhs[j] = 6.0 * ((ys[i + 1] - ys[i]) / h[i] - (ys[i] - ys[i - 1]) / h[i - 1]);
+            }
+            // sub-diagonal of row j is h[j], super-diagonal is h[j+1]
+            for j in 1..k {
+                let w = h[j] / diag[j - 1];
+                diag[j] -= w * h[j];
+                rhs[j] -= w * rhs[j - 1];
+            }
+            m[k] = rhs[k - 1] / diag[k - 1];
+            for j in (0..k - 1).rev() {
+                m[j + 1] = (rhs[j] - h[j + 1] * m[j + 2]) / diag[j];
+            }
+        }
+        Ok(CubicSpline {
+            xs: xs.to_vec(),
+            ys: ys.to_vec(),
+            m,
+        })
+    }
+
+    /// Knot abscissae.
+    pub fn knots(&self) -> &[f64] {
+        &self.xs
+    }
+
+    fn interval(&self, x: f64) -> usize {
+        let n = self.xs.len();
+        // index i with xs[i] <= x < xs[i+1], clamped to [0, n-2]
+        match self.xs.partition_point(|&k| k <= x) {
+            0 => 0,
+            p if p >= n => n - 2,
+            p => p - 1,
+        }
+    }
+
+    /// s(x); linear continuation outside the knots.
+    pub fn eval(&self, x: f64) -> f64 {
+        let n = self.xs.len();
+        if x < self.xs[0] {
+            return self.ys[0] + self.derivative(self.xs[0]) * (x - self.xs[0]);
+        }
+        if x > self.xs[n - 1] {
+            return self.ys[n - 1] + self.derivative(self.xs[n - 1]) * (x - self.xs[n - 1]);
+        }
+        let i = self.interval(x);
+        let (x0, x1) = (self.xs[i], self.xs[i + 1]);
+        let h = x1 - x0;
+        let (a, b) = ((x1 - x) / h, (x - x0) / h);
+        a * self.ys[i]
+            + b * self.ys[i + 1]
+            + ((a * a * a - a) * self.m[i] + (b * b * b - b) * self.m[i + 1]) * h * h / 6.0
+    }
+
+    /// s'(x); constant outside the knots.
+    pub fn derivative(&self, x: f64) -> f64 {
+        let n = self.xs.len();
+        let xc = x.clamp(self.xs[0], self.xs[n - 1]);
+        let i = self.interval(xc);
+        let (x0, x1) = (self.xs[i], self.xs[i + 1]);
+        let h = x1 - x0;
+        let (a, b) = ((x1 - xc) / h, (xc - x0) / h);
+        (self.ys[i + 1] - self.ys[i]) / h
+            + ((1.0 - 3.0 * a * a) * self.m[i] + (3.0 * b * b - 1.0) * self.m[i + 1]) * h / 6.0
+    }
+
+    /// s''(x); zero at and outside the end knots.
+    pub fn second_derivative(&self, x: f64) -> f64 {
+        let n = self.xs.len();
+        if x <= self.xs[0] || x >= self.xs[n - 1] {
+            return 0.0;
+        }
+        let i = self.interval(x);
+        let (x0, x1) = (self.xs[i], self.xs[i + 1]);
+        let h = x1 - x0;
+        ((x1 - x) * self.m[i] + (x - x0) * self.m[i + 1]) / h
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Curves for Figs. 2 and 4
+// ---------------------------------------------------------------------------------------------
+
+/// Parameters of the two theory curves (eqs. (4)–(9) and eq. (11)).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TheoryParams {
+    /// e_α of eqs. (6), (8).
+    pub e_alpha: f64,
+    /// Poisson's ratio in eq. (4).
+    pub nu: f64,
+    /// |x_c − x_a|/R in eq. (5).
+    pub xc_xa_over_r: f64,
+    /// Sign of eq. (5).
+    pub sign: TanAlphaSign,
+    /// Closed form of μ_α.
+    pub mu_alpha_form: MuAlphaForm,
+    /// η0ρR of eq. (11).
+    pub eta0_rho_r: f64,
+    /// β of eq. (11).
+    pub beta: f64,
+    /// |v(0)|/c of eq. (11).
+    pub v0_over_c: f64,
+}
+
+impl TheoryParams {
+    /// The paper's values with the chosen sign of eq. (5) and the printed eq. (9).
+    pub fn paper(sign: TanAlphaSign) -> TheoryParams {
+        TheoryParams {
+            e_alpha: E_ALPHA_PAPER,
+            nu: NU_PAPER,
+            xc_xa_over_r: XC_XA_PAPER,
+            sign,
+            mu_alpha_form: MuAlphaForm::AsPrinted,
+            eta0_rho_r: ETA0_RHO_R_PAPER,
+            beta: BETA_PAPER,
+            v0_over_c: V0_PAPER,
+        }
+    }
+
+    /// e of eqs. (4)–(9) at Ψ1 with the given μ.
+    pub fn restitution(&self, psi1: f64, mu: f64) -> f64 {
+        theory_chain(
+            psi1,
+            mu,
+            self.nu,
+            self.e_alpha,
+            self.xc_xa_over_r,
+            self.sign,
+            self.mu_alpha_form,
+        )
+        .e
+    }
+
+    /// μ of eq. (11) at Ψ1 with the given e.
+    pub fn friction(&self, psi1: f64, e: f64) -> f64 {
+        toy_friction(psi1, e, self.eta0_rho_r, self.beta, self.v0_over_c)
+    }
+}
+
+/// One row of the theory curves: e_theory from eqs. (4)–(9) fed with `mu_input`, and
+/// mu_theory from eq. (11) fed with `e_input`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CurveRow {
+    /// Ψ1 = tan γ.
+    pub psi1: f64,
+    /// μ used in eqs. (4)–(9) (from data or from eq. (11)).
+    pub mu_input: f64,
+    /// e used in eq. (11) (from data).
+    pub e_input: f64,
+    /// tan α of eq. (5).
+    pub tan_alpha: f64,
+    /// e of eqs. (4)–(9) (Fig. 2 solid line).
+    pub e_theory: f64,
+    /// μ of eq. (11) (Fig. 4 solid line).
+    pub mu_theory: f64,
+}
+
+/// Uniform Ψ1 grid of `n` points from 0 to [`PSI1_MAX_PAPER`] (n < 2 gives `vec![0.0]`).
+pub fn psi1_grid(n: usize) -> Vec<f64> {
+    if n < 2 {
+        return vec![0.0];
+    }
+    (0..n)
+        .map(|i| PSI1_MAX_PAPER * i as f64 / (n - 1) as f64)
+        .collect()
+}
+
+/// Rows (Ψ1, e_theory, μ_theory) for Figs. 2 and 4. Both inputs are explicit: `mu_at(Ψ1)` is the
+/// μ fed to eqs. (4)–(9) (simulation data, a spline through it, or eq. (11)); `e_at(Ψ1)` is the e
+/// fed to eq. (11) (simulation data). Errors if any value is not finite.
+pub fn paper_curves(
+    psi_grid: &[f64],
+    mu_at: impl Fn(f64) -> f64,
+    e_at: impl Fn(f64) -> f64,
+    params: &TheoryParams,
+) -> Result<Vec<CurveRow>, TheoryError> {
+    psi_grid
+        .iter()
+        .map(|&psi1| {
+            let mu_input = mu_at(psi1);
+            let e_input = e_at(psi1);
+            let chain = theory_chain(
+                psi1,
+                mu_input,
+                params.nu,
+                params.e_alpha,
+                params.xc_xa_over_r,
+                params.sign,
+                params.mu_alpha_form,
+            );
+            let row = CurveRow {
+                psi1,
+                mu_input,
+                e_input,
+                tan_alpha: chain.tan_alpha,
+                e_theory: chain.e,
+                mu_theory: params.friction(psi1, e_input),
+            };
+            for (what, v) in [
+                ("mu input", row.mu_input),
+                ("e input", row.e_input),
+                ("e of eqs. (4)-(9)", row.e_theory),
+                ("mu of eq. (11)", row.mu_theory),
+            ] {
+                if !v.is_finite() {
+                    return Err(TheoryError::NonFinite { what, psi1 });
+                }
+            }
+            Ok(row)
+        })
+        .collect()
+}
+
+/// The paper's Fig. 2 procedure: e of eqs. (4)–(9) at each measured Ψ1 with the measured μ,
+/// then a natural cubic spline through those points.
+pub fn theory_e_spline(
+    psi1: &[f64],
+    mu: &[f64],
+    params: &TheoryParams,
+) -> Result<CubicSpline, TheoryError> {
+    if psi1.len() != mu.len() {
+        return Err(TheoryError::SplineLengthMismatch {
+            xs: psi1.len(),
+            ys: mu.len(),
+        });
+    }
+    let e: Vec<f64> = psi1
+        .iter()
+        .zip(mu)
+        .map(|(&p, &m)| params.restitution(p, m))
+        .collect();
+    CubicSpline::natural(psi1, &e)
+}
+
+/// Theory with no simulation input: e and μ at Ψ1 solving e = e(Ψ1, μ) of eqs. (4)–(9) and
+/// μ = μ(Ψ1, e) of eq. (11) together (fixed-point iteration from e = e_α).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ClosedLoop {
+    /// Restitution.
+    pub e: f64,
+    /// Friction ratio.
+    pub mu: f64,
+    /// Iterations used.
+    pub iterations: usize,
+}
+
+/// Solves the closed loop of eqs. (4)–(9) and (11) at one Ψ1 (see [`ClosedLoop`]).
+pub fn closed_loop_restitution(
+    psi1: f64,
+    params: &TheoryParams,
+) -> Result<ClosedLoop, TheoryError> {
+    let mut e = params.e_alpha;
+    for it in 1..=FIXED_POINT_MAX_ITER {
+        let mu = params.friction(psi1, e);
+        let e_new = params.restitution(psi1, mu);
+        if !e_new.is_finite() || !mu.is_finite() {
+            return Err(TheoryError::NonFinite {
+                what: "closed-loop e",
+                psi1,
+            });
+        }
+        if (e_new - e).abs() <= FIXED_POINT_TOL {
+            return Ok(ClosedLoop {
+                e: e_new,
+                mu: params.friction(psi1, e_new),
+                iterations: it,
+            });
+        }
+        e = e_new;
+    }
+    Err(TheoryError::FixedPointNotReached {
+        psi1,
+        iterations: FIXED_POINT_MAX_ITER,
+    })
+}
