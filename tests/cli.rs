@@ -1,0 +1,109 @@
+//! The command line: one clear sentence and exit status 2 for bad input, JSON with the promised
+//! fields for a good run.
+
+use std::process::Command;
+
+fn restitution(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_restitution"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn assert_refused(args: &[&str], needle: &str) {
+    let out = restitution(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    assert!(out.stdout.is_empty(), "{args:?} printed a result");
+}
+
+#[test]
+fn bad_input_gets_one_sentence_and_exit_status_2() {
+    assert_refused(&["impact", "--psi", "-1"], "Ψ1");
+    assert_refused(&["impact", "--psi", "nan"], "Ψ1");
+    assert_refused(&["impact", "--psi", "inf"], "Ψ1");
+    assert_refused(&["impact", "--psi", "abc"], "invalid value");
+    assert_refused(
+        &["impact", "--psi", "0", "--reading", "sideways"],
+        "unknown units reading",
+    );
+    assert_refused(
+        &["impact", "--psi", "0", "--reading", "scale:-3"],
+        "unknown units reading",
+    );
+    assert_refused(
+        &["impact", "--psi", "0", "--config", "/no/such/file.toml"],
+        "cannot read config",
+    );
+    assert_refused(&["impact", "--frobnicate"], "unexpected argument");
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        ("disk_points = 3", "disk_points"),
+        ("wall_points = 10", "wall_points"),
+        ("time_step = 0.0", "time_step"),
+        ("time_step = -1e-3", "time_step"),
+        ("disk_points = \"many\"", "malformed config"),
+        ("no_such_field = 1", "malformed config"),
+        ("speed = nan", "speed"),
+    ];
+    for (k, (text, needle)) in cases.iter().enumerate() {
+        let path = dir.path().join(format!("bad{k}.toml"));
+        std::fs::write(&path, text).unwrap();
+        assert_refused(
+            &["impact", "--psi", "0", "--config", path.to_str().unwrap()],
+            needle,
+        );
+    }
+}
+
+#[test]
+fn an_impact_prints_json_with_the_promised_fields() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("small.toml");
+    std::fs::write(&cfg, "disk_points = 200\nwall_points = 1000\n").unwrap();
+    let out = restitution(&[
+        "impact",
+        "--psi",
+        "0",
+        "--seed",
+        "3",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "e",
+        "mu",
+        "omega",
+        "tau_c",
+        "energy_error",
+        "steps",
+        "force_evaluations",
+        "springs",
+        "wall_seconds",
+        "params",
+        "seed",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    let e = v["e"].as_f64().unwrap();
+    assert!(e > 0.0 && e < 1.5);
+    assert_eq!(v["seed"], 3);
+}
+
+#[test]
+fn help_explains_the_units() {
+    let out = restitution(&["--help"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("R/c") && text.contains("m c²"), "{text}");
+    let out = restitution(&["impact", "--help"]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("tan γ"));
+}

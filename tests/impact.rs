@@ -1,0 +1,115 @@
+//! One impact at reduced size (200/1000 points): the collision is inelastic without any
+//! dissipation, energy is conserved to the bound, runs are reproducible bit for bit, and the
+//! paper's literal (non-gradient) contact force is shown to drift.
+
+use restitution::impact::{run_impact, ImpactError, ImpactOutcome};
+use restitution::params::{ContactForm, ModelParams, UnitsReading};
+
+fn reduced(reading: UnitsReading, form: ContactForm) -> ModelParams {
+    ModelParams {
+        disk_points: 200,
+        wall_points: 1000,
+        reading,
+        contact_form: form,
+        ..ModelParams::default()
+    }
+}
+
+/// Same outcome except for the wall-clock time.
+fn same(a: &ImpactOutcome, b: &ImpactOutcome) -> bool {
+    let mut b = b.clone();
+    b.wall_seconds = a.wall_seconds;
+    *a == b
+}
+
+#[test]
+fn a_normal_impact_is_inelastic_and_conserves_energy() {
+    let params = reduced(UnitsReading::WallSound, ContactForm::SegmentSum);
+    let o = run_impact(&params, 0.0, 1).unwrap();
+    assert!(o.e > 0.0 && o.e < 1.0, "e = {}", o.e);
+    assert!(o.energy_error < 1e-4, "energy error {}", o.energy_error);
+    // Normal incidence: almost no tangential impulse, almost no spin.
+    assert!(o.mu < 0.1, "mu = {}", o.mu);
+    // The translational energy lost is found in the vibrations of disk and wall.
+    let b = o.budget;
+    let total = b.disk_translation + b.disk_rotation + b.disk_vibration + b.wall + b.contact;
+    assert!((total - b.initial).abs() < 1e-3 * b.initial, "{b:?}");
+    assert!(b.disk_translation < b.initial);
+    assert!(o.tau_c > 1.0 && o.tau_c < 100.0, "tau_c = {}", o.tau_c);
+}
+
+#[test]
+fn the_same_seed_gives_the_same_impact_bit_for_bit() {
+    let params = reduced(UnitsReading::WallSound, ContactForm::Gradient);
+    let a = run_impact(&params, 2.0, 4).unwrap();
+    let b = run_impact(&params, 2.0, 4).unwrap();
+    assert!(same(&a, &b), "{a:?}\n{b:?}");
+    let c = run_impact(&params, 2.0, 5).unwrap();
+    assert_ne!(a.e, c.e);
+}
+
+#[test]
+fn the_literal_contact_force_drifts_where_the_smooth_gradient_does_not() {
+    let smooth = run_impact(
+        &reduced(UnitsReading::WallSound, ContactForm::SegmentSum),
+        2.0,
+        2,
+    )
+    .unwrap()
+    .energy_error;
+    let literal = match run_impact(
+        &reduced(UnitsReading::WallSound, ContactForm::Literal),
+        2.0,
+        2,
+    ) {
+        Ok(o) => o.energy_error,
+        Err(ImpactError::EnergyBound { relative_error, .. }) => relative_error,
+        Err(other) => panic!("unexpected failure: {other}"),
+    };
+    assert!(
+        literal > 30.0 * smooth,
+        "literal {literal:.2e} vs smooth {smooth:.2e}"
+    );
+}
+
+#[test]
+fn a_blow_up_is_reported_with_its_step() {
+    let params = ModelParams {
+        time_step: 0.02,
+        ..reduced(UnitsReading::WallSound, ContactForm::SegmentSum)
+    };
+    match run_impact(&params, 0.0, 1) {
+        Err(e @ (ImpactError::EnergyBound { .. } | ImpactError::NonFinite { .. })) => {
+            assert!(e.step().unwrap() > 0);
+            assert!(e.to_string().contains("step"));
+        }
+        other => panic!("expected an energy-bound failure, got {other:?}"),
+    }
+}
+
+#[test]
+fn bad_input_is_refused_before_running() {
+    let params = reduced(UnitsReading::WallSound, ContactForm::SegmentSum);
+    for psi in [-1.0, f64::NAN, f64::INFINITY, 1e6] {
+        assert!(
+            matches!(run_impact(&params, psi, 1), Err(ImpactError::Params(_))),
+            "psi {psi}"
+        );
+    }
+    let tiny = ModelParams {
+        disk_points: 3,
+        ..params.clone()
+    };
+    assert!(matches!(
+        run_impact(&tiny, 0.0, 1),
+        Err(ImpactError::Params(_))
+    ));
+    let negative_step = ModelParams {
+        time_step: -1e-3,
+        ..params
+    };
+    assert!(matches!(
+        run_impact(&negative_step, 0.0, 1),
+        Err(ImpactError::Params(_))
+    ));
+}
