@@ -16,7 +16,7 @@
 //!
 //! A run stops with an [`ImpactError`] naming the step when the relative energy error passes
 //! `energy_bound`, a value is not finite, the disk comes within [`END_CLEARANCE`] of a fixed end
-//! of the wall, or the disk is still on the wall at `max_time`.
+//! of the wall while touching it, or the disk is still on the wall at `max_time`.
 
 use crate::integrator::Scheme;
 use crate::lattice::{Lattice, LatticeError};
@@ -139,8 +139,10 @@ pub struct ImpactOutcome {
     pub v_initial: [f64; 2],
     pub v_final: [f64; 2],
     pub budget: EnergyBudget,
-    /// Smallest distance of the disk's centre from a fixed end of the wall during the run (R).
+    /// Smallest distance of the disk's centre from a fixed end of the wall while in contact (R).
     pub end_margin: f64,
+    /// Closest approach of a disk point to the wall surface during the run (R).
+    pub closest_approach: f64,
     pub max_compression: Option<MaxCompression>,
     /// Mean rest lengths of disk and wall springs (R).
     pub disk_mean_rest: f64,
@@ -265,10 +267,6 @@ pub fn run_impact_with(
             return Err(ImpactError::NonFinite { step, time });
         }
         energy_error = energy_error.max(err);
-        if std::env::var_os("RESTITUTION_TRACE").is_some() {
-            eprintln!("trace {step} err {err:.3e} closest {closest:.4}");
-            closest = f64::INFINITY;
-        }
         if err > params.energy_bound {
             return Err(ImpactError::EnergyBound {
                 step,
@@ -278,8 +276,12 @@ pub fn run_impact_with(
             });
         }
         let motion = sys.disk_motion();
-        end_margin = end_margin.min(half_width - motion.x.abs());
-        if half_width - motion.x.abs() < END_CLEARANCE {
+        if in_contact {
+            end_margin = end_margin.min(half_width - motion.x.abs());
+        }
+        // Only a disk still touching the wall near its clamped end spoils the measurement; once
+        // released it may fly past the end.
+        if in_contact && half_width - motion.x.abs() < END_CLEARANCE {
             return Err(ImpactError::SlidOff {
                 step,
                 time,
@@ -304,6 +306,7 @@ pub fn run_impact_with(
                     energy_error,
                     steps: step,
                     end_margin,
+                    closest_approach: closest,
                     max_compression,
                     seconds: started.elapsed().as_secs_f64(),
                 },
@@ -342,6 +345,7 @@ struct Measured {
     energy_error: f64,
     steps: u64,
     end_margin: f64,
+    closest_approach: f64,
     max_compression: Option<MaxCompression>,
     seconds: f64,
 }
@@ -384,6 +388,7 @@ fn measure(
             contact: energy.contact,
         },
         end_margin: m.end_margin,
+        closest_approach: m.closest_approach,
         max_compression: m.max_compression,
         disk_mean_rest: lattice.disk.mean_rest_length(),
         wall_mean_rest: lattice.wall.mean_rest_length(),

@@ -82,18 +82,47 @@ impl Scheme {
 
     /// Advances `sys` by one step Δτ.
     pub fn step(&self, sys: &mut System, dt: f64) {
-        for op in &self.ops {
-            match *op {
-                Op::Drift(c) => drift(sys, c * dt),
-                Op::Kick(c) => {
+        let mut k = 0;
+        while k < self.ops.len() {
+            match (self.ops[k], self.ops.get(k + 1)) {
+                // A kick followed by a drift is done in one pass over the points: the same
+                // arithmetic, one sweep of memory fewer.
+                (Op::Kick(c), Some(&Op::Drift(d))) => {
+                    if !sys.forces_current {
+                        sys.compute_forces();
+                    }
+                    kick_drift(sys, c * dt, d * dt);
+                    k += 2;
+                }
+                (Op::Kick(c), _) => {
                     if !sys.forces_current {
                         sys.compute_forces();
                     }
                     kick(sys, c * dt);
+                    k += 1;
+                }
+                (Op::Drift(d), _) => {
+                    drift(sys, d * dt);
+                    k += 1;
                 }
             }
         }
     }
+}
+
+fn kick_drift(sys: &mut System, hk: f64, hd: f64) {
+    let n = sys.x.len();
+    let (x, v, f, w) = (&mut sys.x[..n], &mut sys.vx[..n], &sys.fx[..n], &sys.inv_mass[..n]);
+    for k in 0..n {
+        v[k] += hk * f[k] * w[k];
+        x[k] += hd * v[k];
+    }
+    let (y, v, f) = (&mut sys.y[..n], &mut sys.vy[..n], &sys.fy[..n]);
+    for k in 0..n {
+        v[k] += hk * f[k] * w[k];
+        y[k] += hd * v[k];
+    }
+    sys.forces_current = false;
 }
 
 fn drift(sys: &mut System, h: f64) {

@@ -49,6 +49,12 @@ pub enum ParamsError {
 /// - `WallSound`: m c²/(wall_spring_ratio · l̄_w²), so that c is the *wall* lattice's 1D sound
 ///   speed and the disk is 1/ratio stiffer (the "s = 100" reading of MODEL.md);
 /// - `Scale(s)`: s · m c²/l̄_d², a free stiffness scale (s = 1 is `LatticeSound`).
+///
+/// Default: `WallSound`, the only reading in which the trial runs came near the paper: at the
+/// paper's size it gave τc ≈ 10–11 R/c at normal incidence (eq. 10's formula: 6.0), e ≈ 0.85–0.9
+/// there and e > 1 near Ψ1 = 8, while `LatticeSound` gave τc ≈ 200 R/c and e ≈ 0.22 (the wall
+/// moves as fast as the impact) and `Literal` makes the impact supersonic in the disk
+/// (MODEL.md §6). The audit behind the choice is `restitution validate` (paper/VALIDATION.md).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "String", into = "String")]
 pub enum UnitsReading {
@@ -124,16 +130,26 @@ pub enum RoughnessDirection {
 }
 
 /// Form of the disk–wall repulsion (eq. 2, last term; MODEL.md §3).
+///
+/// Default: [`ContactForm::SegmentSum`]. The paper's wording ("the nearest surface spring") is
+/// [`ContactForm::Gradient`]; its distance has a kink wherever the nearest segment changes (every
+/// valley of the rough wall), and integrating across those kinks costs energy at O(Δτ) per
+/// crossing: at the paper's Δτ the total energy drifted by up to 9×10⁻³ during sliding contact
+/// (and only halved when Δτ was halved), against 2–9×10⁻⁷ for the segment sum, while e and μ of
+/// the same disks agreed to within the disk-to-disk scatter (paper size, wall-sound reading,
+/// Ψ1 ∈ {0, 2, 4, 6, 8}, seeds 1–3; see paper/VALIDATION.md). The two differ only where two
+/// segments are within l_th of a point, by at most a factor 2 in U, i.e. a shift of
+/// ln 2 / a ≈ 0.0023 R in distance, small beside the 0.03 R roughness.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ContactForm {
-    /// Exact gradient of U = Σ V0 exp(-a l_i), l_i the distance to the nearest wall surface
-    /// segment; conserves energy and momentum (the default).
+    /// Exact gradient of U = Σ_i V0 exp(-a l_i), l_i the distance to the nearest wall surface
+    /// segment (the paper's definition); conservative but with kinks.
     Gradient,
     /// The paper's literal a V0 exp(-a l) n_s along the segment normal (not conservative).
     Literal,
-    /// Σ_k V0 exp(-a l_k) over every wall segment k within l_th, and its exact gradient: a soft
-    /// minimum of the distances that has no kink where the nearest segment changes.
+    /// U = Σ_i Σ_k V0 exp(-a l_ik) over every wall segment k within l_th of point i, and its
+    /// exact gradient: a soft minimum of the distances with no kink (the default).
     SegmentSum,
 }
 
@@ -197,7 +213,9 @@ pub struct ModelParams {
     /// Time step in R/c (paper: 10⁻³).
     pub time_step: f64,
     pub integrator: IntegratorKind,
-    /// Largest allowed relative error of the total energy before the run is stopped.
+    /// Largest allowed relative error of the total energy before the run is stopped (default
+    /// 10⁻³: the segment-sum contact conserves energy to ~10⁻⁶, set by the jumps V0 e^{-a l_th}
+    /// at the cutoff; a run past 10⁻³ has a real integration problem or a blow-up).
     pub energy_bound: f64,
     /// Steps between two checks of the total energy and of the disk's position.
     pub check_interval: usize,
@@ -225,13 +243,13 @@ impl Default for ModelParams {
             contact_decay: 300.0,
             contact_strength: 0.5,
             cutoff_factor: 1.0,
-            contact_form: ContactForm::Gradient,
-            reading: UnitsReading::LatticeSound,
+            contact_form: ContactForm::SegmentSum,
+            reading: UnitsReading::WallSound,
             speed: 0.1,
             incidence: Incidence::FixedSpeed,
             time_step: 1e-3,
             integrator: IntegratorKind::ForestRuth,
-            energy_bound: 1e-2,
+            energy_bound: 1e-3,
             check_interval: 50,
             release_gap: 0.1,
             max_time: 400.0,
