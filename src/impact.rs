@@ -8,8 +8,8 @@
 //!   (first to last step with a disk point within l_th), the slide length (centre's travel in x
 //!   during contact), and the energy budget at the end.
 //!
-//! The disk starts undeformed and not spinning, its lowest point 1.05 l_th above the wall's highest
-//! surface point, centred horizontally on its estimated path. The collision is over when no point
+//! The disk starts undeformed and not spinning, its lowest point 1.05 l_th above the highest wall
+//! surface point under it, centred horizontally on its estimated path. The collision is over when no point
 //! is in contact, the disk recedes (v·n > 0), and the clearance between the disk's lowest point
 //! and the wall's highest surface point exceeds l_th + `release_gap`: with no contact the centre of
 //! mass moves at constant velocity, so e and μ no longer change.
@@ -177,23 +177,26 @@ pub fn prepare(
     let lattice = Lattice::build(params, seed)?;
     let (vt, vn) = params.initial_velocity(psi1);
     let cutoff = params.cutoff_factor * lattice.disk.mean_rest_length();
-    let wall_top = lattice
-        .wall
-        .surface
-        .iter()
-        .map(|&k| lattice.wall.y[k as usize])
-        .fold(f64::NEG_INFINITY, f64::max);
     let disk_bottom = lattice
         .disk_contact
         .iter()
         .map(|&k| lattice.disk.y[k as usize])
         .fold(f64::INFINITY, f64::min);
-    let cy = wall_top + START_CLEARANCE * cutoff - disk_bottom;
     // Centre the estimated path: approach, plus a contact time of about twice eq. (10)'s τc.
-    let approach = START_CLEARANCE * cutoff / -vn;
+    let approach = 0.2 / -vn;
     let tau_estimate = 2.0 * std::f64::consts::PI * (4.0 * params.speed / -vn).ln().max(1.0).sqrt();
     let room = params.wall_width / 2.0 - END_CLEARANCE - 0.25;
     let cx = -(0.5 * vt * (approach + tau_estimate)).min(room);
+    // Height: the lowest disk point START_CLEARANCE·l_th above the highest wall surface point
+    // under the disk (|x - cx| ≤ R), so no point starts in contact and the approach is short.
+    let wall_top = lattice
+        .wall
+        .surface
+        .iter()
+        .filter(|&&k| (lattice.wall.x[k as usize] - cx).abs() <= 1.0)
+        .map(|&k| lattice.wall.y[k as usize])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let cy = wall_top + START_CLEARANCE * cutoff - disk_bottom;
     let sys = System::new(&lattice, params, (cx, cy), (vt, vn));
     Ok((lattice, sys))
 }
