@@ -112,7 +112,12 @@ impl Scheme {
 
 fn kick_drift(sys: &mut System, hk: f64, hd: f64) {
     let n = sys.x.len();
-    let (x, v, f, w) = (&mut sys.x[..n], &mut sys.vx[..n], &sys.fx[..n], &sys.inv_mass[..n]);
+    let (x, v, f, w) = (
+        &mut sys.x[..n],
+        &mut sys.vx[..n],
+        &sys.fx[..n],
+        &sys.inv_mass[..n],
+    );
     for k in 0..n {
         v[k] += hk * f[k] * w[k];
         x[k] += hd * v[k];

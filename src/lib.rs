@@ -11,5 +11,6 @@ pub mod impact;
 pub mod integrator;
 pub mod lattice;
 pub mod params;
+pub mod report;
 pub mod system;
 pub mod theory;
