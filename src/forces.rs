@@ -117,6 +117,15 @@ impl SpringSet {
         self.scatter(fx, fy);
     }
 
+    /// [`SpringSet::add_forces`] without the vector copies: the portable reference, which must
+    /// give the same bits.
+    pub fn add_forces_portable(&mut self, x: &[f64], y: &[f64], fx: &mut [f64], fy: &mut [f64]) {
+        let n = self.n_points;
+        assert!(x.len() == n && y.len() == n && fx.len() == n && fy.len() == n);
+        self.gather(x, y);
+        self.scatter(fx, fy);
+    }
+
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f")]
     unsafe fn gather_avx512(&mut self, x: &[f64], y: &[f64]) {
