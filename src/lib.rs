@@ -8,6 +8,9 @@
 pub mod forces;
 pub mod impact;
 pub mod integrator;
+pub mod ensemble;
 pub mod lattice;
 pub mod params;
+pub mod presets;
+pub mod summary;
 pub mod system;

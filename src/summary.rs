@@ -1,0 +1,399 @@
+//! Ensemble statistics per angle: the points and error bars of the paper's Figs. 2 and 4.
+//!
+//! For each Ψ1 = tan γ and each observable X ∈ {e (eq. 1), μ = |J·t|/|J·n|, ω (c/R), τc (R/c),
+//! slide length (R), relative energy error}, over the n successful impacts at that angle:
+//! mean X̄ = Σ X_k / n, sample standard deviation s = √(Σ (X_k − X̄)² / (n − 1)) (NaN for n < 2),
+//! and standard error s/√n (statrs computes mean and s). The paper's error bars are s over 100
+//! disks. Failed impacts (energy bound, slid off, captured, …) are counted per status and listed
+//! with seed and message, never silently dropped; pairs not yet run are counted as missing.
+//!
+//! [`load`] returns the rows and the per-disk samples (Ψ1, e, μ) that the fitter uses;
+//! `restitution summarize` prints the rows and writes `summary.csv` and `summary.json`.
+
+use crate::ensemble::{read_records, EnsembleError, ImpactRecord, RunSpec};
+use serde::Serialize;
+use statrs::statistics::Statistics;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Per-angle statistics, one file each.
+pub const SUMMARY_CSV: &str = "summary.csv";
+pub const SUMMARY_JSON: &str = "summary.json";
+
+/// Mean, sample standard deviation, standard error and count of one observable at one angle.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Stat {
+    pub mean: f64,
+    pub sd: f64,
+    pub sem: f64,
+    /// Finite values that entered.
+    pub n: usize,
+}
+
+impl Stat {
+    /// Statistics of the finite values among `values` (non-finite ones are not counted).
+    ///
+    /// ```
+    /// let s = restitution::summary::Stat::of([1.0, 2.0, 3.0, 4.0]);
+    /// assert_eq!(s.mean, 2.5);
+    /// assert!((s.sd - 1.2909944487358056).abs() < 1e-15);
+    /// assert!((s.sem - s.sd / 2.0).abs() < 1e-15);
+    /// ```
+    pub fn of(values: impl IntoIterator<Item = f64>) -> Stat {
+        let v: Vec<f64> = values.into_iter().filter(|x| x.is_finite()).collect();
+        let n = v.len();
+        if n == 0 {
+            return Stat {
+                mean: f64::NAN,
+                sd: f64::NAN,
+                sem: f64::NAN,
+                n,
+            };
+        }
+        let mean = v.iter().mean();
+        let sd = if n > 1 { v.iter().std_dev() } else { f64::NAN };
+        Stat {
+            mean,
+            sd,
+            sem: sd / (n as f64).sqrt(),
+            n,
+        }
+    }
+}
+
+/// One failed impact, for the list under the table.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FailedImpact {
+    pub disk: usize,
+    pub seed: u64,
+    pub status: String,
+    pub step: Option<u64>,
+    pub message: String,
+}
+
+/// The statistics of one angle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AngleSummary {
+    pub psi1: f64,
+    /// Pairs of this angle that the run directory's share holds.
+    pub n_expected: usize,
+    pub n_ok: usize,
+    pub n_failed: usize,
+    /// Pairs not run yet (expected − ok − failed).
+    pub n_missing: usize,
+    /// Failed impacts per status word.
+    pub failures: BTreeMap<String, usize>,
+    pub failed: Vec<FailedImpact>,
+    pub e: Stat,
+    pub mu: Stat,
+    pub omega: Stat,
+    pub tau_c: Stat,
+    pub slide_length: Stat,
+    pub energy_error: Stat,
+}
+
+/// Names of the summarised observables, in column order.
+pub const OBSERVABLES: [&str; 6] = ["e", "mu", "omega", "tau_c", "slide_length", "energy_error"];
+
+impl AngleSummary {
+    fn stats(&self) -> [(&'static str, &Stat); 6] {
+        [
+            ("e", &self.e),
+            ("mu", &self.mu),
+            ("omega", &self.omega),
+            ("tau_c", &self.tau_c),
+            ("slide_length", &self.slide_length),
+            ("energy_error", &self.energy_error),
+        ]
+    }
+
+    /// A flat JSON object: psi1, n_ok, n_failed, n_missing, then `<x>_mean`, `<x>_sd`,
+    /// `<x>_sem`, `<x>_n` for every observable, `failures` (counts per status) and `failed`
+    /// (each failed impact). NaN becomes `null`.
+    pub fn to_json(&self) -> serde_json::Value {
+        let mut m = serde_json::Map::new();
+        let f = |v: f64| serde_json::to_value(v).expect("a number");
+        m.insert("psi1".into(), f(self.psi1));
+        m.insert("n_expected".into(), self.n_expected.into());
+        m.insert("n_ok".into(), self.n_ok.into());
+        m.insert("n_failed".into(), self.n_failed.into());
+        m.insert("n_missing".into(), self.n_missing.into());
+        for (name, s) in self.stats() {
+            m.insert(format!("{name}_mean"), f(s.mean));
+            m.insert(format!("{name}_sd"), f(s.sd));
+            m.insert(format!("{name}_sem"), f(s.sem));
+            m.insert(format!("{name}_n"), s.n.into());
+        }
+        m.insert(
+            "failures".into(),
+            serde_json::to_value(&self.failures).expect("a map"),
+        );
+        m.insert(
+            "failed".into(),
+            serde_json::to_value(&self.failed).expect("a list"),
+        );
+        serde_json::Value::Object(m)
+    }
+}
+
+/// One successful impact, for fits: Ψ1, the disk, and its e and μ.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Sample {
+    pub psi1: f64,
+    pub disk: usize,
+    pub seed: u64,
+    pub e: f64,
+    pub mu: f64,
+}
+
+/// Rows and samples of a run.
+#[derive(Clone, Debug)]
+pub struct EnsembleSummary {
+    pub spec: RunSpec,
+    /// One row per angle of the grid, increasing Ψ1.
+    pub rows: Vec<AngleSummary>,
+    /// Every successful impact, sorted by Ψ1 then disk.
+    pub samples: Vec<Sample>,
+}
+
+/// The statistics of `records` under `spec` (pure: no files). Records of pairs outside the grid
+/// are ignored; pairs of the share with no record count as missing.
+pub fn summarize_records(spec: &RunSpec, records: &[ImpactRecord]) -> EnsembleSummary {
+    let mut by_angle: Vec<Vec<&ImpactRecord>> = vec![Vec::new(); spec.angles.len()];
+    for r in records {
+        if let Some(v) = by_angle.get_mut(r.psi_index) {
+            v.push(r);
+        }
+    }
+    let mut expected = vec![0usize; spec.angles.len()];
+    for p in spec.share() {
+        expected[spec.pair(p).psi_index] += 1;
+    }
+    let mut samples = Vec::new();
+    let rows = by_angle
+        .iter_mut()
+        .enumerate()
+        .map(|(a, recs)| {
+            recs.sort_by_key(|r| r.disk);
+            let ok: Vec<_> = recs
+                .iter()
+                .filter_map(|r| r.observables.as_ref().filter(|_| r.is_ok()).map(|o| (r, o)))
+                .collect();
+            let mut failures = BTreeMap::new();
+            let failed: Vec<FailedImpact> = recs
+                .iter()
+                .filter(|r| !r.is_ok() || r.observables.is_none())
+                .map(|r| {
+                    *failures.entry(r.status.clone()).or_insert(0) += 1;
+                    FailedImpact {
+                        disk: r.disk,
+                        seed: r.seed,
+                        status: r.status.clone(),
+                        step: r.failure.as_ref().and_then(|f| f.step),
+                        message: r.failure.as_ref().map_or_else(
+                            || "no observables recorded".into(),
+                            |f| f.message.clone(),
+                        ),
+                    }
+                })
+                .collect();
+            for (r, o) in &ok {
+                samples.push(Sample {
+                    psi1: r.psi1,
+                    disk: r.disk,
+                    seed: r.seed,
+                    e: o.e,
+                    mu: o.mu,
+                });
+            }
+            let stat = |f: fn(&crate::ensemble::Observables) -> f64| {
+                Stat::of(ok.iter().map(|(_, o)| f(o)))
+            };
+            let (n_ok, n_failed) = (ok.len(), failed.len());
+            AngleSummary {
+                psi1: spec.angles[a],
+                n_expected: expected[a],
+                n_ok,
+                n_failed,
+                n_missing: expected[a].saturating_sub(n_ok + n_failed),
+                failures,
+                failed,
+                e: stat(|o| o.e),
+                mu: stat(|o| o.mu),
+                omega: stat(|o| o.omega),
+                tau_c: stat(|o| o.tau_c),
+                slide_length: stat(|o| o.slide_length),
+                energy_error: stat(|o| o.energy_error),
+            }
+        })
+        .collect();
+    EnsembleSummary {
+        spec: spec.clone(),
+        rows,
+        samples,
+    }
+}
+
+/// Reads a run directory (its spec and `impacts.jsonl`, so a run still in progress can be
+/// summarised) and computes the per-angle rows and the per-disk samples.
+pub fn load(dir: &Path) -> Result<EnsembleSummary, EnsembleError> {
+    let spec = RunSpec::load(dir)?;
+    let records = read_records(dir, &spec)?;
+    Ok(summarize_records(&spec, &records.records))
+}
+
+fn num(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:?}")
+    } else {
+        String::new()
+    }
+}
+
+/// The rows as CSV: psi1, counts, then mean/sd/sem/n of each observable, then the failures as
+/// `status:count` separated by `;`.
+pub fn summary_csv(rows: &[AngleSummary]) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec![
+        "psi1".to_string(),
+        "n_expected".into(),
+        "n_ok".into(),
+        "n_failed".into(),
+        "n_missing".into(),
+    ];
+    for name in OBSERVABLES {
+        for s in ["mean", "sd", "sem", "n"] {
+            header.push(format!("{name}_{s}"));
+        }
+    }
+    header.push("failures".into());
+    w.write_record(&header).expect("writing to memory");
+    for r in rows {
+        let mut row = vec![
+            num(r.psi1),
+            r.n_expected.to_string(),
+            r.n_ok.to_string(),
+            r.n_failed.to_string(),
+            r.n_missing.to_string(),
+        ];
+        for (_, s) in r.stats() {
+            row.extend([num(s.mean), num(s.sd), num(s.sem), s.n.to_string()]);
+        }
+        let failures: Vec<String> = r.failures.iter().map(|(k, v)| format!("{k}:{v}")).collect();
+        row.push(failures.join(";"));
+        w.write_record(&row).expect("writing to memory");
+    }
+    w.into_inner().expect("writing to memory")
+}
+
+/// The rows as a JSON array (see [`AngleSummary::to_json`]).
+pub fn summary_json(rows: &[AngleSummary]) -> serde_json::Value {
+    serde_json::Value::Array(rows.iter().map(AngleSummary::to_json).collect())
+}
+
+/// A table for people: one line per angle, then every failed impact.
+pub fn summary_text(summary: &EnsembleSummary) -> String {
+    let spec = &summary.spec;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{} angles × {} disks (seeds {}..{}), {} + {} points, reading {}, |v| = {} c{}{}",
+        spec.angles.len(),
+        spec.disks,
+        spec.seed_base,
+        spec.seed_base + spec.disks as u64 - 1,
+        spec.params.disk_points,
+        spec.params.wall_points,
+        spec.params.reading,
+        spec.params.speed,
+        spec.preset
+            .as_ref()
+            .map_or(String::new(), |p| format!(", preset {p}")),
+        spec.shard.map_or(String::new(), |s| format!(", shard {s}")),
+    );
+    let _ = writeln!(
+        s,
+        "{:>6} {:>4} {:>4} {:>4}  {:>16}  {:>16}  {:>17}  {:>13}  {:>8}",
+        "Ψ1",
+        "ok",
+        "fail",
+        "miss",
+        "e (mean ± sd)",
+        "μ (mean ± sd)",
+        "ω (c/R)",
+        "τc (R/c)",
+        "slide R"
+    );
+    let pm = |st: &Stat, w: usize, p: usize| {
+        if st.n == 0 {
+            format!("{:>w$}", "-")
+        } else if st.sd.is_finite() {
+            format!("{:>w$}", format!("{:.p$} ± {:.p$}", st.mean, st.sd))
+        } else {
+            format!("{:>w$}", format!("{:.p$}", st.mean))
+        }
+    };
+    for r in &summary.rows {
+        let _ = writeln!(
+            s,
+            "{:>6} {:>4} {:>4} {:>4}  {}  {}  {}  {}  {:>8}",
+            r.psi1,
+            r.n_ok,
+            r.n_failed,
+            r.n_missing,
+            pm(&r.e, 16, 3),
+            pm(&r.mu, 16, 3),
+            pm(&r.omega, 17, 4),
+            pm(&r.tau_c, 13, 1),
+            if r.slide_length.n > 0 {
+                format!("{:.2}", r.slide_length.mean)
+            } else {
+                "-".into()
+            },
+        );
+    }
+    let failed: Vec<(f64, &FailedImpact)> = summary
+        .rows
+        .iter()
+        .flat_map(|r| r.failed.iter().map(move |f| (r.psi1, f)))
+        .collect();
+    if failed.is_empty() {
+        let _ = writeln!(s, "no failed impacts");
+    } else {
+        let _ = writeln!(s, "{} failed impacts:", failed.len());
+        for (psi, f) in failed {
+            let _ = writeln!(
+                s,
+                "  Ψ1 = {psi}, disk {} (seed {}): {}: {}",
+                f.disk, f.seed, f.status, f.message
+            );
+        }
+    }
+    s
+}
+
+/// `restitution summarize`: options as typed on the command line.
+#[derive(clap::Args, Clone, Debug)]
+pub struct SummarizeArgs {
+    /// The run directory.
+    pub dir: PathBuf,
+    /// Print a JSON array of per-angle objects instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `restitution summarize`: writes `summary.csv` and `summary.json` into the run directory and
+/// returns what to print.
+pub fn summarize_command(args: &SummarizeArgs) -> Result<String, EnsembleError> {
+    let summary = load(&args.dir)?;
+    let json = summary_json(&summary.rows);
+    let pretty = serde_json::to_string_pretty(&json).expect("serialisable") + "\n";
+    crate::ensemble::write_atomic(&args.dir.join(SUMMARY_CSV), &summary_csv(&summary.rows))?;
+    crate::ensemble::write_atomic(&args.dir.join(SUMMARY_JSON), pretty.as_bytes())?;
+    Ok(if args.json {
+        pretty
+    } else {
+        summary_text(&summary)
+    })
+}
