@@ -3,14 +3,16 @@
 //! DOI 10.1103/PhysRevLett.93.154301.
 //!
 //! Data flow, one module a stage: [`params`] → [`lattice`] → [`system`] → [`forces`] →
-//! [`integrator`] → [`impact`].
+//! [`integrator`] → [`impact`] → [`ensemble`] → [`summary`] → [`plot`]; [`presets`] names the
+//! paper's sweeps.
 
+pub mod ensemble;
 pub mod forces;
 pub mod impact;
 pub mod integrator;
-pub mod ensemble;
 pub mod lattice;
 pub mod params;
+pub mod plot;
 pub mod presets;
 pub mod summary;
 pub mod system;

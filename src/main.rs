@@ -5,6 +5,7 @@
 use clap::{Parser, Subcommand};
 use restitution::impact::{run_impact_with, ImpactError, RunOptions};
 use restitution::params::{ModelParams, UnitsReading};
+use restitution::{ensemble, plot, summary};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -63,7 +64,35 @@ enum Command {
         /// Print one JSON object instead of a summary.
         #[arg(long)]
         json: bool,
+        /// Draw the deformed lattice at maximum compression into this file (PNG, or SVG if it
+        /// ends in .svg), springs coloured by strain.
+        #[arg(long)]
+        picture: Option<PathBuf>,
     },
+    /// Run every (Ψ1, disk) pair of a sweep in parallel; resumes an interrupted run.
+    Sweep(ensemble::SweepArgs),
+    /// Join run directories of one sweep (e.g. shards) into one.
+    Merge(ensemble::MergeArgs),
+    /// Per-angle mean, sd, standard error and count of e, μ, ω, τc, slide, energy error.
+    Summarize(summary::SummarizeArgs),
+    /// Draw Fig. 2 (e vs Ψ1) and Fig. 4 (μ vs Ψ1) as SVG and PNG.
+    Plot(plot::PlotArgs),
+}
+
+fn ensemble_failure(e: ensemble::EnsembleError) -> Failure {
+    if e.is_input() {
+        Failure::Input(e.to_string())
+    } else {
+        Failure::Run(e.to_string())
+    }
+}
+
+fn plot_failure(e: plot::PlotError) -> Failure {
+    if e.is_input() {
+        Failure::Input(e.to_string())
+    } else {
+        Failure::Run(e.to_string())
+    }
 }
 
 enum Failure {
@@ -93,16 +122,19 @@ fn run(cli: Cli) -> Result<(), Failure> {
             seed,
             model,
             json,
+            picture,
         } => {
             let params = model.params().map_err(Failure::Input)?;
-            let (outcome, _) = run_impact_with(&params, psi, seed, RunOptions::default()).map_err(
-                |e| match e {
+            let options = RunOptions {
+                keep_snapshot: picture.is_some(),
+            };
+            let (outcome, snapshot) =
+                run_impact_with(&params, psi, seed, options).map_err(|e| match e {
                     ImpactError::Params(_) | ImpactError::Lattice(_) => {
                         Failure::Input(e.to_string())
                     }
                     other => Failure::Run(other.to_string()),
-                },
-            )?;
+                })?;
             if json {
                 let obj = serde_json::json!({
                     "e": outcome.e,
@@ -154,6 +186,34 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     o.wall_seconds,
                     o.force_evaluations as f64 * o.springs as f64 / o.wall_seconds / 1e6
                 );
+            }
+            if let Some(path) = picture {
+                plot::collision_picture(&params, psi, seed, &outcome, snapshot.as_ref(), &path)
+                    .map_err(plot_failure)?;
+                eprintln!("picture written to {}", path.display());
+            }
+            Ok(())
+        }
+        Command::Sweep(args) => {
+            let report = ensemble::sweep_command(&args).map_err(ensemble_failure)?;
+            println!("{report}");
+            Ok(())
+        }
+        Command::Merge(args) => {
+            let report = ensemble::merge_command(&args).map_err(ensemble_failure)?;
+            println!("{report}");
+            Ok(())
+        }
+        Command::Summarize(args) => {
+            print!(
+                "{}",
+                summary::summarize_command(&args).map_err(ensemble_failure)?
+            );
+            Ok(())
+        }
+        Command::Plot(args) => {
+            for file in plot::plot_command(&args).map_err(plot_failure)? {
+                println!("{}", file.display());
             }
             Ok(())
         }
