@@ -1,0 +1,320 @@
+//! Sweeps are resumable, shardable and deterministic: the final table `results.csv` is the same,
+//! byte for byte, after a kill and a rerun, for any thread count, and for shards merged.
+//!
+//! All runs use a tiny system (40 + 200 points on a 4R × 1R wall, wall-sound reading, about 0.3 s
+//! an impact) at Ψ1 ∈ {0, 1, 2} with 3 disks: the table mixes successful impacts and typed
+//! failures (slid-off at Ψ1 = 2), so both kinds of record go through every path.
+
+use restitution::ensemble::{
+    merge, read_records, sweep, EnsembleError, RunSpec, Shard, SweepOptions, RECORDS_FILE,
+    RESULTS_FILE, SPEC_JSON, SPEC_TOML,
+};
+use restitution::params::{ModelParams, UnitsReading};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+/// Seed base of every test sweep (recorded in run.json and in each record).
+const SEED_BASE: u64 = 11;
+
+fn tiny_params() -> ModelParams {
+    ModelParams {
+        disk_points: 40,
+        wall_points: 200,
+        wall_width: 4.0,
+        wall_height: 1.0,
+        reading: UnitsReading::WallSound,
+        ..ModelParams::default()
+    }
+}
+
+fn spec(shard: Option<Shard>) -> RunSpec {
+    RunSpec::new(
+        tiny_params(),
+        vec![0.0, 1.0, 2.0],
+        3,
+        SEED_BASE,
+        None,
+        shard,
+    )
+    .unwrap()
+}
+
+fn quiet(threads: usize) -> SweepOptions {
+    SweepOptions {
+        threads: Some(threads),
+        quiet: true,
+    }
+}
+
+fn tempdir() -> PathBuf {
+    tempfile::tempdir().unwrap().keep()
+}
+
+/// The uninterrupted two-thread reference run, shared by the tests.
+fn reference() -> &'static Path {
+    static REF: OnceLock<PathBuf> = OnceLock::new();
+    REF.get_or_init(|| {
+        let dir = tempdir().join("reference");
+        let report = sweep(&spec(None), &dir, &quiet(2)).unwrap();
+        assert_eq!((report.share, report.ran), (9, 9));
+        dir
+    })
+}
+
+fn results(dir: &Path) -> Vec<u8> {
+    std::fs::read(dir.join(RESULTS_FILE)).unwrap()
+}
+
+#[test]
+fn reference_run_records_every_pair_with_its_status() {
+    let dir = reference();
+    for f in [SPEC_JSON, SPEC_TOML, RECORDS_FILE, RESULTS_FILE] {
+        assert!(dir.join(f).is_file(), "{f} missing");
+    }
+    let recs = read_records(dir, &spec(None)).unwrap();
+    assert_eq!(recs.records.len(), 9);
+    assert!(recs.records.iter().any(|r| r.is_ok()));
+    assert!(
+        recs.records.iter().any(|r| r.status == "slid-off"),
+        "the test grid is meant to include a typed failure"
+    );
+    for r in &recs.records {
+        assert_eq!(r.seed, SEED_BASE + r.disk as u64, "common random numbers");
+        assert_eq!(r.is_ok(), r.observables.is_some());
+        assert_eq!(r.is_ok(), r.failure.is_none());
+    }
+    let table = String::from_utf8(results(dir)).unwrap();
+    assert_eq!(table.lines().count(), 10, "header and one row per pair");
+    assert!(
+        !table.contains("wall_seconds"),
+        "timings stay out of the table"
+    );
+}
+
+#[test]
+fn resume_after_a_kill_gives_the_identical_table() {
+    let reference = reference();
+    let dir = tempdir().join("killed");
+    std::fs::create_dir_all(&dir).unwrap();
+    for f in [SPEC_JSON, SPEC_TOML] {
+        std::fs::copy(reference.join(f), dir.join(f)).unwrap();
+    }
+    // A kill after four records, in the middle of writing the fifth.
+    let full = std::fs::read_to_string(reference.join(RECORDS_FILE)).unwrap();
+    let lines: Vec<&str> = full.lines().collect();
+    let mut torn: String = lines[..4].iter().map(|l| format!("{l}\n")).collect();
+    torn.push_str(&lines[4][..lines[4].len() / 2]);
+    std::fs::write(dir.join(RECORDS_FILE), torn).unwrap();
+
+    let report = sweep(&spec(None), &dir, &quiet(2)).unwrap();
+    assert_eq!((report.already_done, report.ran), (4, 5));
+    assert!(report.torn_line_dropped);
+    assert_eq!(
+        results(&dir),
+        results(reference),
+        "results.csv differs after resume"
+    );
+    let recs = read_records(&dir, &spec(None)).unwrap();
+    assert_eq!(
+        (recs.records.len(), recs.duplicates),
+        (9, 0),
+        "nothing lost, nothing twice"
+    );
+    assert!(
+        !recs.torn_last_line,
+        "the torn line was cut off before appending"
+    );
+
+    // A second rerun runs nothing and rewrites the same table.
+    let again = sweep(&spec(None), &dir, &quiet(1)).unwrap();
+    assert_eq!(again.ran, 0);
+    assert_eq!(results(&dir), results(reference));
+}
+
+#[test]
+fn one_thread_and_two_threads_give_the_identical_table() {
+    let dir = tempdir().join("one-thread");
+    sweep(&spec(None), &dir, &quiet(1)).unwrap();
+    assert_eq!(results(&dir), results(reference()));
+}
+
+#[test]
+fn merged_shards_equal_the_unsharded_run() {
+    let root = tempdir();
+    let shards: Vec<PathBuf> = (0..2)
+        .map(|i| {
+            let dir = root.join(format!("shard-{i}"));
+            let shard = Shard { index: i, count: 2 };
+            let report = sweep(&spec(Some(shard)), &dir, &quiet(1)).unwrap();
+            assert_eq!(report.share, if i == 0 { 5 } else { 4 }, "p mod 2 = {i}");
+            dir
+        })
+        .collect();
+    let out = root.join("merged");
+    let report = merge(&shards, &out).unwrap();
+    assert_eq!((report.present, report.total, report.duplicates), (9, 9, 0));
+    assert_eq!(results(&out), results(reference()));
+    assert_eq!(
+        RunSpec::load(&out).unwrap(),
+        spec(None),
+        "a merge is a whole run"
+    );
+
+    // Merging overlapping inputs again deduplicates and changes nothing.
+    let again = root.join("merged-again");
+    let inputs = vec![
+        shards[0].clone(),
+        reference().to_path_buf(),
+        shards[1].clone(),
+    ];
+    let report = merge(&inputs, &again).unwrap();
+    assert_eq!((report.present, report.duplicates), (9, 9));
+    assert_eq!(results(&again), results(reference()));
+}
+
+#[test]
+fn resuming_with_other_parameters_is_refused() {
+    let mut other = spec(None);
+    other.params.speed = 0.05;
+    other.seed_base = SEED_BASE + 1;
+    let before = std::fs::read(reference().join(RECORDS_FILE)).unwrap();
+    let err = sweep(&other, reference(), &quiet(1)).unwrap_err();
+    match &err {
+        EnsembleError::Mismatch { differences, .. } => {
+            assert!(
+                differences.contains("params.speed: 0.1 vs 0.05"),
+                "{differences}"
+            );
+            assert!(differences.contains("seed_base"), "{differences}");
+        }
+        e => panic!("expected a mismatch, got {e}"),
+    }
+    assert!(err.is_input());
+    let after = std::fs::read(reference().join(RECORDS_FILE)).unwrap();
+    assert_eq!(before, after, "a refused resume writes nothing");
+
+    let sharded = spec(Some(Shard { index: 0, count: 3 }));
+    assert!(matches!(
+        sweep(&sharded, reference(), &quiet(1)),
+        Err(EnsembleError::Mismatch { .. })
+    ));
+}
+
+#[test]
+fn merging_runs_of_different_sweeps_is_refused() {
+    let root = tempdir();
+    let other_dir = root.join("other");
+    let mut other = RunSpec::new(tiny_params(), vec![0.0], 1, SEED_BASE, None, None).unwrap();
+    other.params.roughness = 0.0;
+    // Only the spec matters for the refusal: write it without running anything.
+    std::fs::create_dir_all(&other_dir).unwrap();
+    std::fs::write(
+        other_dir.join(SPEC_JSON),
+        serde_json::to_string(&other).unwrap(),
+    )
+    .unwrap();
+    let err = merge(&[reference().to_path_buf(), other_dir], &root.join("m")).unwrap_err();
+    let msg = err.to_string();
+    assert!(matches!(err, EnsembleError::MergeMismatch { .. }), "{msg}");
+    assert!(
+        msg.contains("params.roughness") && msg.contains("angles"),
+        "{msg}"
+    );
+    assert!(!root.join("m").exists(), "a refused merge writes nothing");
+}
+
+#[test]
+fn a_malformed_line_before_the_last_is_an_error_not_dropped() {
+    let dir = tempdir().join("corrupt");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(reference().join(SPEC_JSON), dir.join(SPEC_JSON)).unwrap();
+    let full = std::fs::read_to_string(reference().join(RECORDS_FILE)).unwrap();
+    let lines: Vec<&str> = full.lines().collect();
+    let text = format!("{}\n{{\"pair\": 1, garbage\n{}\n", lines[0], lines[1]);
+    std::fs::write(dir.join(RECORDS_FILE), text).unwrap();
+    match read_records(&dir, &spec(None)) {
+        Err(EnsembleError::Corrupt { line, .. }) => assert_eq!(line, 2),
+        other => panic!("expected a corrupt-line error, got {other:?}"),
+    }
+}
+
+/// Runs the binary; returns (exit status, stderr).
+fn cli(args: &[&str]) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_restitution"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn bad_sweep_input_exits_2_with_one_sentence_and_no_output() {
+    let root = tempdir();
+    let file = root.join("a-file");
+    std::fs::write(&file, "").unwrap();
+    let unwritable = file.join("run");
+    let out = root.join("run");
+    let out_s = out.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["--psi", "5:0:1", "--disks", "2"],
+            "stop must not be below",
+        ),
+        (vec!["--psi", "0:1:0", "--disks", "2"], "step must be > 0"),
+        (vec!["--psi", "0,2,1", "--disks", "2"], "must increase"),
+        (
+            vec!["--psi", "0:200:50", "--disks", "2"],
+            "outside [0, 100]",
+        ),
+        (vec!["--psi", "0:1:1", "--disks", "0"], "--disks must be"),
+        (vec!["--psi", "0:1:1"], "--disks"),
+        (vec!["--disks", "2"], "--psi"),
+        (
+            vec!["--psi", "0:1:1", "--disks", "2", "--shard", "2/2"],
+            "bad shard",
+        ),
+        (
+            vec!["--psi", "0:1:1", "--disks", "2", "--shard", "x"],
+            "bad shard",
+        ),
+        (vec!["--preset", "nope"], "unknown preset"),
+        (
+            vec!["--psi", "0", "--disks", "1", "--reading", "odd"],
+            "units reading",
+        ),
+        (
+            vec!["--psi", "0", "--disks", "1", "--threads", "0"],
+            "--threads",
+        ),
+    ];
+    for (args, expect) in cases {
+        let mut all = vec!["sweep", "--out", out_s, "--quiet"];
+        all.extend(&args);
+        let (code, err) = cli(&all);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+        assert_eq!(
+            err.trim().lines().count(),
+            1,
+            "{args:?}: one sentence: {err}"
+        );
+        assert!(!out.exists(), "{args:?} left output behind");
+    }
+    let (code, err) = cli(&[
+        "sweep",
+        "--out",
+        unwritable.to_str().unwrap(),
+        "--psi",
+        "0",
+        "--disks",
+        "1",
+        "--quiet",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("cannot use"), "{err}");
+    assert!(!unwritable.exists());
+}

@@ -1,0 +1,72 @@
+//! The `quick` preset (200 + 1000 points, Ψ1 ∈ {0, 2, 4, 6}, 3 disks, seed base 1, the default
+//! units reading) runs end to end: sweep, summary, Figs. 2 and 4. Its rounded summary is a
+//! regression snapshot, not validation: three disks are far too few for the paper's claims.
+
+use restitution::ensemble::{sweep, RunSpec, SweepOptions};
+use restitution::presets::preset;
+use restitution::summary;
+
+/// e and μ are rounded to 3 decimals: far above the last-bit differences a compiler or libm
+/// change can make, far below the changes in e(Ψ1) a physics change makes.
+const DECIMALS: f64 = 1e3;
+
+fn round(v: f64) -> Option<f64> {
+    v.is_finite().then(|| (v * DECIMALS).round() / DECIMALS)
+}
+
+#[test]
+fn quick_preset_summary_and_figures() {
+    let p = preset("quick").unwrap();
+    let spec = RunSpec::new(
+        p.params(),
+        p.angles.clone(),
+        p.disks,
+        1,
+        Some("quick".into()),
+        None,
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("quick");
+    let options = SweepOptions {
+        threads: None,
+        quiet: true,
+    };
+    let report = sweep(&spec, &run, &options).unwrap();
+    assert_eq!(report.share, 12);
+
+    let s = summary::load(&run).unwrap();
+    let rows: Vec<serde_json::Value> = s
+        .rows
+        .iter()
+        .map(|r| {
+            serde_json::json!({
+                "psi1": r.psi1,
+                "n_ok": r.n_ok,
+                "n_failed": r.n_failed,
+                "failures": r.failures,
+                "e_mean": round(r.e.mean),
+                "e_sd": round(r.e.sd),
+                "mu_mean": round(r.mu.mean),
+                "mu_sd": round(r.mu.sd),
+            })
+        })
+        .collect();
+    let snapshot = serde_json::json!({
+        "preset": "quick",
+        "seed_base": spec.seed_base,
+        "reading": spec.params.reading.to_string(),
+        "points": [spec.params.disk_points, spec.params.wall_points],
+        "rows": rows,
+    });
+    insta::with_settings!({snapshot_path => "../snapshots"}, {
+        insta::assert_json_snapshot!("quick_summary", snapshot);
+    });
+
+    let files = restitution::plot::figures(&run, None, None).unwrap();
+    assert_eq!(files.len(), 4);
+    for f in files {
+        let len = std::fs::metadata(&f).unwrap().len();
+        assert!(len > 1000, "{} is only {len} bytes", f.display());
+    }
+}
