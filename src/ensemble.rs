@@ -22,6 +22,10 @@
 //!   (one code path for fresh and resumed runs) and holds no timings, so it is identical, byte for
 //!   byte, whatever the thread count or the number of interruptions.
 //!
+//! Two sweeps must not write into one directory at the same time (there is no lock file: a
+//! stale lock after a kill would stand in the way of the resume); run shards into separate
+//! directories and merge them instead.
+//!
 //! # Shards and clusters
 //! `--shard i/n` runs the pairs with p mod n = i (every shard gets a share of every angle, so
 //! shards take about equally long). [`merge`] joins shard directories (same spec apart from the

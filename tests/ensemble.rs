@@ -318,3 +318,48 @@ fn bad_sweep_input_exits_2_with_one_sentence_and_no_output() {
     assert!(err.contains("cannot use"), "{err}");
     assert!(!unwritable.exists());
 }
+
+#[test]
+fn a_real_kill_of_the_binary_resumes_to_the_identical_table() {
+    let root = tempdir();
+    let config = root.join("tiny.toml");
+    std::fs::write(&config, toml::to_string(&tiny_params()).unwrap()).unwrap();
+    let out = root.join("run");
+    let args = [
+        "sweep",
+        "--psi",
+        "0:2:1",
+        "--disks",
+        "3",
+        "--seed",
+        "11",
+        "--threads",
+        "1",
+        "--quiet",
+        "--config",
+        config.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    assert_eq!(SEED_BASE, 11);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_restitution"))
+        .args(args)
+        .spawn()
+        .unwrap();
+    let records = out.join(RECORDS_FILE);
+    let started = std::time::Instant::now();
+    loop {
+        let lines = std::fs::read_to_string(&records).map_or(0, |t| t.lines().count());
+        if lines >= 2 || started.elapsed().as_secs() > 120 {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap(); // SIGKILL: no chance to clean up
+    child.wait().unwrap();
+    let (code, err) = cli(&args);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(results(&out), results(reference()));
+    let recs = read_records(&out, &spec(None)).unwrap();
+    assert_eq!((recs.records.len(), recs.duplicates), (9, 0));
+}
