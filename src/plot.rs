@@ -311,10 +311,15 @@ pub fn figures(
         path: out.display().to_string(),
         message: e.to_string(),
     })?;
-    let n = s.rows.iter().map(|r| r.n_ok).max().unwrap_or(0);
+    let failed: usize = s.rows.iter().map(|r| r.n_failed).sum();
     let about = format!(
-        "{} disks/angle, {}+{} points, |v(0)| = {}c, {}",
-        n,
+        "{} disks/angle{}, {}+{} points, |v(0)| = {}c, {}",
+        s.spec.disks,
+        if failed > 0 {
+            format!(" less {failed} failed")
+        } else {
+            String::new()
+        },
         s.spec.params.disk_points,
         s.spec.params.wall_points,
         s.spec.params.speed,
