@@ -3,14 +3,19 @@
 //! DOI 10.1103/PhysRevLett.93.154301.
 //!
 //! Data flow, one module a stage: [`params`] → [`lattice`] → [`system`] → [`forces`] →
-//! [`integrator`] → [`impact`] → … → [`theory`] → [`fit`].
+//! [`integrator`] → [`impact`] → [`ensemble`] → [`summary`] → [`theory`] → [`fit`] → [`report`];
+//! [`presets`] names the paper's sweeps, [`plot`] draws Figs. 2 and 4.
 
+pub mod ensemble;
 pub mod fit;
 pub mod forces;
 pub mod impact;
 pub mod integrator;
 pub mod lattice;
 pub mod params;
+pub mod plot;
+pub mod presets;
 pub mod report;
+pub mod summary;
 pub mod system;
 pub mod theory;
