@@ -41,7 +41,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt;
-use std::fs::{self, File, OpenOptions};
+use std::fs::{self, OpenOptions};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
@@ -789,16 +789,7 @@ fn check_record(spec: &RunSpec, r: &ImpactRecord) -> Result<(), String> {
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so a
 /// reader sees either the old file or the whole new one.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), EnsembleError> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp"));
-    let mut f = File::create(&tmp).map_err(io("cannot create", &tmp))?;
-    f.write_all(bytes).map_err(io("cannot write", &tmp))?;
-    f.sync_all().map_err(io("cannot sync", &tmp))?;
-    drop(f);
-    fs::rename(&tmp, path).map_err(io("cannot rename into", path))
+    crate::files::write_atomic(path, bytes).map_err(io("cannot write", path))
 }
 
 /// Header of `results.csv`.
@@ -1027,11 +1018,16 @@ pub fn sweep(
     let existing = read_records(dir, spec)?;
     let share = spec.share();
     let done: std::collections::HashSet<usize> = existing.records.iter().map(|r| r.pair).collect();
-    let pending: Vec<usize> = share
+    let mut pending: Vec<usize> = share
         .iter()
         .copied()
         .filter(|p| !done.contains(p))
         .collect();
+    // Disk-major order: an interrupted run has the same disks at every angle.
+    pending.sort_by_key(|&p| {
+        let pair = spec.pair(p);
+        (pair.disk, pair.psi_index)
+    });
 
     let mut file = OpenOptions::new()
         .create(true)

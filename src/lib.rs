@@ -7,6 +7,7 @@
 //! [`presets`] names the paper's sweeps, [`plot`] draws Figs. 2 and 4.
 
 pub mod ensemble;
+pub mod files;
 pub mod fit;
 pub mod forces;
 pub mod impact;
@@ -15,6 +16,7 @@ pub mod lattice;
 pub mod params;
 pub mod plot;
 pub mod presets;
+pub mod refit;
 pub mod report;
 pub mod summary;
 pub mod system;

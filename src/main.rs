@@ -77,6 +77,31 @@ enum Command {
     Summarize(summary::SummarizeArgs),
     /// Draw Fig. 2 (e vs Ψ1) and Fig. 4 (μ vs Ψ1) as SVG and PNG.
     Plot(plot::PlotArgs),
+    /// Refit eq. (11) (η0ρR, β) and eqs. (4)-(9) (e_α) to a sweep or to your own CSV, and write
+    /// the theory curves for Figs. 2 and 4.
+    Fit(FitArgs),
+}
+
+/// Arguments of `restitution fit`.
+#[derive(clap::Args)]
+struct FitArgs {
+    /// A sweep's run directory (its per-disk results feed a bootstrap).
+    run: Option<PathBuf>,
+    /// A CSV of your own with columns psi1, e, mu and optional e_err, mu_err.
+    #[arg(long, conflicts_with = "run")]
+    input: Option<PathBuf>,
+    /// Where fit.json and curves.csv go (default: the run directory, or the input's folder).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Poisson's ratio in eq. (4) (default: the paper's 0.075).
+    #[arg(long, default_value_t = restitution::theory::NU_PAPER)]
+    nu: f64,
+    /// |v(0)|/c in eq. (11) (default: the paper's 0.1; a run directory supplies its own).
+    #[arg(long)]
+    speed: Option<f64>,
+    /// Print one JSON object instead of a summary.
+    #[arg(long)]
+    json: bool,
 }
 
 fn ensemble_failure(e: ensemble::EnsembleError) -> Failure {
@@ -115,8 +140,55 @@ fn main() -> ExitCode {
     }
 }
 
+fn run_fit(args: FitArgs) -> Result<(), Failure> {
+    use restitution::refit;
+    let (points, samples, speed, default_out) = match (&args.run, &args.input) {
+        (_, Some(csv)) => {
+            let points = restitution::fit::read_points_csv(csv).map_err(|e| Failure::Input(e.to_string()))?;
+            let dir = csv.parent().map(PathBuf::from).unwrap_or_else(|| PathBuf::from("."));
+            (points, None, args.speed.unwrap_or(restitution::theory::V0_PAPER), dir)
+        }
+        (Some(run), None) => {
+            let data = refit::fit_input(run).map_err(|e| Failure::Input(e.to_string()))?;
+            (data.points, Some(data.samples), args.speed.unwrap_or(data.speed), run.clone())
+        }
+        (None, None) => return Err(Failure::Input("give a run directory or --input file.csv".into())),
+    };
+    if !(args.nu.is_finite() && args.nu > -1.0 && args.nu < 0.5) {
+        return Err(Failure::Input(format!("--nu {} is not a 2D Poisson ratio in (-1, 0.5)", args.nu)));
+    }
+    if !(speed.is_finite() && speed > 0.0 && speed < 1.0) {
+        return Err(Failure::Input(format!("--speed {speed} must be in (0, 1) c")));
+    }
+    let fitted = refit::refit(&points, samples.as_deref(), args.nu, speed).map_err(|e| Failure::Input(e.to_string()))?;
+    let rows = refit::curves(&points, &fitted).map_err(|e| Failure::Run(e.to_string()))?;
+    let out = args.out.unwrap_or(default_out);
+    refit::write(&out, &fitted, &rows).map_err(|e| Failure::Input(e.to_string()))?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&fitted).expect("serialisable"));
+    } else {
+        let (m, e) = (&fitted.mu_fit, &fitted.e_fit);
+        println!("fit of {} angles (|v(0)| = {speed} c, ν = {})", fitted.points, args.nu);
+        println!(
+            "  eq. (11):  η0ρR = {:.4} ± {:.4}   β = {:.4} ± {:.4}   χ²_red = {:.3}   ({}, {})",
+            m.eta0_rho_r.value, m.eta0_rho_r.stderr, m.beta.value, m.beta.stderr, m.chi2_reduced, m.solver, m.termination
+        );
+        println!(
+            "  eqs. (4)-(9), derived sign:  e_α = {:.4} ± {:.4}   χ²_red = {:.3}",
+            e.e_alpha.value, e.e_alpha.stderr, e.chi2_reduced
+        );
+        if let Some(p) = &fitted.e_fit_as_printed {
+            println!("  eqs. (4)-(9), sign as printed:  e_α = {:.4} ± {:.4}   χ²_red = {:.3}", p.e_alpha.value, p.e_alpha.stderr, p.chi2_reduced);
+        }
+        println!("  paper: η0ρR = 0.18, β = 0.21, e_α = 0.95");
+        println!("  wrote {} and {}", out.join("fit.json").display(), out.join("curves.csv").display());
+    }
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
+        Command::Fit(args) => run_fit(args),
         Command::Impact {
             psi,
             seed,

@@ -1,0 +1,194 @@
+//! Refitting the phenomenological parameters on a sweep or on a user's own table: the stage
+//! between the ensemble statistics and the claims report.
+//!
+//! Fits eq. (11) (η0ρR, β) to μ(Ψ1) and eqs. (4)–(9) (e_α) to e(Ψ1) with [`crate::fit`], under
+//! the derived sign of tan α (and, for comparison, the printed one), and writes the theory curves
+//! Ψ1 ∈ [0, 10] for Figs. 2 and 4: with the fitted parameters and with the paper's
+//! (β = 0.21, η0ρR = 0.18, e_α = 0.95), the μ fed to eqs. (4)–(9) and the e fed to eq. (11) being
+//! natural cubic splines through the data.
+
+use crate::fit::{self, AnglePoint, DiskSample, EFit, FitError, MuFit};
+use crate::theory::{self, CubicSpline, CurveRow, TanAlphaSign, TheoryParams};
+use serde::Serialize;
+use std::path::Path;
+
+/// Bootstrap resamples when per-disk data are there (sampling error of the bootstrap sd ≈ 4%).
+pub const BOOTSTRAP_RESAMPLES: usize = 300;
+/// Seed of the bootstrap's random stream (recorded in the output).
+pub const BOOTSTRAP_SEED: u64 = 20_040_154;
+/// Grid of the theory curves: Ψ1 = 0, 0.1, …, 10.
+pub const CURVE_POINTS: usize = 101;
+
+/// Everything one refit produces.
+#[derive(Clone, Debug, Serialize)]
+pub struct Refit {
+    pub eta0_rho_r: fit::Estimate,
+    pub beta: fit::Estimate,
+    pub e_alpha: fit::Estimate,
+    /// Reduced χ² of the eq. (11) fit (the headline figure).
+    pub chi2_reduced: f64,
+    pub mu_fit: MuFit,
+    /// e_α fit with the derived sign of tan α.
+    pub e_fit: EFit,
+    /// e_α fit with the sign of eq. (5) as printed, for comparison.
+    pub e_fit_as_printed: Option<EFit>,
+    pub nu: f64,
+    pub v0_over_c: f64,
+    pub bootstrap_seed: Option<u64>,
+    pub points: usize,
+}
+
+/// The inputs of a refit read from a sweep's run directory.
+#[derive(Clone, Debug)]
+pub struct FitInput {
+    /// Per-angle means and standard errors (angles with at least two finished impacts).
+    pub points: Vec<AnglePoint>,
+    /// Per-disk values, for the bootstrap.
+    pub samples: Vec<DiskSample>,
+    /// |v(0)|/c of the run.
+    pub speed: f64,
+}
+
+/// Reads a run directory's finished impacts as fit input.
+pub fn fit_input(dir: &Path) -> Result<FitInput, crate::ensemble::EnsembleError> {
+    let summary = crate::summary::load(dir)?;
+    let points = summary
+        .rows
+        .iter()
+        .filter(|r| r.n_ok >= 2)
+        .map(|r| AnglePoint {
+            psi1: r.psi1,
+            e: r.e.mean,
+            e_err: Some(r.e.sem),
+            mu: r.mu.mean,
+            mu_err: Some(r.mu.sem),
+        })
+        .collect();
+    let samples = summary
+        .samples
+        .iter()
+        .map(|s| DiskSample {
+            psi1: s.psi1,
+            e: s.e,
+            mu: s.mu,
+        })
+        .collect();
+    Ok(FitInput {
+        points,
+        samples,
+        speed: summary.spec.params.speed,
+    })
+}
+
+/// Fits both models to `points`; with per-disk `samples`, adds bootstrap errors.
+pub fn refit(
+    points: &[AnglePoint],
+    samples: Option<&[DiskSample]>,
+    nu: f64,
+    v0_over_c: f64,
+) -> Result<Refit, FitError> {
+    let (mu_fit, e_fit, seed) = match samples {
+        Some(s) if !s.is_empty() => (
+            fit::bootstrap_mu(s, v0_over_c, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED)?,
+            fit::bootstrap_e_alpha(s, nu, TanAlphaSign::Derived, false, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED)?,
+            Some(BOOTSTRAP_SEED),
+        ),
+        _ => (
+            fit::fit_mu(points, v0_over_c)?,
+            fit::fit_e_alpha(points, nu, TanAlphaSign::Derived, false)?,
+            None,
+        ),
+    };
+    let e_fit_as_printed = fit::fit_e_alpha(points, nu, TanAlphaSign::AsPrinted, false).ok();
+    Ok(Refit {
+        eta0_rho_r: mu_fit.eta0_rho_r,
+        beta: mu_fit.beta,
+        e_alpha: e_fit.e_alpha,
+        chi2_reduced: mu_fit.chi2_reduced,
+        mu_fit,
+        e_fit,
+        e_fit_as_printed,
+        nu,
+        v0_over_c,
+        bootstrap_seed: seed,
+        points: points.len(),
+    })
+}
+
+/// One row of the curves file: the theory with the fitted and with the paper's parameters.
+#[derive(Clone, Debug, Serialize)]
+pub struct CurvesRow {
+    pub psi1: f64,
+    /// e of eqs. (4)–(9), fitted e_α, derived sign.
+    pub e_theory: f64,
+    /// μ of eq. (11), fitted η0ρR and β.
+    pub mu_theory: f64,
+    /// The same with the paper's e_α = 0.95, β = 0.21, η0ρR = 0.18.
+    pub e_paper: f64,
+    pub mu_paper: f64,
+    /// e with the paper's e_α and the sign of eq. (5) as printed.
+    pub e_paper_as_printed: f64,
+}
+
+fn spline(points: &[AnglePoint], get: impl Fn(&AnglePoint) -> f64) -> Result<CubicSpline, FitError> {
+    let xs: Vec<f64> = points.iter().map(|p| p.psi1).collect();
+    let ys: Vec<f64> = points.iter().map(get).collect();
+    CubicSpline::natural(&xs, &ys).map_err(|e| FitError::InvalidArgument(e.to_string()))
+}
+
+fn curve(points: &[AnglePoint], params: &TheoryParams) -> Result<Vec<CurveRow>, FitError> {
+    let (mu, e) = (spline(points, |p| p.mu)?, spline(points, |p| p.e)?);
+    let grid = theory::psi1_grid(CURVE_POINTS);
+    theory::paper_curves(&grid, |x| mu.eval(x), |x| e.eval(x), params)
+        .map_err(|e| FitError::InvalidArgument(e.to_string()))
+}
+
+/// Theory curves over Ψ1 ∈ [0, 10] for the fitted and for the paper's parameters.
+pub fn curves(points: &[AnglePoint], r: &Refit) -> Result<Vec<CurvesRow>, FitError> {
+    let fitted = TheoryParams {
+        e_alpha: r.e_alpha.value,
+        nu: r.nu,
+        eta0_rho_r: r.eta0_rho_r.value,
+        beta: r.beta.value,
+        v0_over_c: r.v0_over_c,
+        ..TheoryParams::paper(TanAlphaSign::Derived)
+    };
+    let paper = TheoryParams {
+        v0_over_c: r.v0_over_c,
+        ..TheoryParams::paper(TanAlphaSign::Derived)
+    };
+    let printed = TheoryParams {
+        v0_over_c: r.v0_over_c,
+        ..TheoryParams::paper(TanAlphaSign::AsPrinted)
+    };
+    let (a, b, c) = (curve(points, &fitted)?, curve(points, &paper)?, curve(points, &printed)?);
+    Ok(a.iter()
+        .zip(&b)
+        .zip(&c)
+        .map(|((f, p), q)| CurvesRow {
+            psi1: f.psi1,
+            e_theory: f.e_theory,
+            mu_theory: f.mu_theory,
+            e_paper: p.e_theory,
+            mu_paper: p.mu_theory,
+            e_paper_as_printed: q.e_theory,
+        })
+        .collect())
+}
+
+/// Writes `fit.json` and `curves.csv` into `dir` (each atomically).
+pub fn write(dir: &Path, r: &Refit, rows: &[CurvesRow]) -> Result<(), FitError> {
+    let io = |path: &Path, source: std::io::Error| FitError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+    let json = serde_json::to_string_pretty(r).expect("serialisable");
+    crate::files::write_atomic(&dir.join("fit.json"), json.as_bytes()).map_err(|e| io(&dir.join("fit.json"), e))?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for row in rows {
+        w.serialize(row).expect("in-memory CSV");
+    }
+    let bytes = w.into_inner().expect("in-memory CSV");
+    crate::files::write_atomic(&dir.join("curves.csv"), &bytes).map_err(|e| io(&dir.join("curves.csv"), e))
+}
