@@ -17,6 +17,7 @@ pub mod params;
 pub mod plot;
 pub mod presets;
 pub mod refit;
+pub mod reproduce;
 pub mod report;
 pub mod summary;
 pub mod system;

@@ -80,6 +80,28 @@ enum Command {
     /// Refit eq. (11) (η0ρR, β) and eqs. (4)-(9) (e_α) to a sweep or to your own CSV, and write
     /// the theory curves for Figs. 2 and 4.
     Fit(FitArgs),
+    /// Run (or reuse) every stage and write the claims report: --quick (minutes, paper/quick/)
+    /// or --full (paper-size sweeps in paper/results/, report in paper/).
+    Reproduce {
+        /// The reduced run (the default).
+        #[arg(long, conflicts_with = "full")]
+        quick: bool,
+        /// The paper-size run of every preset (hours; resumable).
+        #[arg(long)]
+        full: bool,
+        /// With --full: judge the run directories as they are, run nothing new.
+        #[arg(long, requires = "full")]
+        reuse: bool,
+        /// Folder of the report (default paper/quick or paper).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress bars.
+        #[arg(long)]
+        quiet: bool,
+    },
 }
 
 /// Arguments of `restitution fit`.
@@ -189,6 +211,28 @@ fn run_fit(args: FitArgs) -> Result<(), Failure> {
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Fit(args) => run_fit(args),
+        Command::Reproduce {
+            quick: _,
+            full,
+            reuse,
+            out,
+            threads,
+            quiet,
+        } => {
+            use restitution::reproduce::{self, ReproduceOptions};
+            let opts = ReproduceOptions {
+                full,
+                reuse,
+                out: out.unwrap_or_else(|| PathBuf::from(if full { "paper" } else { "paper/quick" })),
+                threads,
+                quiet,
+            };
+            let rep = reproduce::reproduce(&opts, restitution::validate::for_report)
+                .map_err(|e| Failure::Run(e.to_string()))?;
+            print!("{}", restitution::report::markdown_table(&rep.claims));
+            println!("report: {}", opts.out.join("REPRODUCTION.md").display());
+            Ok(())
+        }
         Command::Impact {
             psi,
             seed,

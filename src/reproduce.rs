@@ -1,0 +1,354 @@
+//! `restitution reproduce`: runs (or reuses) every stage a claim needs and writes the claims
+//! report, `REPRODUCTION.md` and `reproduction.json`.
+//!
+//! - `--quick` (the README's main command): the `quick` preset sweep (200/1000 points, a few
+//!   angles and disks), the fast validation plan, the fits, the figures and the verdicts, in a
+//!   few minutes, into `paper/quick/`. Its sweep stands in for the main run, so its verdicts are
+//!   about a reduced system and say so.
+//! - `--full`: the paper-size sweeps of every preset in `paper/results/<preset>/` (each
+//!   resumable; `--reuse` judges what is there without running more), the full validation
+//!   (reused from `paper/validation.json` when present), into `paper/`.
+
+use crate::ensemble::{self, EnsembleError, RunSpec, SweepOptions};
+use crate::presets;
+use crate::refit;
+use crate::report::{self, AngleStats, ClaimInputs, ClaimResult};
+use crate::summary;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Seed of disk 0 in every sweep of the report (disk k uses seed + k).
+pub const SEED_BASE: u64 = 1;
+
+/// Presets of the paper's variants, in the order of the report.
+pub const VARIANTS: [&str; 5] = ["hard-wall", "fixed-vn", "slow", "small", "smooth"];
+
+/// Errors of the reproduction.
+#[derive(Debug, thiserror::Error)]
+pub enum ReproduceError {
+    #[error(transparent)]
+    Ensemble(#[from] EnsembleError),
+    #[error("the fit failed: {0}")]
+    Fit(#[from] crate::fit::FitError),
+    #[error("plotting failed: {0}")]
+    Plot(#[from] crate::plot::PlotError),
+    #[error("validation failed: {0}")]
+    Validation(String),
+    #[error("cannot write {path}: {source}")]
+    Write {
+        path: String,
+        source: std::io::Error,
+    },
+}
+
+/// How much to run.
+#[derive(Clone, Debug)]
+pub struct ReproduceOptions {
+    pub full: bool,
+    /// Judge the run directories as they are; run nothing new (full mode).
+    pub reuse: bool,
+    pub out: PathBuf,
+    pub threads: Option<usize>,
+    pub quiet: bool,
+}
+
+/// One sweep's part of the report.
+#[derive(Clone, Debug, Serialize)]
+pub struct SweepPart {
+    pub preset: String,
+    pub dir: String,
+    pub points: [usize; 2],
+    pub disks: usize,
+    pub angles: usize,
+    pub finished: usize,
+    pub failed: BTreeMap<String, usize>,
+    pub rows: Vec<AngleStats>,
+}
+
+/// What `reproduction.json` holds.
+#[derive(Clone, Debug, Serialize)]
+pub struct Reproduction {
+    pub program: String,
+    pub version: String,
+    pub mode: String,
+    pub seed_base: u64,
+    pub claims: Vec<ClaimResult>,
+    pub sweeps: Vec<SweepPart>,
+    pub fit: Option<refit::Refit>,
+    pub validation: Option<serde_json::Value>,
+    pub params: serde_json::Value,
+}
+
+/// Per-angle statistics of a run directory, for the verdicts.
+pub fn angle_stats(dir: &Path) -> Result<(RunSpec, Vec<AngleStats>, BTreeMap<String, usize>), EnsembleError> {
+    let s = summary::load(dir)?;
+    let records = ensemble::read_records(dir, &s.spec)?.records;
+    let mut failed = BTreeMap::new();
+    let rows = s
+        .rows
+        .iter()
+        .map(|r| {
+            for (k, v) in &r.failures {
+                *failed.entry(k.clone()).or_insert(0) += v;
+            }
+            let obs: Vec<&ensemble::Observables> = records
+                .iter()
+                .filter(|x| x.psi1 == r.psi1 && x.is_ok())
+                .filter_map(|x| x.observables.as_ref())
+                .collect();
+            let n = obs.len().max(1) as f64;
+            let rear: Vec<f64> = obs.iter().map(|o| o.x_c - o.x_a).filter(|v| v.is_finite()).collect();
+            AngleStats {
+                psi1: r.psi1,
+                n: r.n_ok,
+                e_mean: r.e.mean,
+                e_sd: r.e.sd,
+                mu_mean: r.mu.mean,
+                mu_sd: r.mu.sd,
+                omega_abs_mean: obs.iter().map(|o| o.omega.abs()).sum::<f64>() / n,
+                tau_c_mean: r.tau_c.mean,
+                xc_xa_mean: (!rear.is_empty()).then(|| rear.iter().sum::<f64>() / rear.len() as f64),
+                energy_error_max: obs.iter().map(|o| o.energy_error).fold(0.0, f64::max),
+            }
+        })
+        .collect();
+    Ok((s.spec, rows, failed))
+}
+
+fn sweep_preset(name: &str, dir: &Path, opts: &ReproduceOptions) -> Result<(), ReproduceError> {
+    let p = presets::preset(name).map_err(|e| ReproduceError::Validation(e.to_string()))?;
+    let spec = RunSpec::new(p.params(), p.angles.clone(), p.disks, SEED_BASE, Some(name.to_string()), None)?;
+    ensemble::sweep(
+        &spec,
+        dir,
+        &SweepOptions {
+            threads: opts.threads,
+            quiet: opts.quiet,
+        },
+    )?;
+    Ok(())
+}
+
+fn part(name: &str, dir: &Path) -> Result<Option<SweepPart>, ReproduceError> {
+    if !dir.join("run.json").exists() {
+        return Ok(None);
+    }
+    let (spec, rows, failed) = angle_stats(dir)?;
+    Ok(Some(SweepPart {
+        preset: name.to_string(),
+        dir: dir.display().to_string(),
+        points: [spec.params.disk_points, spec.params.wall_points],
+        disks: spec.disks,
+        angles: spec.angles.len(),
+        finished: rows.iter().map(|r| r.n).sum::<usize>() + failed.values().sum::<usize>(),
+        failed,
+        rows,
+    }))
+}
+
+fn write(path: &Path, bytes: &[u8]) -> Result<(), ReproduceError> {
+    crate::files::write_atomic(path, bytes).map_err(|source| ReproduceError::Write {
+        path: path.display().to_string(),
+        source,
+    })
+}
+
+/// Runs the reproduction and writes the report; returns it.
+pub fn reproduce(
+    opts: &ReproduceOptions,
+    validation: impl FnOnce(&Path) -> Result<(serde_json::Value, ValidationInputs), ReproduceError>,
+) -> Result<Reproduction, ReproduceError> {
+    std::fs::create_dir_all(&opts.out).map_err(|source| ReproduceError::Write {
+        path: opts.out.display().to_string(),
+        source,
+    })?;
+    let (main_name, main_dir) = if opts.full {
+        ("main".to_string(), PathBuf::from("paper/results/main"))
+    } else {
+        ("quick".to_string(), opts.out.join("runs/quick"))
+    };
+    let run_now = !(opts.full && opts.reuse);
+    if run_now {
+        sweep_preset(&main_name, &main_dir, opts)?;
+    }
+    let mut sweeps = Vec::new();
+    if let Some(p) = part(&main_name, &main_dir)? {
+        sweeps.push(p);
+    }
+    let mut variant_rows: BTreeMap<&str, Vec<AngleStats>> = BTreeMap::new();
+    if opts.full {
+        for name in VARIANTS {
+            let dir = PathBuf::from(format!("paper/results/{name}"));
+            if run_now {
+                sweep_preset(name, &dir, opts)?;
+            }
+            if let Some(p) = part(name, &dir)? {
+                variant_rows.insert(name, p.rows.clone());
+                sweeps.push(p);
+            }
+        }
+    }
+    // Fits and figures of the main run.
+    let mut fit = None;
+    let mut small_fit = None;
+    if main_dir.join("run.json").exists() {
+        let input = refit::fit_input(&main_dir)?;
+        if input.points.len() > 3 {
+            let r = refit::refit(&input.points, Some(&input.samples), crate::theory::NU_PAPER, input.speed)?;
+            let rows = refit::curves(&input.points, &r)?;
+            refit::write(&opts.out, &r, &rows)?;
+            crate::plot::figures(&main_dir, Some(&opts.out.join("curves.csv")), Some(&opts.out))?;
+            fit = Some(r);
+        }
+        let small_dir = PathBuf::from("paper/results/small");
+        if opts.full && small_dir.join("run.json").exists() {
+            let input = refit::fit_input(&small_dir)?;
+            if input.points.len() > 3 {
+                small_fit = refit::refit(&input.points, None, crate::theory::NU_PAPER, input.speed).ok();
+            }
+        }
+    }
+    let (validation_json, v) = validation(&opts.out)?;
+    let main_rows = sweeps.first().map(|p| p.rows.clone());
+    let pair = |f: &refit::Refit| [(f.eta0_rho_r.value, f.eta0_rho_r.stderr), (f.beta.value, f.beta.stderr)];
+    let inputs = ClaimInputs {
+        poisson_ratio: v.poisson_ratio,
+        youngs_modulus_default_reading: v.youngs_modulus_default_reading,
+        order_fourth: v.order_fourth,
+        order_verlet: v.order_verlet,
+        main: main_rows,
+        hard_wall: variant_rows.remove("hard-wall"),
+        fixed_vn: variant_rows.remove("fixed-vn"),
+        slow: variant_rows.remove("slow"),
+        small: variant_rows.remove("small"),
+        smooth: variant_rows.remove("smooth"),
+        mu_fit_main: fit.as_ref().map(pair),
+        mu_fit_small: small_fit.as_ref().map(pair),
+        speed: presets::preset(&main_name).map(|p| p.params().speed).unwrap_or(0.1),
+    };
+    let claims = report::judge(&inputs);
+    let params = presets::preset(&main_name)
+        .map(|p| serde_json::to_value(p.params()).expect("serialisable"))
+        .unwrap_or(serde_json::Value::Null);
+    let rep = Reproduction {
+        program: env!("CARGO_PKG_NAME").into(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        mode: if opts.full { "full" } else { "quick" }.into(),
+        seed_base: SEED_BASE,
+        claims,
+        sweeps,
+        fit,
+        validation: Some(validation_json),
+        params,
+    };
+    write(
+        &opts.out.join("reproduction.json"),
+        serde_json::to_string_pretty(&rep).expect("serialisable").as_bytes(),
+    )?;
+    write(&opts.out.join("REPRODUCTION.md"), markdown(&rep).as_bytes())?;
+    Ok(rep)
+}
+
+/// What the verdicts take from the validation suite.
+#[derive(Clone, Debug, Default)]
+pub struct ValidationInputs {
+    pub poisson_ratio: Option<report::Measured>,
+    pub youngs_modulus_default_reading: Option<report::Measured>,
+    pub order_fourth: Option<f64>,
+    pub order_verlet: Option<f64>,
+}
+
+fn fmt(v: f64, d: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.d$}")
+    } else {
+        "–".into()
+    }
+}
+
+/// The report as Markdown.
+pub fn markdown(r: &Reproduction) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Reproduction of Kuninaka & Hayakawa, PRL 93, 154301 (2004)\n");
+    let _ = writeln!(
+        s,
+        "Written by `restitution reproduce --{}` ({} {}). Every number below is computed from the \
+         run directories listed with each table; seeds of disk k are {} + k at every angle. \
+         Verdicts follow the rules of `paper/claims.toml`.\n",
+        r.mode, r.program, r.version, r.seed_base
+    );
+    if r.mode == "quick" {
+        let _ = writeln!(
+            s,
+            "**Quick mode**: the sweep is the reduced `quick` preset (200/1000 points, few angles \
+             and disks), standing in for the paper's main run; its verdicts speak of that reduced \
+             system. The paper-size report is `paper/REPRODUCTION.md`.\n"
+        );
+    }
+    let _ = writeln!(s, "## Claims\n\n{}", report::markdown_table(&r.claims));
+    for p in &r.sweeps {
+        let _ = writeln!(
+            s,
+            "## Sweep `{}` ({}/{} points, {} disks × {} angles; {} impacts finished; failures: {})\n\nRun directory: `{}`.\n",
+            p.preset,
+            p.points[0],
+            p.points[1],
+            p.disks,
+            p.angles,
+            p.finished,
+            if p.failed.is_empty() { "none".to_string() } else { format!("{:?}", p.failed) },
+            p.dir
+        );
+        let _ = writeln!(s, "| Ψ1 | n | e (mean ± sd) | μ (mean ± sd) | ⟨|ω|⟩ (c/R) | τc (R/c) | x_c − x_a (R) | max energy error |\n|---|---|---|---|---|---|---|---|");
+        for a in &p.rows {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} ± {} | {} ± {} | {} | {} | {} | {:.1e} |",
+                a.psi1,
+                a.n,
+                fmt(a.e_mean, 3),
+                fmt(a.e_sd, 3),
+                fmt(a.mu_mean, 3),
+                fmt(a.mu_sd, 3),
+                fmt(a.omega_abs_mean, 4),
+                fmt(a.tau_c_mean, 2),
+                a.xc_xa_mean.map_or("–".into(), |v| fmt(v, 3)),
+                a.energy_error_max
+            );
+        }
+        let _ = writeln!(s);
+    }
+    if let Some(f) = &r.fit {
+        let _ = writeln!(
+            s,
+            "## Fitted parameters (main run)\n\n| parameter | paper | this project |\n|---|---|---|\n\
+             | η0ρR (eq. 11) | 0.18 | {} ± {} |\n| β (eq. 11) | 0.21 | {} ± {} |\n\
+             | e_α (eqs. 4–9, derived sign of tan α) | 0.95 | {} ± {} |\n\
+             | e_α (sign of eq. 5 as printed) | – | {} |\n\
+             | χ²_red of the eq. (11) fit | – | {} |\n\n\
+             Standard errors {}; ν = {} in eq. (4). Theory curves: `curves.csv`; figures: \
+             `fig2_e.svg`, `fig4_mu.svg`.\n",
+            fmt(f.eta0_rho_r.value, 4),
+            fmt(f.eta0_rho_r.stderr, 4),
+            fmt(f.beta.value, 4),
+            fmt(f.beta.stderr, 4),
+            fmt(f.e_alpha.value, 4),
+            fmt(f.e_alpha.stderr, 4),
+            f.e_fit_as_printed.as_ref().map_or("fit failed".into(), |p| format!("{} ± {}", fmt(p.e_alpha.value, 4), fmt(p.e_alpha.stderr, 4))),
+            fmt(f.chi2_reduced, 2),
+            if f.bootstrap_seed.is_some() { "from a bootstrap over disks (seed recorded in fit.json)" } else { "from the Jacobian" },
+            f.nu
+        );
+        let _ = writeln!(s, "![Fig. 2](fig2_e.svg)\n\n![Fig. 4](fig4_mu.svg)\n");
+    }
+    let _ = writeln!(
+        s,
+        "## Open readings and the choices made\n\nThe model parameters of the main run (every field of \
+         `ModelParams`; the open choices are `reading`, `contact_form`, `placement`, \
+         `roughness_direction`, `release_gap`; the evidence is in `VALIDATION.md`):\n\n```json\n{}\n```\n",
+        serde_json::to_string_pretty(&r.params).unwrap_or_default()
+    );
+    s
+}
