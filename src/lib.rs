@@ -3,11 +3,16 @@
 //! DOI 10.1103/PhysRevLett.93.154301.
 //!
 //! Data flow, one module a stage: [`params`] → [`lattice`] → [`system`] → [`forces`] →
-//! [`integrator`] → [`impact`].
+//! [`integrator`] → [`impact`]. The validation stages ([`elastic`], [`conservation`], [`audit`])
+//! check the model against the paper; [`validate`] runs them and writes the report.
 
+pub mod audit;
+pub mod conservation;
+pub mod elastic;
 pub mod forces;
 pub mod impact;
 pub mod integrator;
 pub mod lattice;
 pub mod params;
 pub mod system;
+pub mod validate;
