@@ -64,6 +64,19 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run the validation suite (elastic constants, energy conservation, units-reading audit)
+    /// and write VALIDATION.md and validation.json.
+    Validate {
+        /// The report's run: more lattices, 10⁶ steps, paper-size impacts (tens of minutes).
+        #[arg(long)]
+        full: bool,
+        /// Print one JSON object (moduli, order slopes, verdicts) instead of a summary.
+        #[arg(long)]
+        json: bool,
+        /// Folder of the report.
+        #[arg(long, default_value = "paper")]
+        out: PathBuf,
+    },
 }
 
 enum Failure {
@@ -156,6 +169,15 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 );
             }
             Ok(())
+        }
+        Command::Validate { full, json, out } => {
+            restitution::validate::run_command(&restitution::validate::ValidateOptions {
+                full,
+                json,
+                out_dir: out,
+                progress: true,
+            })
+            .map_err(|e| Failure::Run(e.to_string()))
         }
     }
 }
