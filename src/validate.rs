@@ -75,7 +75,8 @@ pub struct Plan {
     pub impact_forms: Vec<ContactForm>,
     pub impact_psi: Vec<f64>,
     pub impact_max_time: f64,
-    /// The Δτ study of one impact for each contact form (paper size, wall-sound).
+    /// The Δτ study of one impact for each contact form (wall-sound): sizes, Ψ1, Δτ.
+    pub contact_sizes: (usize, usize),
     pub contact_psi: Vec<f64>,
     pub contact_time_steps: Vec<f64>,
     pub audit: AuditSpec,
@@ -111,6 +112,7 @@ impl Plan {
             impact_forms: vec![ContactForm::Gradient, ContactForm::SegmentSum],
             impact_psi: vec![0.0, 6.0],
             impact_max_time: 60.0,
+            contact_sizes: (800, 4000),
             contact_psi: vec![0.0],
             contact_time_steps: vec![1e-3, 5e-4],
             audit: AuditSpec::standard(400, 2000, 1),
@@ -404,6 +406,8 @@ fn conservation_section(plan: &Plan, progress: bool) -> Result<ConservationSecti
     }
     let mut contact_orders = Vec::new();
     let paper_ws = ModelParams {
+        disk_points: plan.contact_sizes.0,
+        wall_points: plan.contact_sizes.1,
         reading: UnitsReading::WallSound,
         max_time: 100.0,
         ..ModelParams::default()
@@ -855,7 +859,8 @@ the initial normal kinetic energy, which sets e².\n\n| reading | contact | Ψ1 
     }
     let _ = writeln!(
         w,
-        "\nEnergy error of one impact against Δτ (paper size, wall-sound, seed 1):\n\n| contact | Ψ1 | Δτ | max error | slope |\n|---|---|---|---|---|"
+        "\nEnergy error of one impact against Δτ ({}/{} points, wall-sound, seed 1):\n\n| contact | Ψ1 | Δτ | max error | slope |\n|---|---|---|---|---|",
+        r.plan.contact_sizes.0, r.plan.contact_sizes.1
     );
     for co in &c.contact_orders {
         let _ = writeln!(
