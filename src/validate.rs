@@ -564,12 +564,23 @@ fn energy_verdict(cons: &ConservationSection, audit: &AuditResult) -> Verdict {
             cons.drift.drift_ratio, cons.drift.steps
         ));
     }
-    let chosen = &audit.choice.reading;
     let paper_dt = ModelParams::default().time_step;
+    let at_paper_dt = |r: &&ImpactEnergy| r.time_step == paper_dt;
+    // The audit's reading where its impacts were traced; otherwise every reading traced.
+    let chosen = if cons
+        .impacts
+        .iter()
+        .any(|r| r.reading == audit.choice.reading)
+    {
+        audit.choice.reading.clone()
+    } else {
+        "every reading traced".to_string()
+    };
     let mine: Vec<&ImpactEnergy> = cons
         .impacts
         .iter()
-        .filter(|r| &r.reading == chosen && r.time_step == paper_dt)
+        .filter(at_paper_dt)
+        .filter(|r| r.reading == chosen || chosen == "every reading traced")
         .collect();
     let worst = |form: ContactForm| {
         mine.iter()
@@ -763,11 +774,29 @@ lattices). Paper: E = ({:.2} ± {:.3})×10³ m c²/R², ν = {:.4} ± {:.4}.\n",
             c.disk_over_paper
         );
     }
+    let lowest = mo
+        .cases
+        .iter()
+        .filter(|c| c.strain.is_none())
+        .min_by(|a, b| a.poisson.mean.total_cmp(&b.poisson.mean))
+        .expect("linear cases");
+    let stiffest = mo
+        .cases
+        .iter()
+        .filter(|c| c.strain.is_none())
+        .max_by(|a, b| a.youngs.mean.total_cmp(&b.youngs.mean))
+        .expect("linear cases");
     let _ = writeln!(
         w,
-        "\nThe disk's E would equal the paper's at reading scale:{:.1}. No protocol gives ν near {:.3}: \
-the lowest apparent ν comes from the short clamped specimen, where the grips suppress the contraction.",
-        mo.matching_scale, PAPER_NU.0
+        "\nThe disk's E would equal the paper's at reading scale:{:.1}. The lowest apparent ν is {:.4} ({}), \
+{:.1} times the paper's {:.3}; the stiffest case is E = {:.4} k_a ({}).",
+        mo.matching_scale,
+        lowest.poisson.mean,
+        case_label(lowest),
+        lowest.poisson.mean / PAPER_NU.0,
+        PAPER_NU.0,
+        stiffest.youngs.mean,
+        case_label(stiffest)
     );
     // Conservation.
     let c = &r.conservation;
@@ -887,9 +916,10 @@ the initial normal kinetic energy, which sets e².\n\n| reading | contact | Ψ1 
 run is not Hamiltonian enough to trust e. At Ψ1 = 6 the normal kinetic energy is only 1/(1 + Ψ1²) = 1/37 of \
 the total, so the bound allows an error of up to 37% of the normal energy there (see the /E_n column).\n\n\
 The nearest-segment distance of the paper's contact (gradient form) has a kink wherever the nearest wall \
-segment changes, at every valley of the rough wall: the force direction jumps there, and the integrator's \
-order is lost (slopes well below 4). The segment-sum form is smooth inside the cutoff; its remaining error, \
-flat in Δτ, is the cutoff jump V0 e^(−a l_th) ≈ 10⁻⁷ m c² per crossing.",
+segment changes, at every valley of the rough wall, where the force direction jumps; integrating across such \
+kinks loses the integrator's order, which is what the slopes of the Δτ table show for that form (compare 4 on \
+the smooth network). The segment-sum form is smooth inside the cutoff; its remaining error, flat in Δτ, is set \
+by the cutoff jumps V0 e^(−a l_th) (≈ 10⁻⁷ m c² per crossing at the paper's values).",
         c.energy_bound
     );
     // Audit.
