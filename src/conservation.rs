@@ -332,7 +332,13 @@ pub struct ImpactEnergy {
     /// The largest error in units of the initial normal kinetic energy M v_n²/2: what it could
     /// do to e² = (v_n'/v_n)².
     pub max_error_over_normal_energy: f64,
-    /// (τ, signed relative error) every `sample_interval` of simulated time.
+    /// First and last time a disk point was within l_th of the wall (R/c).
+    pub contact_start: Option<f64>,
+    pub contact_end: Option<f64>,
+    /// Times at which the running maximum of |H - H0|/H0 first reached 10% and 90% of its final
+    /// value: where in the impact the error is made.
+    pub error_rise: [f64; 2],
+    /// (τ, signed relative error) at about `samples` evenly spaced times.
     pub samples: Vec<[f64; 2]>,
 }
 
@@ -362,6 +368,8 @@ pub fn impact_energy(
     let mut touched = false;
     let mut contact_since_check = false;
     let mut trace = Vec::new();
+    let mut checks: Vec<[f64; 2]> = Vec::new();
+    let (mut contact_start, mut contact_end) = (None, None);
     let mut step = 0u64;
     let end = loop {
         scheme.step(&mut sys, dt);
@@ -369,6 +377,11 @@ pub fn impact_energy(
         let in_contact = sys.last_contact.points_in_contact > 0;
         touched |= in_contact;
         contact_since_check |= in_contact;
+        if in_contact {
+            let t = step as f64 * dt;
+            contact_start.get_or_insert(t);
+            contact_end = Some(t);
+        }
         if step % check != 0 && step < max_steps {
             continue;
         }
@@ -381,6 +394,7 @@ pub fn impact_energy(
         }
         last = err;
         worst = worst.max(err.abs());
+        checks.push([step as f64 * dt, worst]);
         if contact_since_check {
             worst_contact = worst_contact.max(err.abs());
         }
@@ -404,7 +418,16 @@ pub fn impact_energy(
             };
         }
     };
+    let rise = |frac: f64| {
+        checks
+            .iter()
+            .find(|c| c[1] >= frac * worst)
+            .map_or(f64::NAN, |c| c[0])
+    };
     Ok(ImpactEnergy {
+        contact_start,
+        contact_end,
+        error_rise: [rise(0.1), rise(0.9)],
         psi1,
         seed,
         reading: params.reading.to_string(),

@@ -681,6 +681,13 @@ pub fn write_report(r: &ValidationReport, dir: &Path) -> Result<(), ValidateErro
     write_atomic(&dir.join("VALIDATION.md"), &markdown(r))
 }
 
+fn contact_span(i: &ImpactEnergy) -> String {
+    match (i.contact_start, i.contact_end) {
+        (Some(a), Some(b)) => format!("{a:.1}–{b:.1}"),
+        _ => "—".into(),
+    }
+}
+
 fn fmt_stat(s: &Option<Stat>, digits: usize) -> String {
     match s {
         Some(s) if s.n > 1 => format!("{:.*} ± {:.*}", digits, s.mean, digits, s.sd),
@@ -868,18 +875,21 @@ block maxima {}; (last − first mean)/max = {:.3} (tolerance {DRIFT_TOLERANCE})
     let _ = writeln!(
         w,
         "Full impacts at the paper's Δτ (seed 1, {}/{} points, capped at {} R/c). \"/E_n\" is the error in units of \
-the initial normal kinetic energy, which sets e².\n\n| reading | contact | Ψ1 | end | τ (R/c) | ω_max Δτ | max error | in contact | /E_n |\n|---|---|---|---|---|---|---|---|---|",
+the initial normal kinetic energy, which sets e².\n\n| reading | contact | Ψ1 | end | τ (R/c) | contact (R/c) | error rises (10%→90%) | ω_max Δτ | max error | in contact | /E_n |\n|---|---|---|---|---|---|---|---|---|---|---|",
         r.plan.impact_sizes.0, r.plan.impact_sizes.1, r.plan.impact_max_time
     );
     for i in &c.impacts {
         let _ = writeln!(
             w,
-            "| {} | {:?} | {} | {:?} | {:.1} | {:.3} | {:.2e} | {:.2e} | {:.2e} |",
+            "| {} | {:?} | {} | {:?} | {:.1} | {} | {:.1}→{:.1} | {:.3} | {:.2e} | {:.2e} | {:.2e} |",
             i.reading,
             i.contact_form,
             i.psi1,
             i.end,
             i.simulated_time,
+            contact_span(i),
+            i.error_rise[0],
+            i.error_rise[1],
             i.omega_dt,
             i.max_error,
             i.max_error_in_contact,
@@ -888,13 +898,13 @@ the initial normal kinetic energy, which sets e².\n\n| reading | contact | Ψ1 
     }
     let _ = writeln!(
         w,
-        "\nEnergy error of one impact against Δτ ({}/{} points, wall-sound, seed 1):\n\n| contact | Ψ1 | Δτ | max error | slope |\n|---|---|---|---|---|",
+        "\nEnergy error of one impact against Δτ ({}/{} points, wall-sound, seed 1):\n\n| contact | Ψ1 | Δτ | max error | slope | contact (R/c) | error rises (10%→90%) |\n|---|---|---|---|---|---|---|",
         r.plan.contact_sizes.0, r.plan.contact_sizes.1
     );
     for co in &c.contact_orders {
         let _ = writeln!(
             w,
-            "| {:?} | {} | {} | {} | {:.2} |",
+            "| {:?} | {} | {} | {} | {:.2} | {} | {} |",
             co.contact_form,
             co.psi1,
             co.time_steps
@@ -907,7 +917,13 @@ the initial normal kinetic energy, which sets e².\n\n| reading | contact | Ψ1 
                 .map(|v| format!("{v:.2e}"))
                 .collect::<Vec<_>>()
                 .join(", "),
-            co.slope
+            co.slope,
+            co.runs.first().map_or("—".into(), contact_span),
+            co.runs
+                .iter()
+                .map(|r| format!("{:.1}→{:.1}", r.error_rise[0], r.error_rise[1]))
+                .collect::<Vec<_>>()
+                .join(", ")
         );
     }
     let _ = writeln!(
