@@ -382,7 +382,7 @@ pub fn impact_energy(
             contact_start.get_or_insert(t);
             contact_end = Some(t);
         }
-        if step % check != 0 && step < max_steps {
+        if !step.is_multiple_of(check) && step < max_steps {
             continue;
         }
         let err = (sys.energy().total() - e0) / e0;
@@ -399,7 +399,7 @@ pub fn impact_energy(
             worst_contact = worst_contact.max(err.abs());
         }
         contact_since_check = false;
-        if step % sample_every == 0 {
+        if step.is_multiple_of(sample_every) {
             trace.push([step as f64 * dt, err]);
         }
         let motion = sys.disk_motion();
