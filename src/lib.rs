@@ -4,8 +4,13 @@
 //!
 //! Data flow, one module a stage: [`params`] → [`lattice`] → [`system`] → [`forces`] →
 //! [`integrator`] → [`impact`] → [`ensemble`] → [`summary`] → [`theory`] → [`fit`] → [`report`];
-//! [`presets`] names the paper's sweeps, [`plot`] draws Figs. 2 and 4.
+//! [`presets`] names the paper's sweeps, [`plot`] draws Figs. 2 and 4. The validation stages
+//! ([`elastic`], [`conservation`], [`audit`]) check the model against the paper; [`validate`] runs
+//! them and writes the report; [`reproduce`] runs everything and judges the claims.
 
+pub mod audit;
+pub mod conservation;
+pub mod elastic;
 pub mod ensemble;
 pub mod files;
 pub mod fit;
@@ -17,8 +22,9 @@ pub mod params;
 pub mod plot;
 pub mod presets;
 pub mod refit;
-pub mod reproduce;
 pub mod report;
+pub mod reproduce;
 pub mod summary;
 pub mod system;
 pub mod theory;
+pub mod validate;

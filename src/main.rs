@@ -80,6 +80,19 @@ enum Command {
     /// Refit eq. (11) (η0ρR, β) and eqs. (4)-(9) (e_α) to a sweep or to your own CSV, and write
     /// the theory curves for Figs. 2 and 4.
     Fit(FitArgs),
+    /// Run the validation suite (elastic constants, energy conservation and integrator order, the
+    /// audit of the units reading) and write paper/VALIDATION.md and paper/validation.json.
+    Validate {
+        /// The report's run: more lattices, 10⁶ steps, paper-size impacts (tens of minutes).
+        #[arg(long)]
+        full: bool,
+        /// Print one JSON object (moduli, order slopes, verdicts) instead of a summary.
+        #[arg(long)]
+        json: bool,
+        /// Folder of the report.
+        #[arg(long, default_value = "paper")]
+        out: PathBuf,
+    },
     /// Run (or reuse) every stage and write the claims report: --quick (minutes, paper/quick/)
     /// or --full (paper-size sweeps in paper/results/, report in paper/).
     Reproduce {
@@ -166,44 +179,87 @@ fn run_fit(args: FitArgs) -> Result<(), Failure> {
     use restitution::refit;
     let (points, samples, speed, default_out) = match (&args.run, &args.input) {
         (_, Some(csv)) => {
-            let points = restitution::fit::read_points_csv(csv).map_err(|e| Failure::Input(e.to_string()))?;
-            let dir = csv.parent().map(PathBuf::from).unwrap_or_else(|| PathBuf::from("."));
-            (points, None, args.speed.unwrap_or(restitution::theory::V0_PAPER), dir)
+            let points = restitution::fit::read_points_csv(csv)
+                .map_err(|e| Failure::Input(e.to_string()))?;
+            let dir = csv
+                .parent()
+                .map(PathBuf::from)
+                .unwrap_or_else(|| PathBuf::from("."));
+            (
+                points,
+                None,
+                args.speed.unwrap_or(restitution::theory::V0_PAPER),
+                dir,
+            )
         }
         (Some(run), None) => {
             let data = refit::fit_input(run).map_err(|e| Failure::Input(e.to_string()))?;
-            (data.points, Some(data.samples), args.speed.unwrap_or(data.speed), run.clone())
+            (
+                data.points,
+                Some(data.samples),
+                args.speed.unwrap_or(data.speed),
+                run.clone(),
+            )
         }
-        (None, None) => return Err(Failure::Input("give a run directory or --input file.csv".into())),
+        (None, None) => {
+            return Err(Failure::Input(
+                "give a run directory or --input file.csv".into(),
+            ))
+        }
     };
     if !(args.nu.is_finite() && args.nu > -1.0 && args.nu < 0.5) {
-        return Err(Failure::Input(format!("--nu {} is not a 2D Poisson ratio in (-1, 0.5)", args.nu)));
+        return Err(Failure::Input(format!(
+            "--nu {} is not a 2D Poisson ratio in (-1, 0.5)",
+            args.nu
+        )));
     }
     if !(speed.is_finite() && speed > 0.0 && speed < 1.0) {
-        return Err(Failure::Input(format!("--speed {speed} must be in (0, 1) c")));
+        return Err(Failure::Input(format!(
+            "--speed {speed} must be in (0, 1) c"
+        )));
     }
-    let fitted = refit::refit(&points, samples.as_deref(), args.nu, speed).map_err(|e| Failure::Input(e.to_string()))?;
+    let fitted = refit::refit(&points, samples.as_deref(), args.nu, speed)
+        .map_err(|e| Failure::Input(e.to_string()))?;
     let rows = refit::curves(&points, &fitted).map_err(|e| Failure::Run(e.to_string()))?;
     let out = args.out.unwrap_or(default_out);
     refit::write(&out, &fitted, &rows).map_err(|e| Failure::Input(e.to_string()))?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&fitted).expect("serialisable"));
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&fitted).expect("serialisable")
+        );
     } else {
         let (m, e) = (&fitted.mu_fit, &fitted.e_fit);
-        println!("fit of {} angles (|v(0)| = {speed} c, ν = {})", fitted.points, args.nu);
+        println!(
+            "fit of {} angles (|v(0)| = {speed} c, ν = {})",
+            fitted.points, args.nu
+        );
         println!(
             "  eq. (11):  η0ρR = {:.4} ± {:.4}   β = {:.4} ± {:.4}   χ²_red = {:.3}   ({}, {})",
-            m.eta0_rho_r.value, m.eta0_rho_r.stderr, m.beta.value, m.beta.stderr, m.chi2_reduced, m.solver, m.termination
+            m.eta0_rho_r.value,
+            m.eta0_rho_r.stderr,
+            m.beta.value,
+            m.beta.stderr,
+            m.chi2_reduced,
+            m.solver,
+            m.termination
         );
         println!(
             "  eqs. (4)-(9), derived sign:  e_α = {:.4} ± {:.4}   χ²_red = {:.3}",
             e.e_alpha.value, e.e_alpha.stderr, e.chi2_reduced
         );
         if let Some(p) = &fitted.e_fit_as_printed {
-            println!("  eqs. (4)-(9), sign as printed:  e_α = {:.4} ± {:.4}   χ²_red = {:.3}", p.e_alpha.value, p.e_alpha.stderr, p.chi2_reduced);
+            println!(
+                "  eqs. (4)-(9), sign as printed:  e_α = {:.4} ± {:.4}   χ²_red = {:.3}",
+                p.e_alpha.value, p.e_alpha.stderr, p.chi2_reduced
+            );
         }
         println!("  paper: η0ρR = 0.18, β = 0.21, e_α = 0.95");
-        println!("  wrote {} and {}", out.join("fit.json").display(), out.join("curves.csv").display());
+        println!(
+            "  wrote {} and {}",
+            out.join("fit.json").display(),
+            out.join("curves.csv").display()
+        );
     }
     Ok(())
 }
@@ -211,6 +267,15 @@ fn run_fit(args: FitArgs) -> Result<(), Failure> {
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Fit(args) => run_fit(args),
+        Command::Validate { full, json, out } => {
+            restitution::validate::run_command(&restitution::validate::ValidateOptions {
+                full,
+                json,
+                out_dir: out,
+                progress: true,
+            })
+            .map_err(|e| Failure::Run(e.to_string()))
+        }
         Command::Reproduce {
             quick: _,
             full,
@@ -223,12 +288,12 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let opts = ReproduceOptions {
                 full,
                 reuse,
-                out: out.unwrap_or_else(|| PathBuf::from(if full { "paper" } else { "paper/quick" })),
+                out: out
+                    .unwrap_or_else(|| PathBuf::from(if full { "paper" } else { "paper/quick" })),
                 threads,
                 quiet,
             };
-            let rep = reproduce::reproduce(&opts, restitution::validate::for_report)
-                .map_err(|e| Failure::Run(e.to_string()))?;
+            let rep = reproduce::reproduce(&opts).map_err(|e| Failure::Run(e.to_string()))?;
             print!("{}", restitution::report::markdown_table(&rep.claims));
             println!("report: {}", opts.out.join("REPRODUCTION.md").display());
             Ok(())

@@ -90,7 +90,14 @@ pub fn refit(
     let (mu_fit, e_fit, seed) = match samples {
         Some(s) if !s.is_empty() => (
             fit::bootstrap_mu(s, v0_over_c, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED)?,
-            fit::bootstrap_e_alpha(s, nu, TanAlphaSign::Derived, false, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED)?,
+            fit::bootstrap_e_alpha(
+                s,
+                nu,
+                TanAlphaSign::Derived,
+                false,
+                BOOTSTRAP_RESAMPLES,
+                BOOTSTRAP_SEED,
+            )?,
             Some(BOOTSTRAP_SEED),
         ),
         _ => (
@@ -130,7 +137,10 @@ pub struct CurvesRow {
     pub e_paper_as_printed: f64,
 }
 
-fn spline(points: &[AnglePoint], get: impl Fn(&AnglePoint) -> f64) -> Result<CubicSpline, FitError> {
+fn spline(
+    points: &[AnglePoint],
+    get: impl Fn(&AnglePoint) -> f64,
+) -> Result<CubicSpline, FitError> {
     let xs: Vec<f64> = points.iter().map(|p| p.psi1).collect();
     let ys: Vec<f64> = points.iter().map(get).collect();
     CubicSpline::natural(&xs, &ys).map_err(|e| FitError::InvalidArgument(e.to_string()))
@@ -161,7 +171,11 @@ pub fn curves(points: &[AnglePoint], r: &Refit) -> Result<Vec<CurvesRow>, FitErr
         v0_over_c: r.v0_over_c,
         ..TheoryParams::paper(TanAlphaSign::AsPrinted)
     };
-    let (a, b, c) = (curve(points, &fitted)?, curve(points, &paper)?, curve(points, &printed)?);
+    let (a, b, c) = (
+        curve(points, &fitted)?,
+        curve(points, &paper)?,
+        curve(points, &printed)?,
+    );
     Ok(a.iter()
         .zip(&b)
         .zip(&c)
@@ -184,11 +198,13 @@ pub fn write(dir: &Path, r: &Refit, rows: &[CurvesRow]) -> Result<(), FitError> 
     };
     std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
     let json = serde_json::to_string_pretty(r).expect("serialisable");
-    crate::files::write_atomic(&dir.join("fit.json"), json.as_bytes()).map_err(|e| io(&dir.join("fit.json"), e))?;
+    crate::files::write_atomic(&dir.join("fit.json"), json.as_bytes())
+        .map_err(|e| io(&dir.join("fit.json"), e))?;
     let mut w = csv::Writer::from_writer(Vec::new());
     for row in rows {
         w.serialize(row).expect("in-memory CSV");
     }
     let bytes = w.into_inner().expect("in-memory CSV");
-    crate::files::write_atomic(&dir.join("curves.csv"), &bytes).map_err(|e| io(&dir.join("curves.csv"), e))
+    crate::files::write_atomic(&dir.join("curves.csv"), &bytes)
+        .map_err(|e| io(&dir.join("curves.csv"), e))
 }

@@ -78,11 +78,15 @@ pub struct Reproduction {
     pub sweeps: Vec<SweepPart>,
     pub fit: Option<refit::Refit>,
     pub validation: Option<serde_json::Value>,
+    /// ν, E (default reading) and integrator orders used by the verdicts.
+    pub validation_inputs: ValidationInputs,
     pub params: serde_json::Value,
 }
 
 /// Per-angle statistics of a run directory, for the verdicts.
-pub fn angle_stats(dir: &Path) -> Result<(RunSpec, Vec<AngleStats>, BTreeMap<String, usize>), EnsembleError> {
+pub fn angle_stats(
+    dir: &Path,
+) -> Result<(RunSpec, Vec<AngleStats>, BTreeMap<String, usize>), EnsembleError> {
     let s = summary::load(dir)?;
     let records = ensemble::read_records(dir, &s.spec)?.records;
     let mut failed = BTreeMap::new();
@@ -99,7 +103,11 @@ pub fn angle_stats(dir: &Path) -> Result<(RunSpec, Vec<AngleStats>, BTreeMap<Str
                 .filter_map(|x| x.observables.as_ref())
                 .collect();
             let n = obs.len().max(1) as f64;
-            let rear: Vec<f64> = obs.iter().map(|o| o.x_c - o.x_a).filter(|v| v.is_finite()).collect();
+            let rear: Vec<f64> = obs
+                .iter()
+                .map(|o| o.x_c - o.x_a)
+                .filter(|v| v.is_finite())
+                .collect();
             AngleStats {
                 psi1: r.psi1,
                 n: r.n_ok,
@@ -109,7 +117,8 @@ pub fn angle_stats(dir: &Path) -> Result<(RunSpec, Vec<AngleStats>, BTreeMap<Str
                 mu_sd: r.mu.sd,
                 omega_abs_mean: obs.iter().map(|o| o.omega.abs()).sum::<f64>() / n,
                 tau_c_mean: r.tau_c.mean,
-                xc_xa_mean: (!rear.is_empty()).then(|| rear.iter().sum::<f64>() / rear.len() as f64),
+                xc_xa_mean: (!rear.is_empty())
+                    .then(|| rear.iter().sum::<f64>() / rear.len() as f64),
                 energy_error_max: obs.iter().map(|o| o.energy_error).fold(0.0, f64::max),
             }
         })
@@ -119,7 +128,14 @@ pub fn angle_stats(dir: &Path) -> Result<(RunSpec, Vec<AngleStats>, BTreeMap<Str
 
 fn sweep_preset(name: &str, dir: &Path, opts: &ReproduceOptions) -> Result<(), ReproduceError> {
     let p = presets::preset(name).map_err(|e| ReproduceError::Validation(e.to_string()))?;
-    let spec = RunSpec::new(p.params(), p.angles.clone(), p.disks, SEED_BASE, Some(name.to_string()), None)?;
+    let spec = RunSpec::new(
+        p.params(),
+        p.angles.clone(),
+        p.disks,
+        SEED_BASE,
+        Some(name.to_string()),
+        None,
+    )?;
     ensemble::sweep(
         &spec,
         dir,
@@ -156,10 +172,7 @@ fn write(path: &Path, bytes: &[u8]) -> Result<(), ReproduceError> {
 }
 
 /// Runs the reproduction and writes the report; returns it.
-pub fn reproduce(
-    opts: &ReproduceOptions,
-    validation: impl FnOnce(&Path) -> Result<(serde_json::Value, ValidationInputs), ReproduceError>,
-) -> Result<Reproduction, ReproduceError> {
+pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError> {
     std::fs::create_dir_all(&opts.out).map_err(|source| ReproduceError::Write {
         path: opts.out.display().to_string(),
         source,
@@ -196,23 +209,39 @@ pub fn reproduce(
     if main_dir.join("run.json").exists() {
         let input = refit::fit_input(&main_dir)?;
         if input.points.len() > 3 {
-            let r = refit::refit(&input.points, Some(&input.samples), crate::theory::NU_PAPER, input.speed)?;
+            let r = refit::refit(
+                &input.points,
+                Some(&input.samples),
+                crate::theory::NU_PAPER,
+                input.speed,
+            )?;
             let rows = refit::curves(&input.points, &r)?;
             refit::write(&opts.out, &r, &rows)?;
-            crate::plot::figures(&main_dir, Some(&opts.out.join("curves.csv")), Some(&opts.out))?;
+            crate::plot::figures(
+                &main_dir,
+                Some(&opts.out.join("curves.csv")),
+                Some(&opts.out),
+            )?;
             fit = Some(r);
         }
         let small_dir = PathBuf::from("paper/results/small");
         if opts.full && small_dir.join("run.json").exists() {
             let input = refit::fit_input(&small_dir)?;
             if input.points.len() > 3 {
-                small_fit = refit::refit(&input.points, None, crate::theory::NU_PAPER, input.speed).ok();
+                small_fit =
+                    refit::refit(&input.points, None, crate::theory::NU_PAPER, input.speed).ok();
             }
         }
     }
-    let (validation_json, v) = validation(&opts.out)?;
+    let (validation_json, v) = validation_for(opts)?;
     let main_rows = sweeps.first().map(|p| p.rows.clone());
-    let pair = |f: &refit::Refit| [(f.eta0_rho_r.value, f.eta0_rho_r.stderr), (f.beta.value, f.beta.stderr)];
+    let pair = |f: &refit::Refit| {
+        [
+            (f.eta0_rho_r.value, f.eta0_rho_r.stderr),
+            (f.beta.value, f.beta.stderr),
+        ]
+    };
+    let validation_inputs = v.clone();
     let inputs = ClaimInputs {
         poisson_ratio: v.poisson_ratio,
         youngs_modulus_default_reading: v.youngs_modulus_default_reading,
@@ -226,7 +255,9 @@ pub fn reproduce(
         smooth: variant_rows.remove("smooth"),
         mu_fit_main: fit.as_ref().map(pair),
         mu_fit_small: small_fit.as_ref().map(pair),
-        speed: presets::preset(&main_name).map(|p| p.params().speed).unwrap_or(0.1),
+        speed: presets::preset(&main_name)
+            .map(|p| p.params().speed)
+            .unwrap_or(0.1),
     };
     let claims = report::judge(&inputs);
     let params = presets::preset(&main_name)
@@ -240,24 +271,111 @@ pub fn reproduce(
         claims,
         sweeps,
         fit,
-        validation: Some(validation_json),
+        validation: Some(serde_json::json!({
+            "mode": validation_json.get("mode"),
+            "verdicts": validation_json.get("verdicts"),
+            "recommended_reading": validation_json.pointer("/audit/choice/reading"),
+        })),
+        validation_inputs,
         params,
     };
     write(
         &opts.out.join("reproduction.json"),
-        serde_json::to_string_pretty(&rep).expect("serialisable").as_bytes(),
+        serde_json::to_string_pretty(&rep)
+            .expect("serialisable")
+            .as_bytes(),
     )?;
     write(&opts.out.join("REPRODUCTION.md"), markdown(&rep).as_bytes())?;
     Ok(rep)
 }
 
 /// What the verdicts take from the validation suite.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, Serialize)]
 pub struct ValidationInputs {
     pub poisson_ratio: Option<report::Measured>,
     pub youngs_modulus_default_reading: Option<report::Measured>,
     pub order_fourth: Option<f64>,
     pub order_verlet: Option<f64>,
+}
+
+/// Reads the verdicts' inputs out of a validation report (as written to `validation.json`):
+/// ν and E from the free-edge, linear, aspect-4 case (E under the default reading), the slopes
+/// of the free-disk order studies.
+pub fn validation_inputs(v: &serde_json::Value) -> ValidationInputs {
+    let stat = |s: &serde_json::Value| -> Option<report::Measured> {
+        Some(report::Measured {
+            mean: s.get("mean")?.as_f64()?,
+            sd: s.get("sd")?.as_f64()?,
+            n: s.get("n")?.as_u64()? as usize,
+        })
+    };
+    let cases = v.pointer("/moduli/cases").and_then(|c| c.as_array());
+    let headline = cases.and_then(|cs| {
+        cs.iter().find(|c| {
+            c["protocol"] == "free-edges"
+                && c["strain"].is_null()
+                && c["aspect"].as_f64() == Some(4.0)
+        })
+    });
+    let default_reading = crate::params::ModelParams::default().reading.to_string();
+    let youngs = v
+        .pointer("/moduli/conversions")
+        .and_then(|c| c.as_array())
+        .and_then(|cs| {
+            cs.iter().find(|c| {
+                c["reading"] == default_reading.as_str()
+                    && c["case"]
+                        .as_str()
+                        .is_some_and(|s| s.starts_with("free edges, aspect 4, linear"))
+            })
+        })
+        .and_then(|c| stat(&c["youngs_disk"]));
+    let slope = |integrator: &str| {
+        v.pointer("/conservation/orders")
+            .and_then(|o| o.as_array())
+            .and_then(|os| {
+                os.iter()
+                    .find(|o| o["integrator"] == integrator && o["network"] == "free-disk")
+            })
+            .and_then(|o| o["slope"].as_f64())
+    };
+    ValidationInputs {
+        poisson_ratio: headline.and_then(|c| stat(&c["poisson"])),
+        youngs_modulus_default_reading: youngs,
+        order_fourth: slope("forest-ruth"),
+        order_verlet: slope("verlet"),
+    }
+}
+
+/// The validation behind the report: in quick mode the default (fast) plan, run now and written
+/// beside the report; in full mode `paper/validation.json` of the last `validate --full`, or a
+/// full run when it is missing.
+pub fn validation_for(
+    opts: &ReproduceOptions,
+) -> Result<(serde_json::Value, ValidationInputs), ReproduceError> {
+    use crate::validate;
+    let stored = PathBuf::from("paper/validation.json");
+    let value = if opts.full && stored.exists() {
+        let text = std::fs::read_to_string(&stored).map_err(|source| ReproduceError::Write {
+            path: stored.display().to_string(),
+            source,
+        })?;
+        serde_json::from_str(&text)
+            .map_err(|e| ReproduceError::Validation(format!("{}: {e}", stored.display())))?
+    } else {
+        let plan = if opts.full {
+            validate::Plan::full()
+        } else {
+            validate::Plan::default_run()
+        };
+        let r = validate::run_validation(&plan, !opts.quiet)
+            .map_err(|e| ReproduceError::Validation(e.to_string()))?;
+        validate::write_report(&r, &opts.out)
+            .map_err(|e| ReproduceError::Validation(e.to_string()))?;
+        serde_json::to_value(&r).expect("serialisable")
+    };
+    let inputs = validation_inputs(&value);
+    Ok((value, inputs))
 }
 
 fn fmt(v: f64, d: usize) -> String {
@@ -271,7 +389,10 @@ fn fmt(v: f64, d: usize) -> String {
 /// The report as Markdown.
 pub fn markdown(r: &Reproduction) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "# Reproduction of Kuninaka & Hayakawa, PRL 93, 154301 (2004)\n");
+    let _ = writeln!(
+        s,
+        "# Reproduction of Kuninaka & Hayakawa, PRL 93, 154301 (2004)\n"
+    );
     let _ = writeln!(
         s,
         "Written by `restitution reproduce --{}` ({} {}). Every number below is computed from the \
@@ -343,6 +464,28 @@ pub fn markdown(r: &Reproduction) -> String {
         );
         let _ = writeln!(s, "![Fig. 2](fig2_e.svg)\n\n![Fig. 4](fig4_mu.svg)\n");
     }
+    let v = &r.validation_inputs;
+    let m = |x: &Option<report::Measured>, d: usize| {
+        x.map_or("–".to_string(), |m| {
+            format!("{} ± {} (sd, n = {})", fmt(m.mean, d), fmt(m.sd, d), m.n)
+        })
+    };
+    let _ = writeln!(
+        s,
+        "## Validation\n\nFrom `VALIDATION.md` ({} run; its tables hold every protocol and reading):\n\n\
+         | quantity | paper | this project |\n|---|---|---|\n\
+         | ν (free edges, aspect 4, linear) | 0.0750 ± 0.0011 | {} |\n\
+         | E (same, default reading, m c²/R²) | 9540 ± 231 | {} |\n\
+         | energy-error order, fourth-order scheme | 4 | {} |\n\
+         | energy-error order, Verlet | 2 | {} |\n\
+         | recommended units reading (audit) | – | {} |\n",
+        r.validation.as_ref().and_then(|x| x.get("mode")).and_then(|x| x.as_str()).unwrap_or("no"),
+        m(&v.poisson_ratio, 4),
+        m(&v.youngs_modulus_default_reading, 0),
+        v.order_fourth.map_or("–".into(), |x| fmt(x, 2)),
+        v.order_verlet.map_or("–".into(), |x| fmt(x, 2)),
+        r.validation.as_ref().and_then(|x| x.get("recommended_reading")).and_then(|x| x.as_str()).unwrap_or("–"),
+    );
     let _ = writeln!(
         s,
         "## Open readings and the choices made\n\nThe model parameters of the main run (every field of \
