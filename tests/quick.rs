@@ -63,6 +63,42 @@ fn quick_preset_summary_and_figures() {
         insta::assert_json_snapshot!("quick_summary", snapshot);
     });
 
+    // The fits and the verdicts on the quick run (no validation inputs: C1, C2, C14 are
+    // inconclusive here). Fitted values to 3 decimals, as e and μ.
+    let input = restitution::refit::fit_input(&run).unwrap();
+    let fit = restitution::refit::refit(
+        &input.points,
+        None,
+        restitution::theory::NU_PAPER,
+        input.speed,
+    )
+    .unwrap();
+    assert!(
+        fit.mu_fit.termination.contains("converged"),
+        "{}",
+        fit.mu_fit.termination
+    );
+    let (_, stats, _) = restitution::reproduce::angle_stats(&run).unwrap();
+    let verdicts = restitution::report::judge(&restitution::report::ClaimInputs {
+        main: Some(stats),
+        speed: spec.params.speed,
+        ..Default::default()
+    });
+    let table: Vec<String> = verdicts
+        .iter()
+        .map(|v| format!("{}: {}", v.id, v.verdict))
+        .collect();
+    let fitted = serde_json::json!({
+        "eta0_rho_r": [round(fit.eta0_rho_r.value), round(fit.eta0_rho_r.stderr)],
+        "beta": [round(fit.beta.value), round(fit.beta.stderr)],
+        "e_alpha": [round(fit.e_alpha.value), round(fit.e_alpha.stderr)],
+        "chi2_reduced": round(fit.chi2_reduced),
+        "verdicts": table,
+    });
+    insta::with_settings!({snapshot_path => "../snapshots"}, {
+        insta::assert_json_snapshot!("quick_fit_and_verdicts", fitted);
+    });
+
     let files = restitution::plot::figures(&run, None, None).unwrap();
     assert_eq!(files.len(), 4);
     for f in files {

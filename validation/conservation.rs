@@ -42,10 +42,12 @@ fn spec(network: Network, integrator: IntegratorKind) -> OrderSpec {
 
 #[test]
 fn energy_error_falls_as_the_fourth_power_of_the_step_for_forest_ruth_and_pefrl() {
+    let mut slopes = Vec::new();
     for network in [Network::FreeDisk, Network::DiskAndWall] {
         for kind in [IntegratorKind::ForestRuth, IntegratorKind::Pefrl] {
             let r =
                 order_study(&small(UnitsReading::WallSound), &spec(network, kind)).expect("runs");
+            slopes.push(format!("{network:?} {kind:?}: {:.2}", r.slope));
             assert!(
                 (r.slope - 4.0).abs() < FOURTH_ORDER_BAND,
                 "{network:?} {kind:?}: slope {} errors {:?}",
@@ -54,6 +56,10 @@ fn energy_error_falls_as_the_fourth_power_of_the_step_for_forest_ruth_and_pefrl(
             );
         }
     }
+    // Regression snapshot of the fitted orders, to 2 decimals (the fit's own spread is ~0.05).
+    insta::with_settings!({snapshot_path => "../snapshots", prepend_module_to_snapshot => false}, {
+        insta::assert_json_snapshot!("validation_orders_quick", slopes);
+    });
 }
 
 #[test]

@@ -110,6 +110,24 @@ fn random_lattice_moduli_are_near_the_perfect_lattice_and_short_clamped_specimen
     // the specimen stiffer.
     assert!(clamped.poisson.mean < free.poisson.mean);
     assert!(clamped.youngs.mean > free.youngs.mean);
+    // Regression snapshot (seeds 1–4, 2R² specimens): 4 decimals is far above solver round-off
+    // (CG to 1e-10) and far below the 0.02 lattice-to-lattice sd.
+    let r4 = |v: f64| (v * 1e4).round() / 1e4;
+    let snap: Vec<serde_json::Value> = cases
+        .iter()
+        .map(|c| {
+            serde_json::json!({
+                "protocol": format!("{:?}", c.protocol),
+                "aspect": c.aspect,
+                "youngs_over_ka": [r4(c.youngs.mean), r4(c.youngs.sd)],
+                "poisson": [r4(c.poisson.mean), r4(c.poisson.sd)],
+                "lattices": c.youngs.n,
+            })
+        })
+        .collect();
+    insta::with_settings!({snapshot_path => "../snapshots", prepend_module_to_snapshot => false}, {
+        insta::assert_json_snapshot!("validation_moduli_quick", snap);
+    });
 }
 
 #[test]
