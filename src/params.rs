@@ -46,8 +46,9 @@ pub enum ParamsError {
 ///   impact at 0.1c is supersonic);
 /// - `LatticeSound`: m c²/l̄_d², l̄_d the disk's mean rest length (c is the disk lattice's 1D sound
 ///   speed l̄ √(k/m));
-/// - `WallSound`: m c²/(wall_spring_ratio · l̄_w²), so that c is the *wall* lattice's 1D sound
-///   speed and the disk is 1/ratio stiffer (the "s = 100" reading of MODEL.md);
+/// - `WallSound`: m c²/(10⁻² · l̄_w²), so that c is the 1D sound speed of the paper's main wall
+///   (k_w = 10⁻² k_d) and the disk is 100 times stiffer (the "s = 100" reading of MODEL.md); the
+///   disk keeps this constant when a variant changes `wall_spring_ratio`;
 /// - `Scale(s)`: s · m c²/l̄_d², a free stiffness scale (s = 1 is `LatticeSound`).
 ///
 /// Default: `WallSound`, the only reading in which the trial runs came near the paper: at the
@@ -259,6 +260,10 @@ impl Default for ModelParams {
     }
 }
 
+/// The paper's k_a^(w)/k_a^(d) of its main runs. The wall-sound reading fixes the unit with it,
+/// so a variant that changes the wall (the hard wall, k_w = 10 k_d) keeps the same disk.
+pub const PAPER_WALL_SPRING_RATIO: f64 = 1e-2;
+
 /// Fewest points a body may have and still be a triangulated solid with an interior.
 pub const MIN_DISK_POINTS: usize = 30;
 /// Fewest wall points (the wall has a four-sided boundary and an interior).
@@ -387,7 +392,7 @@ impl ModelParams {
             UnitsReading::Literal => 1.0,
             UnitsReading::LatticeSound => 1.0 / (disk_mean_rest * disk_mean_rest),
             UnitsReading::WallSound => {
-                1.0 / (self.wall_spring_ratio * wall_mean_rest * wall_mean_rest)
+                1.0 / (PAPER_WALL_SPRING_RATIO * wall_mean_rest * wall_mean_rest)
             }
             UnitsReading::Scale(s) => s / (disk_mean_rest * disk_mean_rest),
         };

@@ -126,6 +126,18 @@ pub fn angle_stats(
     Ok((s.spec, rows, failed))
 }
 
+/// Run directory of a variant: `paper/results/<name>`, or with `--reuse` and none there, the
+/// reduced pilot run `paper/results/pilot-<name>` (fewer angles and disks, recorded in its spec).
+fn variant_dir(name: &str, run_now: bool) -> PathBuf {
+    let full = PathBuf::from(format!("paper/results/{name}"));
+    let pilot = PathBuf::from(format!("paper/results/pilot-{name}"));
+    if run_now || full.join("run.json").exists() || !pilot.join("run.json").exists() {
+        full
+    } else {
+        pilot
+    }
+}
+
 fn sweep_preset(name: &str, dir: &Path, opts: &ReproduceOptions) -> Result<(), ReproduceError> {
     let p = presets::preset(name).map_err(|e| ReproduceError::Validation(e.to_string()))?;
     let spec = RunSpec::new(
@@ -193,7 +205,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
     let mut variant_rows: BTreeMap<&str, Vec<AngleStats>> = BTreeMap::new();
     if opts.full {
         for name in VARIANTS {
-            let dir = PathBuf::from(format!("paper/results/{name}"));
+            let dir = variant_dir(name, run_now);
             if run_now {
                 sweep_preset(name, &dir, opts)?;
             }
@@ -224,7 +236,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
             )?;
             fit = Some(r);
         }
-        let small_dir = PathBuf::from("paper/results/small");
+        let small_dir = variant_dir("small", run_now);
         if opts.full && small_dir.join("run.json").exists() {
             let input = refit::fit_input(&small_dir)?;
             if input.points.len() > 3 {

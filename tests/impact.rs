@@ -113,3 +113,16 @@ fn bad_input_is_refused_before_running() {
         Err(ImpactError::Params(_))
     ));
 }
+
+/// The hard-wall variant (k_w = 10 k_d) changes the wall, not the disk: under the wall-sound
+/// reading the unit is fixed by the paper's main ratio 10⁻², so k_d is the main run's.
+#[test]
+fn the_hard_wall_variant_keeps_the_disk() {
+    let main = restitution::presets::preset("main").unwrap().params();
+    let hard = restitution::presets::preset("hard-wall").unwrap().params();
+    let (_, a) = restitution::impact::prepare(&main, 1.0, 1).unwrap();
+    let (_, b) = restitution::impact::prepare(&hard, 1.0, 1).unwrap();
+    assert_eq!(a.disk_springs.ka, b.disk_springs.ka);
+    assert!((b.wall_springs.ka / b.disk_springs.ka - 10.0).abs() < 1e-12);
+    assert!((a.wall_springs.ka / a.disk_springs.ka - 0.01).abs() < 1e-15);
+}
