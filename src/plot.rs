@@ -100,6 +100,9 @@ pub struct TheoryPoint {
     pub e: f64,
     /// μ from eq. (11), NaN where empty.
     pub mu: f64,
+    /// The same with the paper's parameters (columns `e_paper`, `mu_paper`), NaN where absent.
+    pub e_paper: f64,
+    pub mu_paper: f64,
 }
 
 /// Reads theory curves: a CSV file with a header naming `psi1`, `e_theory`, `mu_theory` (other
@@ -114,6 +117,7 @@ pub fn read_theory(path: &Path) -> Result<Vec<TheoryPoint>, PlotError> {
     let col = |name: &str| headers.iter().position(|h| h.trim() == name);
     let psi = col("psi1").ok_or_else(|| err("no `psi1` column".into()))?;
     let (e, mu) = (col("e_theory"), col("mu_theory"));
+    let (e_paper, mu_paper) = (col("e_paper"), col("mu_paper"));
     if e.is_none() && mu.is_none() {
         return Err(err("neither an `e_theory` nor a `mu_theory` column".into()));
     }
@@ -136,6 +140,8 @@ pub fn read_theory(path: &Path) -> Result<Vec<TheoryPoint>, PlotError> {
             psi1: p,
             e: cell(e)?,
             mu: cell(mu)?,
+            e_paper: cell(e_paper)?,
+            mu_paper: cell(mu_paper)?,
         });
     }
     out.sort_by(|a, b| a.psi1.total_cmp(&b.psi1));
@@ -152,6 +158,9 @@ struct Figure<'a> {
     unit_line: bool,
     theory: Vec<(f64, f64)>,
     theory_label: &'a str,
+    /// The theory with the paper's parameters (dashed), if given.
+    paper: Vec<(f64, f64)>,
+    paper_label: &'a str,
 }
 
 fn figure_ranges(fig: &Figure) -> ((f64, f64), (f64, f64)) {
@@ -169,6 +178,7 @@ fn figure_ranges(fig: &Figure) -> ((f64, f64), (f64, f64)) {
         .iter()
         .flat_map(|p| [p.1 - sd(p.2), p.1 + sd(p.2)])
         .chain(fig.theory.iter().map(|t| t.1))
+        .chain(fig.paper.iter().map(|t| t.1))
         .chain(if fig.unit_line { vec![1.0] } else { vec![] });
     let (y0, y1) = ys.fold((0.0f64, f64::NEG_INFINITY), |(a, b), y| {
         (a.min(y), b.max(y))
@@ -222,6 +232,19 @@ fn draw_figure<DB: DrawingBackend>(
             .map_err(e)?
             .label(fig.theory_label)
             .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLUE.stroke_width(2)));
+    }
+    if !fig.paper.is_empty() {
+        let green = RGBColor(0, 140, 60);
+        chart
+            .draw_series(DashedLineSeries::new(
+                fig.paper.iter().copied(),
+                10,
+                5,
+                green.stroke_width(2),
+            ))
+            .map_err(e)?
+            .label(fig.paper_label)
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], green.stroke_width(2)));
     }
     let bar = RED.stroke_width(1);
     let cap = (x1 - x0) * 0.008;
@@ -312,11 +335,20 @@ pub fn figures(
         message: e.to_string(),
     })?;
     let failed: usize = s.rows.iter().map(|r| r.n_failed).sum();
+    let (lo, hi) = s
+        .rows
+        .iter()
+        .fold((usize::MAX, 0), |(a, b), r| (a.min(r.n_ok), b.max(r.n_ok)));
+    let disks = if lo == hi {
+        format!("{lo}")
+    } else {
+        format!("{lo}–{hi}")
+    };
     let about = format!(
-        "{} disks/angle{}, {}+{} points, |v(0)| = {}c, {}",
+        "{disks} of {} disks/angle{}, {}+{} points, |v(0)| = {}c, {}",
         s.spec.disks,
         if failed > 0 {
-            format!(" less {failed} failed")
+            format!(", {failed} failed")
         } else {
             String::new()
         },
@@ -338,7 +370,9 @@ pub fn figures(
         points: mean_sd(&s.rows, |r| r.e),
         unit_line: true,
         theory: curve(|t| t.e),
-        theory_label: "theory, eqs. (4)–(9)",
+        theory_label: "theory, eqs. (4)–(9), fitted e_α",
+        paper: curve(|t| t.e_paper),
+        paper_label: "theory, paper's e_α = 0.95",
     };
     let fig4 = Figure {
         title: format!("Fig. 4: μ against Ψ1 ({about})"),
@@ -346,7 +380,9 @@ pub fn figures(
         points: mean_sd(&s.rows, |r| r.mu),
         unit_line: false,
         theory: curve(|t| t.mu),
-        theory_label: "theory, eq. (11)",
+        theory_label: "theory, eq. (11), fitted η0ρR, β",
+        paper: curve(|t| t.mu_paper),
+        paper_label: "theory, paper's η0ρR = 0.18, β = 0.21",
     };
     let mut files = write_figure(&fig2, &out.join(FIG2))?;
     files.extend(write_figure(&fig4, &out.join(FIG4))?);
