@@ -261,7 +261,7 @@ pub fn run_impact_with(
                 }
             }
         }
-        if step % check != 0 && step < max_steps {
+        if !step.is_multiple_of(check) && step < max_steps {
             continue;
         }
         let total = sys.energy().total();
@@ -294,8 +294,7 @@ pub fn run_impact_with(
         }
         let (wall_top, disk_bottom) = sys.contact.extremes(&sys.y);
         let clear = disk_bottom - wall_top > cutoff + params.release_gap;
-        if first_contact.is_some() && !in_contact && motion.vy > 0.0 && clear {
-            let first = first_contact.expect("checked above");
+        if let Some(first) = first_contact.filter(|_| !in_contact && motion.vy > 0.0 && clear) {
             let outcome = measure(
                 psi1,
                 seed,

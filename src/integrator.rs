@@ -55,7 +55,7 @@ impl Scheme {
                 // position form (4 fresh evaluations a step).
                 let xi = 0.178_617_895_844_809_1;
                 let lambda = -0.212_341_831_062_605_4;
-                let chi = -0.066_264_582_669_818_49;
+                let chi = -0.066_264_582_669_818_5;
                 vec![
                     D(xi),
                     K((1.0 - 2.0 * lambda) / 2.0),

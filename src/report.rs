@@ -227,6 +227,9 @@ fn slope(points: &[(f64, f64, f64)]) -> Option<(f64, f64)> {
     Some(((sw * sxy - sx * sy) / d, (sw / d).sqrt()))
 }
 
+/// An observable of an angle's statistics: (mean, standard error).
+type Observable = fn(&AngleStats) -> (f64, f64);
+
 fn e_of(r: &AngleStats) -> (f64, f64) {
     (r.e_mean, r.e_sem())
 }
@@ -321,12 +324,11 @@ fn judge_one(c: &Claim, x: &ClaimInputs) -> ClaimResult {
             let Some(rows) = x.main.as_deref().map(ok_rows) else {
                 return missing(c, "the main sweep");
             };
-            let (get, window, name): (fn(&AngleStats) -> (f64, f64), (f64, f64), &str) =
-                if c.id == "C4" {
-                    (e_of, (5.0, 7.0), "e")
-                } else {
-                    (mu_of, (2.0, 4.0), "μ")
-                };
+            let (get, window, name): (Observable, (f64, f64), &str) = if c.id == "C4" {
+                (e_of, (5.0, 7.0), "e")
+            } else {
+                (mu_of, (2.0, 4.0), "μ")
+            };
             let Some((psi, interior, m, se)) = peak(&rows, get) else {
                 return missing(c, "a sweep with at least 3 angles");
             };

@@ -74,8 +74,8 @@ fn a_translating_free_disk_does_not_deform() {
     }
     let t = steps as f64 * 1e-3;
     let nd = sys.n_disk;
-    for k in 0..nd {
-        assert!((sys.x[k] - x0[k] - 0.03 * t).abs() < 1e-12);
+    for (x, x0) in sys.x[..nd].iter().zip(&x0) {
+        assert!((x - x0 - 0.03 * t).abs() < 1e-12);
     }
     let strain = sys.disk_springs.energy(&sys.x, &sys.y);
     assert!(
