@@ -83,10 +83,11 @@ pub struct Reproduction {
     pub params: serde_json::Value,
 }
 
+/// A run's spec, its per-angle statistics and its failures counted by status.
+pub type RunStats = (RunSpec, Vec<AngleStats>, BTreeMap<String, usize>);
+
 /// Per-angle statistics of a run directory, for the verdicts.
-pub fn angle_stats(
-    dir: &Path,
-) -> Result<(RunSpec, Vec<AngleStats>, BTreeMap<String, usize>), EnsembleError> {
+pub fn angle_stats(dir: &Path) -> Result<RunStats, EnsembleError> {
     let s = summary::load(dir)?;
     let records = ensemble::read_records(dir, &s.spec)?.records;
     let mut failed = BTreeMap::new();
