@@ -14,6 +14,9 @@ use std::path::Path;
 
 /// Bootstrap resamples when per-disk data are there (sampling error of the bootstrap sd ≈ 4%).
 pub const BOOTSTRAP_RESAMPLES: usize = 300;
+/// Fewest disks at every angle for a bootstrap: with fewer, many resamples repeat one disk and
+/// the refit is singular, so the Jacobian's errors are used instead.
+pub const BOOTSTRAP_MIN_DISKS: usize = 10;
 /// Seed of the bootstrap's random stream (recorded in the output).
 pub const BOOTSTRAP_SEED: u64 = 20_040_154;
 /// Grid of the theory curves: Ψ1 = 0, 0.1, …, 10.
@@ -80,15 +83,21 @@ pub fn fit_input(dir: &Path) -> Result<FitInput, crate::ensemble::EnsembleError>
     })
 }
 
-/// Fits both models to `points`; with per-disk `samples`, adds bootstrap errors.
+/// Fits both models to `points`; with per-disk `samples` (at least [`BOOTSTRAP_MIN_DISKS`] at
+/// every angle), the standard errors come from a bootstrap over disks.
 pub fn refit(
     points: &[AnglePoint],
     samples: Option<&[DiskSample]>,
     nu: f64,
     v0_over_c: f64,
 ) -> Result<Refit, FitError> {
+    let enough = |s: &[DiskSample]| {
+        points
+            .iter()
+            .all(|p| s.iter().filter(|d| d.psi1 == p.psi1).count() >= BOOTSTRAP_MIN_DISKS)
+    };
     let (mu_fit, e_fit, seed) = match samples {
-        Some(s) if !s.is_empty() => (
+        Some(s) if !s.is_empty() && enough(s) => (
             fit::bootstrap_mu(s, v0_over_c, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED)?,
             fit::bootstrap_e_alpha(
                 s,
