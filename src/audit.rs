@@ -29,6 +29,10 @@ use std::collections::BTreeMap;
 pub const TAU_FACTOR: f64 = 1.5;
 /// μ near Ψ1 = 3 "of order 0.05–0.1": accepted within a factor 2 beyond either end.
 pub const MU_RANGE: (f64, f64) = (0.025, 0.2);
+/// A clue on a mean (μ(3) in range, e(6) > 1) counts as met when it holds within this many
+/// standard errors of the mean: with a few disks per angle the means scatter by ~0.1, and a
+/// knife-edge comparison of means would pick a reading on noise.
+pub const CLUE_SE: f64 = 2.0;
 /// Ψ1 values of the table: normal incidence, the μ peak, the e peak.
 pub const AUDIT_PSI: [f64; 3] = [0.0, 3.0, 6.0];
 
@@ -51,9 +55,10 @@ impl Variant {
         format!("{} σ={} {}", self.reading, self.roughness, form)
     }
 
-    /// The paper's model apart from the reading: roughness 0.03R, nearest-segment contact.
+    /// The default model apart from the reading: roughness 0.03R, the default (segment-sum)
+    /// contact.
     pub fn is_baseline(&self) -> bool {
-        self.roughness == 0.03 && self.contact_form == ContactForm::Gradient
+        self.roughness == 0.03 && self.contact_form == ModelParams::default().contact_form
     }
 }
 
@@ -80,7 +85,7 @@ impl AuditSpec {
         let base = |reading| Variant {
             reading,
             roughness: 0.03,
-            contact_form: ContactForm::Gradient,
+            contact_form: ModelParams::default().contact_form,
         };
         Self {
             disk_points,
@@ -98,7 +103,7 @@ impl AuditSpec {
                     ..base(UnitsReading::WallSound)
                 },
                 Variant {
-                    contact_form: ContactForm::SegmentSum,
+                    contact_form: ContactForm::Gradient,
                     ..base(UnitsReading::WallSound)
                 },
             ],
@@ -467,7 +472,8 @@ pub fn table(spec: &AuditSpec, sound: &SoundSpeed, rows: &[ImpactRow]) -> Vec<Au
 
 /// Scores each baseline reading on four clues of the paper and picks the best: every impact
 /// completes (released, neither captured nor slid off), τc(0) within [`TAU_FACTOR`] of the
-/// formula, μ(3) in [`MU_RANGE`], e(6) > 1. Ties go to the τc closest to the formula.
+/// formula, μ(3) in [`MU_RANGE`], e(6) > 1, the last two within [`CLUE_SE`] standard errors.
+/// Ties go to the τc closest to the formula.
 pub fn choose_reading(spec: &AuditSpec, lines: &[AuditLine]) -> ReadingChoice {
     let idx = |psi: f64| spec.psi.iter().position(|&p| p == psi);
     let mut scores = BTreeMap::new();
@@ -483,10 +489,22 @@ pub fn choose_reading(spec: &AuditSpec, lines: &[AuditLine]) -> ReadingChoice {
         let tau_ok = tau.is_some_and(|t| {
             t / l.tau_c_formula <= TAU_FACTOR && l.tau_c_formula / t <= TAU_FACTOR
         });
-        let mu3 = idx(3.0).and_then(|i| l.mu[i]).map(|s| s.mean);
-        let mu_ok = mu3.is_some_and(|m| (MU_RANGE.0..=MU_RANGE.1).contains(&m));
-        let e6 = idx(6.0).and_then(|i| l.e[i]).map(|s| s.mean);
-        let e_ok = e6.is_some_and(|e| e > 1.0);
+        let sem = |s: &Stat| {
+            let se = s.sd / (s.n as f64).sqrt();
+            if se.is_finite() {
+                se
+            } else {
+                0.0
+            }
+        };
+        let mu3s = idx(3.0).and_then(|i| l.mu[i]);
+        let mu3 = mu3s.map(|s| s.mean);
+        let mu_ok = mu3s.is_some_and(|s| {
+            s.mean + CLUE_SE * sem(&s) >= MU_RANGE.0 && s.mean - CLUE_SE * sem(&s) <= MU_RANGE.1
+        });
+        let e6s = idx(6.0).and_then(|i| l.e[i]);
+        let e6 = e6s.map(|s| s.mean);
+        let e_ok = e6s.is_some_and(|s| s.mean + CLUE_SE * sem(&s) > 1.0);
         let marks = [completes, tau_ok, mu_ok, e_ok];
         let score = marks.iter().filter(|&&b| b).count();
         let closeness = tau.map_or(f64::INFINITY, |t| (t / l.tau_c_formula).ln().abs());

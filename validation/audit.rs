@@ -57,7 +57,7 @@ fn tiny_audit_computes_its_table_and_prefers_a_reading_whose_impacts_complete() 
     let base = |reading| Variant {
         reading,
         roughness: 0.03,
-        contact_form: ContactForm::Gradient,
+        contact_form: ModelParams::default().contact_form,
     };
     let spec = AuditSpec {
         disk_points: 200,
@@ -137,4 +137,48 @@ fn smoke_report_has_the_summary_keys_and_is_written_atomically() {
         .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
         .collect();
     assert_eq!(names.len(), 2, "no temporary file left: {names:?}");
+}
+
+/// The reading is not chosen on noise: means a standard error or two either side of a clue's
+/// threshold count as meeting it, so the tie goes to the τc nearest the formula.
+#[test]
+fn clues_on_means_allow_for_their_standard_errors() {
+    use restitution::audit::{choose_reading, AuditLine};
+    use restitution::elastic::Stat;
+    let spec = AuditSpec::standard(400, 2000, 3);
+    let stat = |mean: f64| {
+        Some(Stat {
+            mean,
+            sd: 0.15,
+            n: 3,
+        })
+    };
+    let line = |reading: UnitsReading, tau: f64, mu3: f64| AuditLine {
+        variant: Variant {
+            reading,
+            roughness: 0.03,
+            contact_form: ModelParams::default().contact_form,
+        }
+        .label(),
+        reading: reading.to_string(),
+        roughness: 0.03,
+        contact_form: ModelParams::default().contact_form,
+        sound_disk: 1.0,
+        sound_wall: 1.0,
+        tau_c_normal: stat(tau),
+        tau_c_formula: 6.03,
+        slide_at_6: stat(1.0),
+        room: 3.0,
+        e: spec.psi.iter().map(|_| stat(0.85)).collect(),
+        mu: spec.psi.iter().map(|_| stat(mu3)).collect(),
+        statuses: Default::default(),
+        released: 9,
+        impacts: 9,
+    };
+    let lines = [
+        line(UnitsReading::Scale(30.0), 20.2, 0.191),
+        line(UnitsReading::WallSound, 11.2, 0.212),
+    ];
+    let choice = choose_reading(&spec, &lines);
+    assert_eq!(choice.reading, "wall-sound", "{}", choice.reasoning);
 }
