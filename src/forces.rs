@@ -181,6 +181,39 @@ impl SpringSet {
     }
 }
 
+/// Foot of the perpendicular from point p onto segment (a, b): its position s ∈ [0, 1] along the
+/// segment, the vector p − q from the foot q to p, and |p − q|².
+#[inline]
+fn foot(x: &[f64], y: &[f64], p: usize, a: usize, b: usize) -> (f64, f64, f64, f64) {
+    let (dx, dy) = (x[b] - x[a], y[b] - y[a]);
+    let (px, py) = (x[p] - x[a], y[p] - y[a]);
+    let s = ((px * dx + py * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+    let (rx, ry) = (px - s * dx, py - s * dy);
+    (s, rx, ry, rx * rx + ry * ry)
+}
+
+/// Adds the force (gx, gy) on disk point p and its reaction on the segment's ends a and b, with
+/// weights 1 − s and s, so momentum and angular momentum are conserved.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn push_pair(
+    fx: &mut [f64],
+    fy: &mut [f64],
+    p: usize,
+    a: usize,
+    b: usize,
+    s: f64,
+    gx: f64,
+    gy: f64,
+) {
+    fx[p] += gx;
+    fy[p] += gy;
+    fx[a] -= (1.0 - s) * gx;
+    fy[a] -= (1.0 - s) * gy;
+    fx[b] -= s * gx;
+    fy[b] -= s * gy;
+}
+
 /// The disk–wall repulsion of eq. (2), with a reusable bin index of the wall's surface segments.
 #[derive(Clone, Debug)]
 pub struct Contact {
@@ -324,12 +357,7 @@ impl Contact {
                 self.wall_surface[k] as usize,
                 self.wall_surface[k + 1] as usize,
             );
-            let (dx, dy) = (x[bb] - x[a], y[bb] - y[a]);
-            let (px, py) = (x[p] - x[a], y[p] - y[a]);
-            let len2 = dx * dx + dy * dy;
-            let s = ((px * dx + py * dy) / len2).clamp(0.0, 1.0);
-            let (rx, ry) = (px - s * dx, py - s * dy);
-            let d2 = rx * rx + ry * ry;
+            let (s, rx, ry, d2) = foot(x, y, p, a, bb);
             if d2 <= best_d2 {
                 best_d2 = d2;
                 best = Some((k, s, d2.sqrt(), rx, ry));
@@ -378,13 +406,7 @@ impl Contact {
                     (-dy / len, dx / len)
                 }
             };
-            let (gx, gy) = (f * nx, f * ny);
-            fx[p] += gx;
-            fy[p] += gy;
-            fx[a] -= (1.0 - s) * gx;
-            fy[a] -= (1.0 - s) * gy;
-            fx[b] -= s * gx;
-            fy[b] -= s * gy;
+            push_pair(fx, fy, p, a, b, s, f * nx, f * ny);
             stats.points_in_contact += 1;
             stats.energy += u;
             stats.min_distance = stats.min_distance.min(dist);
@@ -420,24 +442,14 @@ impl Contact {
                     self.wall_surface[k] as usize,
                     self.wall_surface[k + 1] as usize,
                 );
-                let (dx, dy) = (x[b] - x[a], y[b] - y[a]);
-                let (px, py) = (x[p] - x[a], y[p] - y[a]);
-                let s = ((px * dx + py * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
-                let (rx, ry) = (px - s * dx, py - s * dy);
-                let d2 = rx * rx + ry * ry;
+                let (s, rx, ry, d2) = foot(x, y, p, a, b);
                 if d2 > c2 || d2 < 1e-24 {
                     continue;
                 }
                 let dist = d2.sqrt();
                 let u = self.strength * (-self.decay * dist).exp();
                 let f = self.decay * u / dist;
-                let (gx, gy) = (f * rx, f * ry);
-                fx[p] += gx;
-                fy[p] += gy;
-                fx[a] -= (1.0 - s) * gx;
-                fy[a] -= (1.0 - s) * gy;
-                fx[b] -= s * gx;
-                fy[b] -= s * gy;
+                push_pair(fx, fy, p, a, b, s, f * rx, f * ry);
                 stats.energy += u;
                 stats.min_distance = stats.min_distance.min(dist);
                 touched = true;
