@@ -51,11 +51,12 @@ pub enum ParamsError {
 ///   disk keeps this constant when a variant changes `wall_spring_ratio`;
 /// - `Scale(s)`: s · m c²/l̄_d², a free stiffness scale (s = 1 is `LatticeSound`).
 ///
-/// Default: `WallSound`, the only reading in which the trial runs came near the paper: at the
-/// paper's size it gave τc ≈ 10–11 R/c at normal incidence (eq. 10's formula: 6.0), e ≈ 0.85–0.9
-/// there and e > 1 near Ψ1 = 8, while `LatticeSound` gave τc ≈ 200 R/c and e ≈ 0.22 (the wall
-/// moves as fast as the impact) and `Literal` makes the impact supersonic in the disk
-/// (MODEL.md §6). The audit behind the choice is `restitution validate` (paper/VALIDATION.md).
+/// Default: `WallSound`. In the audit of `restitution validate --full` (paper/VALIDATION.md;
+/// 400/2000 points, 3 disks) it and `scale:30` meet 3 of the paper's 4 clues (impacts complete,
+/// μ(3) and e(6) consistent within two standard errors), and its τc(0) = 11.1 R/c is the nearest
+/// to the formula's 6.0; `LatticeSound` gives τc ≈ 190 R/c and e ≈ 0.22 (the wall moves as fast
+/// as the impact) and `Literal` never completes an impact (supersonic in the disk; MODEL.md §6).
+/// At the paper's size it gives e rising past 1 and μ peaking near Ψ1 = 3 (paper/REPRODUCTION.md).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "String", into = "String")]
 pub enum UnitsReading {
