@@ -382,7 +382,7 @@ impl Contact {
         self.rebuild_bins(x);
         let reach = wall_top + self.cutoff;
         if self.form == ContactForm::SegmentSum {
-            return self.add_segment_sum_forces(x, y, fx, fy, reach);
+            return self.segment_sum(x, y, Some((fx, fy)), reach);
         }
         for idx in 0..self.disk_points.len() {
             let p = self.disk_points[idx] as usize;
@@ -414,13 +414,13 @@ impl Contact {
         stats
     }
 
-    /// [`ContactForm::SegmentSum`]: every segment within l_th of a point pushes it.
-    fn add_segment_sum_forces(
-        &mut self,
+    /// [`ContactForm::SegmentSum`]: every segment within l_th of a point pushes it. With
+    /// `forces` = None only the energy and the statistics are computed.
+    fn segment_sum(
+        &self,
         x: &[f64],
         y: &[f64],
-        fx: &mut [f64],
-        fy: &mut [f64],
+        mut forces: Option<(&mut [f64], &mut [f64])>,
         reach: f64,
     ) -> ContactStats {
         let mut stats = ContactStats::default();
@@ -448,8 +448,10 @@ impl Contact {
                 }
                 let dist = d2.sqrt();
                 let u = self.strength * (-self.decay * dist).exp();
-                let f = self.decay * u / dist;
-                push_pair(fx, fy, p, a, b, s, f * rx, f * ry);
+                if let Some((fx, fy)) = forces.as_mut() {
+                    let f = self.decay * u / dist;
+                    push_pair(fx, fy, p, a, b, s, f * rx, f * ry);
+                }
                 stats.energy += u;
                 stats.min_distance = stats.min_distance.min(dist);
                 touched = true;
@@ -468,8 +470,7 @@ impl Contact {
         }
         self.rebuild_bins(x);
         if self.form == ContactForm::SegmentSum {
-            let (mut fx, mut fy) = (vec![0.0; x.len()], vec![0.0; x.len()]);
-            return self.add_segment_sum_forces(x, y, &mut fx, &mut fy, f64::INFINITY);
+            return self.segment_sum(x, y, None, f64::INFINITY);
         }
         for idx in 0..self.disk_points.len() {
             let p = self.disk_points[idx] as usize;
