@@ -335,16 +335,29 @@ fn judge_one(c: &Claim, x: &ClaimInputs) -> ClaimResult {
             let ours =
                 format!("maximum of the running mean of {name}: {m:.3} ± {se:.3} at Ψ1 = {psi}");
             let inside = (window.0..=window.1).contains(&psi);
-            let verdict = match (interior, inside) {
-                (true, true) => Verdict::Reproduced,
-                (true, false) => Verdict::NotReproduced,
-                (false, _) => Verdict::Inconclusive,
+            // Best of the window against the maximum outside it: a window that stays
+            // significantly below the curve elsewhere holds no peak.
+            let curve = smoothed(&rows, get);
+            let in_window = curve
+                .iter()
+                .filter(|p| (window.0..=window.1).contains(&p.0))
+                .max_by(|a, b| a.1.total_cmp(&b.1))
+                .copied();
+            let below_elsewhere = in_window.is_some_and(|(_, mw, sw)| {
+                !inside && m - mw > SIGNIFICANCE_SE * (se * se + sw * sw).sqrt()
+            });
+            let verdict = match (interior, inside, below_elsewhere) {
+                (true, true, _) => Verdict::Reproduced,
+                (_, _, true) | (true, false, _) => Verdict::NotReproduced,
+                _ => Verdict::Inconclusive,
             };
-            let reason = if interior {
+            let reason = if interior && inside {
                 format!(
                     "significant interior maximum at Ψ1 = {psi}; window [{}, {}]",
                     window.0, window.1
                 )
+            } else if let (true, Some((pw, mw, sw))) = (below_elsewhere, in_window) {
+                format!("the window's best, {mw:.3} ± {sw:.3} at Ψ1 = {pw}, lies significantly below the maximum at Ψ1 = {psi}")
             } else {
                 "no maximum significantly above the value at the largest Ψ1".into()
             };
@@ -718,10 +731,17 @@ pub fn markdown_table(results: &[ClaimResult]) -> String {
     let mut s = String::from(
         "| claim | statement | paper | this project | verdict | why |\n|---|---|---|---|---|---|\n",
     );
+    // A `|` inside a cell (|J·t|, |x_c − x_a|) would end the cell.
+    let cell = |t: &str| t.replace('|', "\\|");
     for r in results {
         s.push_str(&format!(
             "| {} | {} | {} | {} | **{}** | {} |\n",
-            r.id, r.statement, r.paper, r.ours, r.verdict, r.reason
+            r.id,
+            cell(&r.statement),
+            cell(&r.paper),
+            cell(&r.ours),
+            r.verdict,
+            cell(&r.reason)
         ));
     }
     s
