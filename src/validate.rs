@@ -666,12 +666,7 @@ pub fn write_atomic(path: &Path, contents: &str) -> Result<(), ValidateError> {
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(err)?;
     }
-    let tmp = path.with_extension(format!(
-        "{}.tmp",
-        path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
-    std::fs::write(&tmp, contents).map_err(err)?;
-    std::fs::rename(&tmp, path).map_err(err)
+    crate::files::write_atomic(path, contents.as_bytes()).map_err(err)
 }
 
 /// Writes `VALIDATION.md` and `validation.json` under `dir`.
