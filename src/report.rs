@@ -135,6 +135,15 @@ pub struct ClaimInputs {
     pub speed: f64,
 }
 
+/// Reproduced when the rule's condition holds, not reproduced otherwise.
+fn holds(condition: bool) -> Verdict {
+    if condition {
+        Verdict::Reproduced
+    } else {
+        Verdict::NotReproduced
+    }
+}
+
 fn result(c: &Claim, paper: String, ours: String, verdict: Verdict, reason: String) -> ClaimResult {
     ClaimResult {
         id: c.id.clone(),
@@ -257,11 +266,7 @@ fn judge_constant(c: &Claim, m: Option<Measured>, digits: usize) -> ClaimResult 
     );
     let tol = AGREEMENT_SE * (pu * pu + m.sem() * m.sem()).sqrt();
     let miss = m.mean - pv;
-    let verdict = if miss.abs() <= tol {
-        Verdict::Reproduced
-    } else {
-        Verdict::NotReproduced
-    };
+    let verdict = holds(miss.abs() <= tol);
     result(
         c,
         paper_text(c),
@@ -395,11 +400,7 @@ fn judge_one(c: &Claim, x: &ClaimInputs) -> ClaimResult {
             };
             let mean_gap = gaps.iter().sum::<f64>() / gaps.len() as f64;
             let same_trend = ts.signum() == ss.signum();
-            let verdict = if same_trend && mean_gap > 0.0 && mean_gap <= 0.2 {
-                Verdict::Reproduced
-            } else {
-                Verdict::NotReproduced
-            };
+            let verdict = holds(same_trend && mean_gap > 0.0 && mean_gap <= 0.2);
             result(
                 c,
                 paper_text(c),
@@ -441,11 +442,7 @@ fn judge_one(c: &Claim, x: &ClaimInputs) -> ClaimResult {
                     eta.0, eta.1, beta.0, beta.1
                 )
             });
-            let verdict = if chi2 < 2.0 {
-                Verdict::Reproduced
-            } else {
-                Verdict::NotReproduced
-            };
+            let verdict = holds(chi2 < 2.0);
             result(
                 c,
                 paper_text(c),
@@ -527,10 +524,8 @@ fn judge_one(c: &Claim, x: &ClaimInputs) -> ClaimResult {
             let moved = ps.0 >= pm.0 + step;
             let verdict = if !(pm.1 && ps.1) {
                 Verdict::Inconclusive
-            } else if moved {
-                Verdict::Reproduced
             } else {
-                Verdict::NotReproduced
+                holds(moved)
             };
             result(
                 c,
@@ -615,11 +610,7 @@ fn judge_one(c: &Claim, x: &ClaimInputs) -> ClaimResult {
                     "largest |ω| ratio smooth/rough = {:.3} at Ψ1 = {}",
                     worst.1, worst.0
                 ),
-                if worst.1 < 0.1 {
-                    Verdict::Reproduced
-                } else {
-                    Verdict::NotReproduced
-                },
+                holds(worst.1 < 0.1),
                 "ratio below 0.1 at every common angle".into(),
             )
         }
@@ -640,11 +631,7 @@ fn judge_one(c: &Claim, x: &ClaimInputs) -> ClaimResult {
                 c,
                 paper_text(c),
                 format!("mean x_c − x_a = {m:.3} R over {} oblique angles", v.len()),
-                if (m - 0.55).abs() <= 0.1 {
-                    Verdict::Reproduced
-                } else {
-                    Verdict::NotReproduced
-                },
+                holds((m - 0.55).abs() <= 0.1),
                 "within 0.1 R of 0.55 R".into(),
             )
         }
@@ -661,7 +648,7 @@ fn judge_one(c: &Claim, x: &ClaimInputs) -> ClaimResult {
                 c,
                 paper_text(c),
                 format!("orders {o4:.2} (fourth-order scheme) and {o2:.2} (Verlet); largest impact energy error {w:.1e}"),
-                if ok { Verdict::Reproduced } else { Verdict::NotReproduced },
+                holds(ok),
                 "orders 4 ± 0.3 and 2 ± 0.2, energy error below 1e-5".into(),
             )
         }
@@ -679,11 +666,7 @@ fn judge_one(c: &Claim, x: &ClaimInputs) -> ClaimResult {
                 c,
                 format!("{formula:.2} R/c at v_n = {}c", x.speed),
                 format!("τc = {:.2} R/c", r.tau_c_mean),
-                if rel.abs() <= 0.2 {
-                    Verdict::Reproduced
-                } else {
-                    Verdict::NotReproduced
-                },
+                holds(rel.abs() <= 0.2),
                 format!("{:+.0}% from the formula; 20% allowed", 100.0 * rel),
             )
         }
@@ -705,11 +688,7 @@ fn judge_one(c: &Claim, x: &ClaimInputs) -> ClaimResult {
                     r.e_sem(),
                     r.n
                 ),
-                if (r.e_mean - 0.95).abs() <= tol {
-                    Verdict::Reproduced
-                } else {
-                    Verdict::NotReproduced
-                },
+                holds((r.e_mean - 0.95).abs() <= tol),
                 format!(
                     "|e(0) − 0.95| = {:.3}, tolerance {tol:.3}",
                     (r.e_mean - 0.95).abs()
