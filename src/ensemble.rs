@@ -1023,7 +1023,10 @@ pub fn sweep(
         .copied()
         .filter(|p| !done.contains(p))
         .collect();
-    // Disk-major order: an interrupted run has the same disks at every angle.
+    // Disk-major order: an interrupted run has the first disks at every angle. The workers
+    // take pairs one at a time in this order (`par_bridge`); splitting the list instead
+    // (`par_iter`) would hand each thread a block, so a partial run would hold disks 0, 1, …
+    // and 50, 51, … rather than the first ones.
     pending.sort_by_key(|&p| {
         let pair = spec.pair(p);
         (pair.disk, pair.psi_index)
@@ -1071,18 +1074,15 @@ pub fn sweep(
             Ok(())
         });
         pool.install(|| {
-            pending
-                .par_iter()
-                .with_max_len(1)
-                .for_each_with(tx, |tx, &p| {
-                    if abort.load(Ordering::Relaxed) {
-                        return;
-                    }
-                    let record = run_pair(spec, spec.pair(p));
-                    if tx.send(record).is_err() {
-                        abort.store(true, Ordering::Relaxed);
-                    }
-                });
+            pending.iter().par_bridge().for_each_with(tx, |tx, &p| {
+                if abort.load(Ordering::Relaxed) {
+                    return;
+                }
+                let record = run_pair(spec, spec.pair(p));
+                if tx.send(record).is_err() {
+                    abort.store(true, Ordering::Relaxed);
+                }
+            });
         });
         writer.join().expect("the writer thread does not panic")
     });

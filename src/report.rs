@@ -497,10 +497,11 @@ fn judge_one(c: &Claim, x: &ClaimInputs) -> ClaimResult {
                 c,
                 paper_text(c),
                 format!(
-                    "max e = {:.3} ± {:.3} at Ψ1 = {}",
+                    "max e = {:.3} ± {:.3} at Ψ1 = {} (angles with at least 2 finished impacts: Ψ1 ≤ {})",
                     w.e_mean,
                     w.e_sem(),
-                    w.psi1
+                    w.psi1,
+                    rows.iter().map(|r| r.psi1).fold(0.0, f64::max)
                 ),
                 if exceeds {
                     Verdict::NotReproduced
@@ -527,10 +528,19 @@ fn judge_one(c: &Claim, x: &ClaimInputs) -> ClaimResult {
             } else {
                 holds(moved)
             };
+            // A maximum at the last angle is no peak: say which curve lacks one, since a
+            // peak cannot be seen to move when either curve only rises.
+            let peak_text = |p: (f64, bool, f64, f64)| {
+                if p.1 {
+                    format!("peak at Ψ1 = {}", p.0)
+                } else {
+                    format!("no significant peak (largest running mean at Ψ1 = {})", p.0)
+                }
+            };
             result(
                 c,
                 paper_text(c),
-                format!("peak at Ψ1 = {} (0.1c) and {} (0.01c)", pm.0, ps.0),
+                format!("0.1c: {}; 0.01c: {}", peak_text(pm), peak_text(ps)),
                 verdict,
                 format!(
                     "both peaks significant: {}; moved by a grid step: {moved}",
@@ -572,9 +582,16 @@ fn judge_one(c: &Claim, x: &ClaimInputs) -> ClaimResult {
                 c,
                 paper_text(c),
                 format!(
-                    "mean |Δe| = {mean_diff:.3} over {} angles; fits agree: {}",
+                    "mean |Δe| = {mean_diff:.3} over {} angles; fits agree: {}{}",
                     diffs.len(),
-                    fits_agree.map_or("not fitted".into(), |b| b.to_string())
+                    fits_agree.map_or("not fitted".into(), |b| b.to_string()),
+                    match (x.mu_fit_main, x.mu_fit_small) {
+                        (Some(a), Some(b)) => format!(
+                            " (η0ρR {:.3} ± {:.3} small vs {:.3} ± {:.3} main; β {:.3} ± {:.3} vs {:.3} ± {:.3})",
+                            b[0].0, b[0].1, a[0].0, a[0].1, b[1].0, b[1].1, a[1].0, a[1].1
+                        ),
+                        _ => String::new(),
+                    }
                 ),
                 verdict,
                 "mean |Δe| < 0.2 and eq. (11) parameters within 3 combined SE".into(),

@@ -127,16 +127,9 @@ pub fn angle_stats(dir: &Path) -> Result<RunStats, EnsembleError> {
     Ok((s.spec, rows, failed))
 }
 
-/// Run directory of a variant: `paper/results/<name>`, or with `--reuse` and none there, the
-/// reduced pilot run `paper/results/pilot-<name>` (fewer angles and disks, recorded in its spec).
-fn variant_dir(name: &str, run_now: bool) -> PathBuf {
-    let full = PathBuf::from(format!("paper/results/{name}"));
-    let pilot = PathBuf::from(format!("paper/results/pilot-{name}"));
-    if run_now || full.join("run.json").exists() || !pilot.join("run.json").exists() {
-        full
-    } else {
-        pilot
-    }
+/// Run directory of a preset's paper-size sweep: `paper/results/<name>`.
+fn variant_dir(name: &str) -> PathBuf {
+    PathBuf::from(format!("paper/results/{name}"))
 }
 
 fn sweep_preset(name: &str, dir: &Path, opts: &ReproduceOptions) -> Result<(), ReproduceError> {
@@ -191,7 +184,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         source,
     })?;
     let (main_name, main_dir) = if opts.full {
-        ("main".to_string(), PathBuf::from("paper/results/main"))
+        ("main".to_string(), variant_dir("main"))
     } else {
         ("quick".to_string(), opts.out.join("runs/quick"))
     };
@@ -206,7 +199,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
     let mut variant_rows: BTreeMap<&str, Vec<AngleStats>> = BTreeMap::new();
     if opts.full {
         for name in VARIANTS {
-            let dir = variant_dir(name, run_now);
+            let dir = variant_dir(name);
             if run_now {
                 sweep_preset(name, &dir, opts)?;
             }
@@ -237,7 +230,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
             )?;
             fit = Some(r);
         }
-        let small_dir = variant_dir("small", run_now);
+        let small_dir = variant_dir("small");
         if opts.full && small_dir.join("run.json").exists() {
             let input = refit::fit_input(&small_dir)?;
             if input.points.len() > 3 {
@@ -425,13 +418,14 @@ pub fn markdown(r: &Reproduction) -> String {
     for p in &r.sweeps {
         let _ = writeln!(
             s,
-            "## Sweep `{}` ({}/{} points, {} disks × {} angles; {} impacts finished; failures: {})\n\nRun directory: `{}`.\n",
+            "## Sweep `{}` ({}/{} points, {} disks × {} angles; {} of {} impacts finished; failures: {})\n\nRun directory: `{}`.\n",
             p.preset,
             p.points[0],
             p.points[1],
             p.disks,
             p.angles,
             p.finished,
+            p.disks * p.angles,
             if p.failed.is_empty() { "none".to_string() } else { format!("{:?}", p.failed) },
             p.dir
         );
@@ -439,17 +433,25 @@ pub fn markdown(r: &Reproduction) -> String {
         for a in &p.rows {
             let _ = writeln!(
                 s,
-                "| {} | {} | {} ± {} | {} ± {} | {} | {} | {} | {:.1e} |",
+                "| {} | {} | {} ± {} | {} ± {} | {} | {} | {} | {} |",
                 a.psi1,
                 a.n,
                 fmt(a.e_mean, 3),
                 fmt(a.e_sd, 3),
                 fmt(a.mu_mean, 3),
                 fmt(a.mu_sd, 3),
-                fmt(a.omega_abs_mean, 4),
+                if a.n == 0 {
+                    "–".into()
+                } else {
+                    fmt(a.omega_abs_mean, 4)
+                },
                 fmt(a.tau_c_mean, 2),
                 a.xc_xa_mean.map_or("–".into(), |v| fmt(v, 3)),
-                a.energy_error_max
+                if a.n == 0 {
+                    "–".into()
+                } else {
+                    format!("{:.1e}", a.energy_error_max)
+                }
             );
         }
         let _ = writeln!(s);

@@ -363,3 +363,27 @@ fn a_real_kill_of_the_binary_resumes_to_the_identical_table() {
     let recs = read_records(&out, &spec(None)).unwrap();
     assert_eq!((recs.records.len(), recs.duplicates), (9, 0));
 }
+
+#[test]
+fn workers_take_disks_in_order_so_a_partial_run_holds_the_first_disks() {
+    let disks = 12;
+    let spec = RunSpec::new(tiny_params(), vec![0.0], disks, SEED_BASE, None, None).unwrap();
+    let dir = tempdir().join("order");
+    let threads = 2;
+    sweep(&spec, &dir, &quiet(threads)).unwrap();
+    let text = std::fs::read_to_string(dir.join(RECORDS_FILE)).unwrap();
+    let order: Vec<usize> = text
+        .lines()
+        .map(|l| {
+            serde_json::from_str::<serde_json::Value>(l).unwrap()["disk"]
+                .as_u64()
+                .unwrap() as usize
+        })
+        .collect();
+    assert_eq!(order.len(), disks);
+    // The k-th record written is one of the first k + threads disks: a kill after k records
+    // leaves disks 0, 1, … done, not two separate blocks.
+    for (k, &disk) in order.iter().enumerate() {
+        assert!(disk < k + threads, "record {k} is disk {disk}: {order:?}");
+    }
+}

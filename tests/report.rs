@@ -98,3 +98,110 @@ fn constants_are_judged_against_the_papers_uncertainty() {
     assert_eq!(v[0].verdict, Verdict::Reproduced);
     assert_eq!(v[1].verdict, Verdict::NotReproduced);
 }
+
+/// e(Ψ1) with a Gaussian peak of height 0.4 at `at` over a base of 0.9.
+fn peaked_at(at: f64) -> Vec<AngleStats> {
+    (0..=20)
+        .map(|k| {
+            let p = 0.5 * k as f64;
+            row(p, 0.9 + 0.4 * (-(p - at).powi(2) / 8.0).exp(), 0.05)
+        })
+        .collect()
+}
+
+#[test]
+fn the_variant_claims_follow_their_rules() {
+    // C8: flat at 0.9 up to Ψ1 = 4, then above 1 from 4.5 on.
+    let hard: Vec<AngleStats> = (0..=20)
+        .map(|k| {
+            let p = 0.5 * k as f64;
+            row(p, if p < 4.5 { 0.9 } else { 1.3 }, 0.05)
+        })
+        .collect();
+    // C8 fails when e climbs from the start.
+    let climbing: Vec<AngleStats> = (0..=20)
+        .map(|k| row(0.5 * k as f64, 0.8 + 0.1 * k as f64, 0.05))
+        .collect();
+    // C12: a tenth of the rough run's spin fails, a twentieth passes.
+    let spin = |s: f64| -> Vec<AngleStats> {
+        paper_like()
+            .into_iter()
+            .map(|mut r| {
+                r.omega_abs_mean *= s;
+                r
+            })
+            .collect()
+    };
+    let judged =
+        |inputs: ClaimInputs, id: &str| judge(&inputs).into_iter().find(|r| r.id == id).unwrap();
+    let with = |f: fn(&mut ClaimInputs, Vec<AngleStats>), v: Vec<AngleStats>| {
+        let mut x = ClaimInputs {
+            main: Some(peaked_at(6.0)),
+            speed: 0.1,
+            ..ClaimInputs::default()
+        };
+        f(&mut x, v);
+        x
+    };
+    let hard_wall = |x: &mut ClaimInputs, v| x.hard_wall = Some(v);
+    let fixed_vn = |x: &mut ClaimInputs, v| x.fixed_vn = Some(v);
+    let slow = |x: &mut ClaimInputs, v| x.slow = Some(v);
+    let smooth = |x: &mut ClaimInputs, v| x.smooth = Some(v);
+
+    assert_eq!(
+        judged(with(hard_wall, hard), "C8").verdict,
+        Verdict::Reproduced
+    );
+    assert_eq!(
+        judged(with(hard_wall, climbing.clone()), "C8").verdict,
+        Verdict::NotReproduced
+    );
+    assert_eq!(
+        judged(
+            with(
+                fixed_vn,
+                peaked_at(6.0)
+                    .iter()
+                    .map(|r| row(r.psi1, 0.9, 0.1))
+                    .collect()
+            ),
+            "C9"
+        )
+        .verdict,
+        Verdict::Reproduced
+    );
+    assert_eq!(
+        judged(with(fixed_vn, climbing), "C9").verdict,
+        Verdict::NotReproduced
+    );
+    // C10: a peak at 8 at 0.01c against one at 6 moved; one at 6 did not.
+    assert_eq!(
+        judged(with(slow, peaked_at(8.0)), "C10").verdict,
+        Verdict::Reproduced
+    );
+    assert_eq!(
+        judged(with(slow, peaked_at(6.0)), "C10").verdict,
+        Verdict::NotReproduced
+    );
+    // A main run that only rises has no peak to move: undecidable, and the report says why.
+    let rising: Vec<AngleStats> = (0..=20)
+        .map(|k| row(0.5 * k as f64, 0.8 + 0.02 * k as f64, 0.05))
+        .collect();
+    let mut x = with(slow, peaked_at(8.0));
+    x.main = Some(rising);
+    let c10 = judged(x, "C10");
+    assert_eq!(c10.verdict, Verdict::Inconclusive);
+    assert!(
+        c10.ours.contains("0.1c: no significant peak"),
+        "{}",
+        c10.ours
+    );
+    assert_eq!(
+        judged(with(smooth, spin(0.05)), "C12").verdict,
+        Verdict::Reproduced
+    );
+    assert_eq!(
+        judged(with(smooth, spin(0.15)), "C12").verdict,
+        Verdict::NotReproduced
+    );
+}
