@@ -109,6 +109,13 @@ fn peaked_at(at: f64) -> Vec<AngleStats> {
         .collect()
 }
 
+/// e(Ψ1) rising linearly: `e0` at Ψ1 = 0, `per_step` more at each step of 0.5.
+fn rising_line(e0: f64, per_step: f64) -> Vec<AngleStats> {
+    (0..=20)
+        .map(|k| row(0.5 * k as f64, e0 + per_step * k as f64, 0.05))
+        .collect()
+}
+
 #[test]
 fn the_variant_claims_follow_their_rules() {
     // C8: flat at 0.9 up to Ψ1 = 4, then above 1 from 4.5 on.
@@ -119,9 +126,7 @@ fn the_variant_claims_follow_their_rules() {
         })
         .collect();
     // C8 fails when e climbs from the start.
-    let climbing: Vec<AngleStats> = (0..=20)
-        .map(|k| row(0.5 * k as f64, 0.8 + 0.1 * k as f64, 0.05))
-        .collect();
+    let climbing = rising_line(0.8, 0.1);
     // C12: a tenth of the rough run's spin fails, a twentieth passes.
     let spin = |s: f64| -> Vec<AngleStats> {
         paper_like()
@@ -184,11 +189,8 @@ fn the_variant_claims_follow_their_rules() {
         Verdict::NotReproduced
     );
     // A main run that only rises has no peak to move: undecidable, and the report says why.
-    let rising: Vec<AngleStats> = (0..=20)
-        .map(|k| row(0.5 * k as f64, 0.8 + 0.02 * k as f64, 0.05))
-        .collect();
     let mut x = with(slow, peaked_at(8.0));
-    x.main = Some(rising);
+    x.main = Some(rising_line(0.8, 0.02));
     let c10 = judged(x, "C10");
     assert_eq!(c10.verdict, Verdict::Inconclusive);
     assert!(
