@@ -2,12 +2,12 @@
 //! fourth-order step. Run: `cargo bench --bench forces`. Springs per second = springs / time.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use restitution::impact::prepare;
-use restitution::integrator::Scheme;
-use restitution::params::{IntegratorKind, ModelParams, UnitsReading};
+use restitution::model::impact::prepare;
+use restitution::model::integrator::Scheme;
+use restitution::model::params::{IntegratorKind, ModelParams, UnitsReading};
 use std::hint::black_box;
 
-fn paper_system() -> restitution::system::System {
+fn paper_system() -> restitution::model::system::System {
     let params = ModelParams {
         reading: UnitsReading::WallSound,
         ..ModelParams::default()

@@ -2,29 +2,19 @@
 //! coefficient of normal restitution in the oblique impact", Phys. Rev. Lett. 93, 154301 (2004),
 //! DOI 10.1103/PhysRevLett.93.154301.
 //!
-//! Data flow, one module a stage: [`params`] → [`lattice`] → [`system`] → [`forces`] →
-//! [`integrator`] → [`impact`] → [`ensemble`] → [`summary`] → [`theory`] → [`fit`] → [`report`];
-//! [`presets`] names the paper's sweeps, [`plot`] draws Figs. 2 and 4. The validation stages
-//! ([`elastic`], [`conservation`], [`audit`]) check the model against the paper; [`validate`] runs
-//! them and writes the report; [`reproduce`] runs everything and judges the claims.
+//! Data flow, one folder a stage, one way: [`model`] (parameters → lattice → system → forces →
+//! integrator → one impact) → [`ensemble`] (sweeps of many impacts, their records and per-angle
+//! statistics) → [`theory`] (the paper's equations and the fits of their parameters) →
+//! [`claims`] (the verdict on each claim, and the reproduction that runs every stage).
+//! Beside them: [`validation`] checks the model against the paper (elastic constants, energy
+//! conservation, integrator order, the units reading); [`plot`] draws Figs. 2 and 4 and the
+//! collision picture; [`files`] writes output files atomically.
+//! The command line lives in the binary (`src/main.rs`); the library holds no argument parsing.
 
-pub mod audit;
-pub mod conservation;
-pub mod elastic;
+pub mod claims;
 pub mod ensemble;
 pub mod files;
-pub mod fit;
-pub mod forces;
-pub mod impact;
-pub mod integrator;
-pub mod lattice;
-pub mod params;
+pub mod model;
 pub mod plot;
-pub mod presets;
-pub mod refit;
-pub mod report;
-pub mod reproduce;
-pub mod summary;
-pub mod system;
 pub mod theory;
-pub mod validate;
+pub mod validation;

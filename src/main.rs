@@ -3,11 +3,14 @@
 //! m c²/R². Errors print one sentence and exit with status 2 (bad input) or 1 (a run failed).
 
 use clap::{Parser, Subcommand};
-use restitution::impact::{run_impact_with, ImpactError, RunOptions};
-use restitution::params::{ModelParams, UnitsReading};
-use restitution::{ensemble, plot, summary};
+use restitution::ensemble::{self, summary};
+use restitution::model::impact::{run_impact_with, ImpactError, RunOptions};
+use restitution::model::params::{ModelParams, UnitsReading};
+use restitution::plot;
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+mod cli;
 
 #[derive(Parser)]
 #[command(
@@ -70,13 +73,13 @@ enum Command {
         picture: Option<PathBuf>,
     },
     /// Run every (Ψ1, disk) pair of a sweep in parallel; resumes an interrupted run.
-    Sweep(ensemble::SweepArgs),
+    Sweep(cli::ensemble::SweepArgs),
     /// Join run directories of one sweep (e.g. shards) into one.
-    Merge(ensemble::MergeArgs),
+    Merge(cli::ensemble::MergeArgs),
     /// Per-angle mean, sd, standard error and count of e, μ, ω, τc, slide, energy error.
-    Summarize(summary::SummarizeArgs),
+    Summarize(cli::ensemble::SummarizeArgs),
     /// Draw Fig. 2 (e vs Ψ1) and Fig. 4 (μ vs Ψ1) as SVG and PNG.
-    Plot(plot::PlotArgs),
+    Plot(cli::plot::PlotArgs),
     /// Refit eq. (11) (η0ρR, β) and eqs. (4)-(9) (e_α) to a sweep or to your own CSV, and write
     /// the theory curves for Figs. 2 and 4.
     Fit(FitArgs),
@@ -176,10 +179,10 @@ fn main() -> ExitCode {
 }
 
 fn run_fit(args: FitArgs) -> Result<(), Failure> {
-    use restitution::refit;
+    use restitution::theory::refit;
     let (points, samples, speed, default_out) = match (&args.run, &args.input) {
         (_, Some(csv)) => {
-            let points = restitution::fit::read_points_csv(csv)
+            let points = restitution::theory::fit::table::read_points_csv(csv)
                 .map_err(|e| Failure::Input(e.to_string()))?;
             let dir = csv
                 .parent()
@@ -268,7 +271,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Fit(args) => run_fit(args),
         Command::Validate { full, json, out } => {
-            restitution::validate::run_command(&restitution::validate::ValidateOptions {
+            cli::validate::run(&cli::validate::ValidateOptions {
                 full,
                 json,
                 out_dir: out,
@@ -284,7 +287,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             threads,
             quiet,
         } => {
-            use restitution::reproduce::{self, ReproduceOptions};
+            use restitution::claims::reproduce::{self, ReproduceOptions};
             let opts = ReproduceOptions {
                 full,
                 reuse,
@@ -294,7 +297,10 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 quiet,
             };
             let rep = reproduce::reproduce(&opts).map_err(|e| Failure::Run(e.to_string()))?;
-            print!("{}", restitution::report::markdown_table(&rep.claims));
+            print!(
+                "{}",
+                restitution::claims::report::markdown_table(&rep.claims)
+            );
             println!("report: {}", opts.out.join("REPRODUCTION.md").display());
             Ok(())
         }
@@ -376,24 +382,33 @@ fn run(cli: Cli) -> Result<(), Failure> {
             Ok(())
         }
         Command::Sweep(args) => {
-            let report = ensemble::sweep_command(&args).map_err(ensemble_failure)?;
+            let spec = args.request().spec().map_err(ensemble_failure)?;
+            let options = ensemble::run::SweepOptions {
+                threads: args.threads,
+                quiet: args.quiet,
+            };
+            let report =
+                ensemble::run::sweep(&spec, &args.out, &options).map_err(ensemble_failure)?;
             println!("{report}");
             Ok(())
         }
         Command::Merge(args) => {
-            let report = ensemble::merge_command(&args).map_err(ensemble_failure)?;
+            let report =
+                ensemble::merge::merge(&args.inputs, &args.out).map_err(ensemble_failure)?;
             println!("{report}");
             Ok(())
         }
         Command::Summarize(args) => {
             print!(
                 "{}",
-                summary::summarize_command(&args).map_err(ensemble_failure)?
+                summary::summarize_dir(&args.dir, args.json).map_err(ensemble_failure)?
             );
             Ok(())
         }
         Command::Plot(args) => {
-            for file in plot::plot_command(&args).map_err(plot_failure)? {
+            let files = plot::figures(&args.dir, args.theory.as_deref(), args.out.as_deref())
+                .map_err(plot_failure)?;
+            for file in files {
                 println!("{}", file.display());
             }
             Ok(())

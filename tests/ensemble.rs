@@ -5,11 +5,12 @@
 //! an impact) at Ψ1 ∈ {0, 1, 2} with 3 disks: the table mixes successful impacts and typed
 //! failures (slid-off at Ψ1 = 2), so both kinds of record go through every path.
 
-use restitution::ensemble::{
-    merge, read_records, sweep, EnsembleError, RunSpec, Shard, SweepOptions, RECORDS_FILE,
-    RESULTS_FILE, SPEC_JSON, SPEC_TOML,
-};
-use restitution::params::{ModelParams, UnitsReading};
+use restitution::ensemble::merge::merge;
+use restitution::ensemble::records::read_records;
+use restitution::ensemble::run::{sweep, SweepOptions};
+use restitution::ensemble::spec::{RunSpec, Shard};
+use restitution::ensemble::{EnsembleError, RECORDS_FILE, RESULTS_FILE, SPEC_JSON, SPEC_TOML};
+use restitution::model::params::{ModelParams, UnitsReading};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;

@@ -6,7 +6,10 @@ use proptest::test_runner::{FileFailurePersistence, RngSeed};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::Distribution;
-use restitution::fit::*;
+use restitution::theory::fit::bootstrap::*;
+use restitution::theory::fit::lsq::*;
+use restitution::theory::fit::table::*;
+use restitution::theory::fit::*;
 use restitution::theory::*;
 use std::io::Write;
 

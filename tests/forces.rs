@@ -2,8 +2,8 @@
 //! claims to be conservative, checked against central finite differences.
 
 use proptest::prelude::*;
-use restitution::forces::{Contact, SpringSet};
-use restitution::params::ContactForm;
+use restitution::model::forces::{Contact, SpringSet};
+use restitution::model::params::ContactForm;
 
 /// Central differences with step h have error O(h²·E''') plus round-off O(ε E / h); with
 /// h = 1e-7 R and forces of order 1–10⁴ this bounds the relative mismatch well below 1e-5.

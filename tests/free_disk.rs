@@ -4,10 +4,10 @@
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use restitution::integrator::Scheme;
-use restitution::lattice::Lattice;
-use restitution::params::{IntegratorKind, ModelParams, UnitsReading};
-use restitution::system::System;
+use restitution::model::integrator::Scheme;
+use restitution::model::lattice::Lattice;
+use restitution::model::params::{IntegratorKind, ModelParams, UnitsReading};
+use restitution::model::system::System;
 
 /// Sums of ~10³ terms of size ~1 accumulate round-off of order 10⁻¹³ over 2000 steps.
 const CONSERVATION_TOL: f64 = 1e-10;

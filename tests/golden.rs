@@ -4,9 +4,9 @@
 //! the report be traced to a command; a deliberate change of the physics regenerates this
 //! snapshot (`INSTA_UPDATE=always cargo test --test golden`) and the report.
 
-use restitution::impact::prepare;
-use restitution::integrator::Scheme;
-use restitution::params::ModelParams;
+use restitution::model::impact::prepare;
+use restitution::model::integrator::Scheme;
+use restitution::model::params::ModelParams;
 use sha2::{Digest, Sha256};
 
 #[test]

@@ -2,8 +2,8 @@
 //! dissipation, energy is conserved to the bound, runs are reproducible bit for bit, and the
 //! paper's literal (non-gradient) contact force is shown to drift.
 
-use restitution::impact::{run_impact, ImpactError, ImpactOutcome};
-use restitution::params::{ContactForm, ModelParams, UnitsReading};
+use restitution::model::impact::{run_impact, ImpactError, ImpactOutcome};
+use restitution::model::params::{ContactForm, ModelParams, UnitsReading};
 
 fn reduced(reading: UnitsReading, form: ContactForm) -> ModelParams {
     ModelParams {
@@ -118,10 +118,14 @@ fn bad_input_is_refused_before_running() {
 /// reading the unit is fixed by the paper's main ratio 10⁻², so k_d is the main run's.
 #[test]
 fn the_hard_wall_variant_keeps_the_disk() {
-    let main = restitution::presets::preset("main").unwrap().params();
-    let hard = restitution::presets::preset("hard-wall").unwrap().params();
-    let (_, a) = restitution::impact::prepare(&main, 1.0, 1).unwrap();
-    let (_, b) = restitution::impact::prepare(&hard, 1.0, 1).unwrap();
+    let main = restitution::ensemble::presets::preset("main")
+        .unwrap()
+        .params();
+    let hard = restitution::ensemble::presets::preset("hard-wall")
+        .unwrap()
+        .params();
+    let (_, a) = restitution::model::impact::prepare(&main, 1.0, 1).unwrap();
+    let (_, b) = restitution::model::impact::prepare(&hard, 1.0, 1).unwrap();
     assert_eq!(a.disk_springs.ka, b.disk_springs.ka);
     assert!((b.wall_springs.ka / b.disk_springs.ka - 10.0).abs() < 1e-12);
     assert!((a.wall_springs.ka / a.disk_springs.ka - 0.01).abs() < 1e-15);

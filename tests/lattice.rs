@@ -1,7 +1,7 @@
 //! The random lattices: a proper triangulation of each body, reproducible from its seed.
 
-use restitution::lattice::{Body, Lattice};
-use restitution::params::{ModelParams, Placement};
+use restitution::model::lattice::{Body, Lattice};
+use restitution::model::params::{ModelParams, Placement};
 
 fn small() -> ModelParams {
     ModelParams {

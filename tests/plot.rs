@@ -1,8 +1,8 @@
 //! Pictures are drawn with the bundled font (no system font needed): the collision picture of a
 //! tiny impact and the figures with a theory curve read from CSV.
 
-use restitution::impact::{run_impact_with, RunOptions};
-use restitution::params::{ModelParams, UnitsReading};
+use restitution::model::impact::{run_impact_with, RunOptions};
+use restitution::model::params::{ModelParams, UnitsReading};
 use restitution::plot::{collision_picture, read_theory};
 
 fn tiny() -> ModelParams {

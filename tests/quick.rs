@@ -2,9 +2,10 @@
 //! units reading) runs end to end: sweep, summary, Figs. 2 and 4. Its rounded summary is a
 //! regression snapshot, not validation: three disks are far too few for the paper's claims.
 
-use restitution::ensemble::{sweep, RunSpec, SweepOptions};
-use restitution::presets::preset;
-use restitution::summary;
+use restitution::ensemble::presets::preset;
+use restitution::ensemble::run::{sweep, SweepOptions};
+use restitution::ensemble::spec::RunSpec;
+use restitution::ensemble::summary;
 
 /// e and μ are rounded to 3 decimals: far above the last-bit differences a compiler or libm
 /// change can make, far below the changes in e(Ψ1) a physics change makes.
@@ -65,8 +66,8 @@ fn quick_preset_summary_and_figures() {
 
     // The fits and the verdicts on the quick run (no validation inputs: C1, C2, C14 are
     // inconclusive here). Fitted values to 3 decimals, as e and μ.
-    let input = restitution::refit::fit_input(&run).unwrap();
-    let fit = restitution::refit::refit(
+    let input = restitution::theory::refit::fit_input(&run).unwrap();
+    let fit = restitution::theory::refit::refit(
         &input.points,
         None,
         restitution::theory::NU_PAPER,
@@ -78,8 +79,8 @@ fn quick_preset_summary_and_figures() {
         "{}",
         fit.mu_fit.termination
     );
-    let (_, stats, _) = restitution::reproduce::angle_stats(&run).unwrap();
-    let verdicts = restitution::report::judge(&restitution::report::ClaimInputs {
+    let (_, stats, _) = restitution::claims::reproduce::angle_stats(&run).unwrap();
+    let verdicts = restitution::claims::judge::judge(&restitution::claims::ledger::ClaimInputs {
         main: Some(stats),
         speed: spec.params.speed,
         ..Default::default()

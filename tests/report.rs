@@ -1,7 +1,8 @@
 //! The claims report judges by the ledger's rules: every claim C1–C16 has an entry and a rule,
 //! missing evidence is inconclusive, and synthetic sweeps get the verdicts the rules imply.
 
-use restitution::report::{claims, judge, AngleStats, ClaimInputs, Measured, Verdict};
+use restitution::claims::judge::judge;
+use restitution::claims::ledger::{claims, AngleStats, ClaimInputs, Measured, Verdict};
 
 fn row(psi1: f64, e: f64, mu: f64) -> AngleStats {
     AngleStats {

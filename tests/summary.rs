@@ -2,9 +2,10 @@
 //! error sd/√n and counts; failed impacts are counted per status and listed, missing pairs
 //! counted, nothing silently dropped.
 
-use restitution::ensemble::{FailureInfo, ImpactRecord, Observables, RunSpec};
-use restitution::params::ModelParams;
-use restitution::summary::{summarize_records, summary_csv, summary_json};
+use restitution::ensemble::records::{FailureInfo, ImpactRecord, Observables};
+use restitution::ensemble::spec::RunSpec;
+use restitution::ensemble::summary::{summarize_records, summary_csv, summary_json};
+use restitution::model::params::ModelParams;
 
 /// Statistics of a handful of exact decimal values agree to a few ulps of the values.
 const STAT_TOLERANCE: f64 = 1e-14;

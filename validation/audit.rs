@@ -2,12 +2,12 @@
 //! lattice against the continuum value, the τc formula, a tiny audit whose table and choice are
 //! computed, and a smoke run of the whole report.
 
-use restitution::audit::{
+use restitution::model::params::{ContactForm, ModelParams, UnitsReading};
+use restitution::validation::audit::{
     pulse_sound_speed, run_audit, sound_speed, tau_c_formula, AuditSpec, Variant,
 };
-use restitution::elastic::Specimen;
-use restitution::params::{ContactForm, ModelParams, UnitsReading};
-use restitution::validate::{json_summary, run_validation, write_report, Plan};
+use restitution::validation::elastic::Specimen;
+use restitution::validation::validate::{json_summary, run_validation, write_report, Plan};
 
 /// The pulse front is timed at half height between two stations; lattice dispersion and the
 /// finite band shift it by a few percent.
@@ -143,8 +143,8 @@ fn smoke_report_has_the_summary_keys_and_is_written_atomically() {
 /// threshold count as meeting it, so the tie goes to the τc nearest the formula.
 #[test]
 fn clues_on_means_allow_for_their_standard_errors() {
-    use restitution::audit::{choose_reading, AuditLine};
-    use restitution::elastic::Stat;
+    use restitution::validation::audit::{choose_reading, AuditLine};
+    use restitution::validation::elastic::Stat;
     let spec = AuditSpec::standard(400, 2000, 3);
     let stat = |mean: f64| {
         Some(Stat {

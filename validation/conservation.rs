@@ -2,12 +2,12 @@
 //! |H - H0|/H0 = O(Δτ^p) with no secular drift on the smooth spring network, and the smooth
 //! (segment-sum) contact keeps it at the level of the cutoff jumps.
 
-use restitution::conservation::{
+use restitution::model::lattice::Lattice;
+use restitution::model::params::{ContactForm, IntegratorKind, ModelParams, UnitsReading};
+use restitution::validation::conservation::{
     disk_omega_max, drift_study, impact_energy, log_log_slope, order_study, Network, OrderSpec,
     TraceEnd,
 };
-use restitution::lattice::Lattice;
-use restitution::params::{ContactForm, IntegratorKind, ModelParams, UnitsReading};
 
 /// Fourth-order slope band: the fit spans a factor 8 in Δτ in the asymptotic range.
 const FOURTH_ORDER_BAND: f64 = 0.3;

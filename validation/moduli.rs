@@ -1,11 +1,11 @@
 //! Elastic constants by stretching (MODEL.md §7, claims C1, C2): the laws the measurement must
 //! obey before its numbers are compared with the paper's.
 
-use restitution::elastic::{
+use restitution::model::params::ModelParams;
+use restitution::validation::elastic::{
     affine_fit, linear_moduli, relaxed_moduli, solve_constrained, survey, Protocol, SparseMatrix,
     Specimen, SurveySpec,
 };
-use restitution::params::ModelParams;
 
 /// The linear solve stops at a relative residual of 1e-10, so an exact law holds to ~1e-8.
 const EXACT_TOLERANCE: f64 = 1e-7;

@@ -1,13 +1,13 @@
 //! Refitting the phenomenological parameters on a sweep or on a user's own table: the stage
 //! between the ensemble statistics and the claims report.
 //!
-//! Fits eq. (11) (η0ρR, β) to μ(Ψ1) and eqs. (4)–(9) (e_α) to e(Ψ1) with [`crate::fit`], under
+//! Fits eq. (11) (η0ρR, β) to μ(Ψ1) and eqs. (4)–(9) (e_α) to e(Ψ1) with [`crate::theory::fit`], under
 //! the derived sign of tan α (and, for comparison, the printed one), and writes the theory curves
 //! Ψ1 ∈ [0, 10] for Figs. 2 and 4: with the fitted parameters and with the paper's
 //! (β = 0.21, η0ρR = 0.18, e_α = 0.95), the μ fed to eqs. (4)–(9) and the e fed to eq. (11) being
 //! natural cubic splines through the data.
 
-use crate::fit::{self, AnglePoint, DiskSample, EFit, FitError, MuFit};
+use crate::theory::fit::{self, AnglePoint, DiskSample, EFit, FitError, MuFit};
 use crate::theory::{self, CubicSpline, CurveRow, TanAlphaSign, TheoryParams};
 use serde::Serialize;
 use std::path::Path;
@@ -54,7 +54,7 @@ pub struct FitInput {
 
 /// Reads a run directory's finished impacts as fit input.
 pub fn fit_input(dir: &Path) -> Result<FitInput, crate::ensemble::EnsembleError> {
-    let summary = crate::summary::load(dir)?;
+    let summary = crate::ensemble::summary::load(dir)?;
     let points = summary
         .rows
         .iter()
@@ -98,8 +98,8 @@ pub fn refit(
     };
     let (mu_fit, e_fit, seed) = match samples {
         Some(s) if !s.is_empty() && enough(s) => (
-            fit::bootstrap_mu(s, v0_over_c, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED)?,
-            fit::bootstrap_e_alpha(
+            fit::bootstrap::bootstrap_mu(s, v0_over_c, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED)?,
+            fit::bootstrap::bootstrap_e_alpha(
                 s,
                 nu,
                 TanAlphaSign::Derived,

@@ -9,8 +9,8 @@
 //! velocity Verlet 1.
 //! Fixed points (inverse mass 0, velocity 0) never move.
 
-use crate::params::IntegratorKind;
-use crate::system::System;
+use crate::model::params::IntegratorKind;
+use crate::model::system::System;
 
 /// One substep of a splitting scheme.
 #[derive(Clone, Copy, Debug, PartialEq)]

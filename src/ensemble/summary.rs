@@ -10,12 +10,14 @@
 //! [`load`] returns the rows and the per-disk samples (Ψ1, e, μ) that the fitter uses;
 //! `restitution summarize` prints the rows and writes `summary.csv` and `summary.json`.
 
-use crate::ensemble::{read_records, EnsembleError, ImpactRecord, RunSpec};
+use crate::ensemble::records::{read_records, ImpactRecord, Observables};
+use crate::ensemble::spec::RunSpec;
+use crate::ensemble::EnsembleError;
 use serde::Serialize;
 use statrs::statistics::Statistics;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Per-angle statistics, one file each.
 pub const SUMMARY_CSV: &str = "summary.csv";
@@ -35,7 +37,7 @@ impl Stat {
     /// Statistics of the finite values among `values` (non-finite ones are not counted).
     ///
     /// ```
-    /// let s = restitution::summary::Stat::of([1.0, 2.0, 3.0, 4.0]);
+    /// let s = restitution::ensemble::summary::Stat::of([1.0, 2.0, 3.0, 4.0]);
     /// assert_eq!(s.mean, 2.5);
     /// assert!((s.sd - 1.2909944487358056).abs() < 1e-15);
     /// assert!((s.sem - s.sd / 2.0).abs() < 1e-15);
@@ -207,9 +209,7 @@ pub fn summarize_records(spec: &RunSpec, records: &[ImpactRecord]) -> EnsembleSu
                     mu: o.mu,
                 });
             }
-            let stat = |f: fn(&crate::ensemble::Observables) -> f64| {
-                Stat::of(ok.iter().map(|(_, o)| f(o)))
-            };
+            let stat = |f: fn(&Observables) -> f64| Stat::of(ok.iter().map(|(_, o)| f(o)));
             let (n_ok, n_failed) = (ok.len(), failed.len());
             AngleSummary {
                 psi1: spec.angles[a],
@@ -373,27 +373,13 @@ pub fn summary_text(summary: &EnsembleSummary) -> String {
     s
 }
 
-/// `restitution summarize`: options as typed on the command line.
-#[derive(clap::Args, Clone, Debug)]
-pub struct SummarizeArgs {
-    /// The run directory.
-    pub dir: PathBuf,
-    /// Print a JSON array of per-angle objects instead of the table.
-    #[arg(long)]
-    pub json: bool,
-}
-
-/// `restitution summarize`: writes `summary.csv` and `summary.json` into the run directory and
-/// returns what to print.
-pub fn summarize_command(args: &SummarizeArgs) -> Result<String, EnsembleError> {
-    let summary = load(&args.dir)?;
-    let json = summary_json(&summary.rows);
-    let pretty = serde_json::to_string_pretty(&json).expect("serialisable") + "\n";
-    crate::ensemble::write_atomic(&args.dir.join(SUMMARY_CSV), &summary_csv(&summary.rows))?;
-    crate::ensemble::write_atomic(&args.dir.join(SUMMARY_JSON), pretty.as_bytes())?;
-    Ok(if args.json {
-        pretty
-    } else {
-        summary_text(&summary)
-    })
+/// `restitution summarize`: writes `summary.csv` and `summary.json` into the run directory `dir`
+/// and returns what to print (the JSON array with `json`, the table otherwise).
+pub fn summarize_dir(dir: &Path, json: bool) -> Result<String, EnsembleError> {
+    let summary = load(dir)?;
+    let rows_json = summary_json(&summary.rows);
+    let pretty = serde_json::to_string_pretty(&rows_json).expect("serialisable") + "\n";
+    crate::ensemble::write_atomic(&dir.join(SUMMARY_CSV), &summary_csv(&summary.rows))?;
+    crate::ensemble::write_atomic(&dir.join(SUMMARY_JSON), pretty.as_bytes())?;
+    Ok(if json { pretty } else { summary_text(&summary) })
 }

@@ -18,7 +18,7 @@
 //! nearby memory. Every random number comes from a ChaCha8 stream seeded by (seed, body), so a
 //! seed gives the same lattice on every machine and thread count.
 
-use crate::params::{ModelParams, Placement, RoughnessDirection};
+use crate::model::params::{ModelParams, Placement, RoughnessDirection};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};

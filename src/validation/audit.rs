@@ -16,11 +16,11 @@
 //!
 //! Every number of the table is computed from the raw per-impact rows, which are kept.
 
-use crate::elastic::{linear_moduli, ElasticError, Protocol, Specimen, Stat};
-use crate::forces::SpringSet;
-use crate::impact::{run_impact, ImpactOutcome, END_CLEARANCE};
-use crate::lattice::Lattice;
-use crate::params::{ContactForm, ModelParams, UnitsReading};
+use crate::model::forces::SpringSet;
+use crate::model::impact::{run_impact, ImpactOutcome, END_CLEARANCE};
+use crate::model::lattice::Lattice;
+use crate::model::params::{ContactForm, ModelParams, UnitsReading};
+use crate::validation::elastic::{linear_moduli, ElasticError, Protocol, Specimen, Stat};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -305,8 +305,7 @@ pub fn sound_speed(
                 reading: r,
                 ..params.clone()
             };
-            let kd = p.disk_spring_constant(ld, lw);
-            let kw = kd * p.wall_spring_ratio;
+            let (kd, kw) = p.spring_constants(ld, lw);
             (
                 r.to_string(),
                 [pulse * ld * kd.sqrt(), pulse * lw * kw.sqrt()],

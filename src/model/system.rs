@@ -5,9 +5,9 @@
 //! integrator's plain loops leave them where they are. Spring constants follow the units reading
 //! of [`ModelParams::disk_spring_constant`]; k_b = k_a × `cubic_factor`/R² (eq. 2).
 
-use crate::forces::{Contact, ContactStats, SpringSet};
-use crate::lattice::Lattice;
-use crate::params::ModelParams;
+use crate::model::forces::{Contact, ContactStats, SpringSet};
+use crate::model::lattice::Lattice;
+use crate::model::params::ModelParams;
 use serde::Serialize;
 
 /// Disk and wall, ready to integrate.
@@ -98,8 +98,7 @@ impl System {
             }
         }
         let (ld, lw) = (disk.mean_rest_length(), wall.mean_rest_length());
-        let kd = params.disk_spring_constant(ld, lw);
-        let kw = kd * params.wall_spring_ratio;
+        let (kd, kw) = params.spring_constants(ld, lw);
         let disk_springs =
             SpringSet::new(&disk.springs, &disk.rest, n, kd, kd * params.cubic_factor);
         let offset = nd as u32;

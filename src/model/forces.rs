@@ -20,7 +20,7 @@
 //!
 //! Hot loops are plain loops over struct-of-arrays with no allocation.
 
-use crate::params::ContactForm;
+use crate::model::params::ContactForm;
 
 /// Number of interleaved runs of the spring list (see [`SpringSet::new`]).
 const INTERLEAVE: usize = 4;
@@ -286,6 +286,14 @@ impl Contact {
         }
     }
 
+    /// The contact law of eq. (2) at distance l (R): U(l) = V0 e^{-a l} (m c²) and
+    /// dU/dl = -a U (m c²/R). Every contact evaluation goes through it.
+    #[inline]
+    pub fn contact_law(&self, l: f64) -> (f64, f64) {
+        let u = self.strength * (-self.decay * l).exp();
+        (u, -self.decay * u)
+    }
+
     fn bin_of(&self, x: f64) -> usize {
         let b = ((x - self.bin_origin) / self.bin_width).floor();
         (b.max(0.0) as usize).min(self.bin_count.len() - 1)
@@ -396,15 +404,18 @@ impl Contact {
                 self.wall_surface[k] as usize,
                 self.wall_surface[k + 1] as usize,
             );
-            let u = self.strength * (-self.decay * dist).exp();
-            let f = self.decay * u;
+            let (u, du) = self.contact_law(dist);
+            let f = -du;
             let (nx, ny) = match self.form {
                 ContactForm::Gradient if dist > 1e-12 => (rx / dist, ry / dist),
-                _ => {
+                // The literal form, and the gradient form at a point on the segment (where
+                // (p - q)/l is undefined), push along the segment normal n_s.
+                ContactForm::Gradient | ContactForm::Literal => {
                     let (dx, dy) = (x[b] - x[a], y[b] - y[a]);
                     let len = (dx * dx + dy * dy).sqrt();
                     (-dy / len, dx / len)
                 }
+                ContactForm::SegmentSum => unreachable!("the segment sum returned above"),
             };
             push_pair(fx, fy, p, a, b, s, f * nx, f * ny);
             stats.points_in_contact += 1;
@@ -447,9 +458,9 @@ impl Contact {
                     continue;
                 }
                 let dist = d2.sqrt();
-                let u = self.strength * (-self.decay * dist).exp();
+                let (u, du) = self.contact_law(dist);
                 if let Some((fx, fy)) = forces.as_mut() {
-                    let f = self.decay * u / dist;
+                    let f = -du / dist;
                     push_pair(fx, fy, p, a, b, s, f * rx, f * ry);
                 }
                 stats.energy += u;
@@ -476,7 +487,7 @@ impl Contact {
             let p = self.disk_points[idx] as usize;
             if let Some((_, _, dist, _, _)) = self.nearest(p, x, y) {
                 stats.points_in_contact += 1;
-                stats.energy += self.strength * (-self.decay * dist).exp();
+                stats.energy += self.contact_law(dist).0;
             }
         }
         stats

@@ -177,6 +177,25 @@ pub enum IntegratorKind {
     Verlet,
 }
 
+impl IntegratorKind {
+    /// Every integrator, in the order the validation tables list them.
+    pub const ALL: [IntegratorKind; 3] = [Self::ForestRuth, Self::Pefrl, Self::Verlet];
+
+    /// The order p of the scheme: its energy error scales as Δτ^p.
+    ///
+    /// ```
+    /// use restitution::model::params::IntegratorKind;
+    /// assert_eq!(IntegratorKind::Verlet.order(), 2);
+    /// assert_eq!(IntegratorKind::ForestRuth.order(), 4);
+    /// ```
+    pub fn order(self) -> u32 {
+        match self {
+            Self::ForestRuth | Self::Pefrl => 4,
+            Self::Verlet => 2,
+        }
+    }
+}
+
 /// Every parameter of one impact. Defaults are the paper's values; see the module docs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -398,6 +417,13 @@ impl ModelParams {
             UnitsReading::Scale(s) => s / (disk_mean_rest * disk_mean_rest),
         };
         self.disk_spring * unit
+    }
+
+    /// The spring constants (k_a^(d), k_a^(w)) of disk and wall in m c²/R², given the mean rest
+    /// lengths of disk and wall springs (in R): k_a^(w) = k_a^(d) × `wall_spring_ratio`.
+    pub fn spring_constants(&self, disk_mean_rest: f64, wall_mean_rest: f64) -> (f64, f64) {
+        let kd = self.disk_spring_constant(disk_mean_rest, wall_mean_rest);
+        (kd, kd * self.wall_spring_ratio)
     }
 
     /// The initial centre-of-mass velocity (v_t, v_n) for Ψ1 = tan γ, with t = +x and n = +y

@@ -8,7 +8,7 @@
 //! largest relative error max_τ |H(τ) - H(0)|/H(0) must scale as Δτ⁴ for Forest–Ruth and PEFRL
 //! and as Δτ² for velocity Verlet; the fitted slope of log error against log Δτ measures p. The
 //! error is set by the stiffest mode ω_max (a power iteration on the stiffness matrix of
-//! [`crate::elastic`]), so every Δτ is reported as ω_max Δτ.
+//! [`crate::validation::elastic`]), so every Δτ is reported as ω_max Δτ.
 //!
 //! In contact, the nearest-segment distance of [`ContactForm::Gradient`] has a kink wherever the
 //! nearest wall segment changes (at every valley of the rough wall): the force is continuous but
@@ -17,13 +17,13 @@
 //! V0 e^{-a l_th} of the cutoff itself. [`impact_energy`] traces the energy through one impact to
 //! show which dominates.
 
-use crate::elastic::{stiffness_matrix, Stat};
-use crate::forces::{Contact, SpringSet};
-use crate::impact::{prepare, ImpactError, END_CLEARANCE};
-use crate::integrator::Scheme;
-use crate::lattice::{body_rng, Lattice};
-use crate::params::{ContactForm, IntegratorKind, ModelParams};
-use crate::system::System;
+use crate::model::forces::{Contact, SpringSet};
+use crate::model::impact::{prepare, ImpactError, END_CLEARANCE};
+use crate::model::integrator::Scheme;
+use crate::model::lattice::{body_rng, Lattice};
+use crate::model::params::{ContactForm, IntegratorKind, ModelParams};
+use crate::model::system::System;
+use crate::validation::elastic::{stiffness_matrix, Stat};
 use rand_distr::{Distribution, Normal};
 use serde::Serialize;
 
@@ -342,7 +342,7 @@ pub struct ImpactEnergy {
     pub samples: Vec<[f64; 2]>,
 }
 
-/// Integrates one impact (prepared as [`crate::impact::run_impact`] does) for at most
+/// Integrates one impact (prepared as [`crate::model::impact::run_impact`] does) for at most
 /// `params.max_time`, tracking the total energy every `params.check_interval` steps and
 /// stopping like the impact does: release, a fixed end reached, or the cap.
 pub fn impact_energy(

@@ -15,10 +15,10 @@
 //! The PNG backend rasterises text with ab_glyph from a bundled font (DejaVu Sans, Bitstream Vera
 //! licence in `src/plot/DejaVuSans-LICENSE.txt`), so no system font is needed.
 
+use crate::ensemble::summary::{self, AngleSummary};
 use crate::ensemble::EnsembleError;
-use crate::impact::{prepare, ImpactError, ImpactOutcome, Snapshot};
-use crate::params::ModelParams;
-use crate::summary::{self, AngleSummary};
+use crate::model::impact::{prepare, ImpactError, ImpactOutcome, Snapshot};
+use crate::model::params::ModelParams;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Once;
 
 /// The bundled font (DejaVu Sans 2.37, Bitstream Vera licence).
-static FONT: &[u8] = include_bytes!("plot/DejaVuSans.ttf");
+static FONT: &[u8] = include_bytes!("DejaVuSans.ttf");
 /// Font family every text style here asks for.
 const FAMILY: &str = "sans-serif";
 
@@ -68,7 +68,7 @@ impl PlotError {
             Self::Ensemble(e) => e.is_input(),
             Self::Impact(ImpactError::Params(_) | ImpactError::Lattice(_)) => true,
             Self::Theory { .. } | Self::NoData => true,
-            _ => false,
+            Self::Impact(_) | Self::Draw { .. } | Self::NoSnapshot => false,
         }
     }
 }
@@ -304,7 +304,7 @@ fn write_figure(fig: &Figure, base: &Path) -> Result<Vec<PathBuf>, PlotError> {
 
 fn mean_sd(
     rows: &[AngleSummary],
-    pick: fn(&AngleSummary) -> crate::summary::Stat,
+    pick: fn(&AngleSummary) -> crate::ensemble::summary::Stat,
 ) -> Vec<(f64, f64, f64)> {
     rows.iter()
         .map(|r| (r.psi1, pick(r)))
@@ -389,24 +389,6 @@ pub fn figures(
     Ok(files)
 }
 
-/// `restitution plot`: options as typed on the command line.
-#[derive(clap::Args, Clone, Debug)]
-pub struct PlotArgs {
-    /// The run directory.
-    pub dir: PathBuf,
-    /// Theory curves: CSV with columns psi1,e_theory,mu_theory.
-    #[arg(long)]
-    pub theory: Option<PathBuf>,
-    /// Directory for the figures (default: the run directory).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-}
-
-/// `restitution plot`: returns the files written.
-pub fn plot_command(args: &PlotArgs) -> Result<Vec<PathBuf>, PlotError> {
-    figures(&args.dir, args.theory.as_deref(), args.out.as_deref())
-}
-
 /// Diverging colour of a strain scaled to [-1, 1]: blue (compressed) – grey – red (stretched).
 fn strain_colour(t: f64) -> RGBColor {
     let t = t.clamp(-1.0, 1.0);
@@ -423,7 +405,7 @@ fn strain_colour(t: f64) -> RGBColor {
 
 /// Draws the deformed lattice of one impact at maximum compression (springs coloured by strain)
 /// into `path`: SVG if it ends in `.svg`, PNG otherwise. `snapshot` is the one returned by
-/// [`crate::impact::run_impact_with`] with `keep_snapshot`; the springs are rebuilt from
+/// [`crate::model::impact::run_impact_with`] with `keep_snapshot`; the springs are rebuilt from
 /// `(params, psi1, seed)`.
 pub fn collision_picture(
     params: &ModelParams,

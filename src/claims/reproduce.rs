@@ -9,11 +9,16 @@
 //!   resumable; `--reuse` judges what is there without running more), the full validation
 //!   (reused from `paper/validation.json` when present), into `paper/`.
 
-use crate::ensemble::{self, EnsembleError, RunSpec, SweepOptions};
-use crate::presets;
-use crate::refit;
-use crate::report::{self, AngleStats, ClaimInputs, ClaimResult};
-use crate::summary;
+use crate::claims::judge::judge;
+use crate::claims::ledger::{AngleStats, ClaimInputs, ClaimResult, Measured};
+use crate::claims::report;
+use crate::ensemble::presets;
+use crate::ensemble::records::{read_records, Observables};
+use crate::ensemble::run::{sweep, SweepOptions};
+use crate::ensemble::spec::RunSpec;
+use crate::ensemble::summary;
+use crate::ensemble::EnsembleError;
+use crate::theory::refit;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -31,7 +36,7 @@ pub enum ReproduceError {
     #[error(transparent)]
     Ensemble(#[from] EnsembleError),
     #[error("the fit failed: {0}")]
-    Fit(#[from] crate::fit::FitError),
+    Fit(#[from] crate::theory::fit::FitError),
     #[error("plotting failed: {0}")]
     Plot(#[from] crate::plot::PlotError),
     #[error("validation failed: {0}")]
@@ -89,7 +94,7 @@ pub type RunStats = (RunSpec, Vec<AngleStats>, BTreeMap<String, usize>);
 /// Per-angle statistics of a run directory, for the verdicts.
 pub fn angle_stats(dir: &Path) -> Result<RunStats, EnsembleError> {
     let s = summary::load(dir)?;
-    let records = ensemble::read_records(dir, &s.spec)?.records;
+    let records = read_records(dir, &s.spec)?.records;
     let mut failed = BTreeMap::new();
     let rows = s
         .rows
@@ -98,7 +103,7 @@ pub fn angle_stats(dir: &Path) -> Result<RunStats, EnsembleError> {
             for (k, v) in &r.failures {
                 *failed.entry(k.clone()).or_insert(0) += v;
             }
-            let obs: Vec<&ensemble::Observables> = records
+            let obs: Vec<&Observables> = records
                 .iter()
                 .filter(|x| x.psi1 == r.psi1 && x.is_ok())
                 .filter_map(|x| x.observables.as_ref())
@@ -142,7 +147,7 @@ fn sweep_preset(name: &str, dir: &Path, opts: &ReproduceOptions) -> Result<(), R
         Some(name.to_string()),
         None,
     )?;
-    ensemble::sweep(
+    sweep(
         &spec,
         dir,
         &SweepOptions {
@@ -265,7 +270,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
             .map(|p| p.params().speed)
             .unwrap_or(0.1),
     };
-    let claims = report::judge(&inputs);
+    let claims = judge(&inputs);
     let params = presets::preset(&main_name)
         .map(|p| serde_json::to_value(p.params()).expect("serialisable"))
         .unwrap_or(serde_json::Value::Null);
@@ -298,8 +303,8 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
 /// What the verdicts take from the validation suite.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct ValidationInputs {
-    pub poisson_ratio: Option<report::Measured>,
-    pub youngs_modulus_default_reading: Option<report::Measured>,
+    pub poisson_ratio: Option<Measured>,
+    pub youngs_modulus_default_reading: Option<Measured>,
     pub order_fourth: Option<f64>,
     pub order_verlet: Option<f64>,
 }
@@ -308,8 +313,8 @@ pub struct ValidationInputs {
 /// ν and E from the free-edge, linear, aspect-4 case (E under the default reading), the slopes
 /// of the free-disk order studies.
 pub fn validation_inputs(v: &serde_json::Value) -> ValidationInputs {
-    let stat = |s: &serde_json::Value| -> Option<report::Measured> {
-        Some(report::Measured {
+    let stat = |s: &serde_json::Value| -> Option<Measured> {
+        Some(Measured {
             mean: s.get("mean")?.as_f64()?,
             sd: s.get("sd")?.as_f64()?,
             n: s.get("n")?.as_u64()? as usize,
@@ -323,7 +328,9 @@ pub fn validation_inputs(v: &serde_json::Value) -> ValidationInputs {
                 && c["aspect"].as_f64() == Some(4.0)
         })
     });
-    let default_reading = crate::params::ModelParams::default().reading.to_string();
+    let default_reading = crate::model::params::ModelParams::default()
+        .reading
+        .to_string();
     let youngs = v
         .pointer("/moduli/conversions")
         .and_then(|c| c.as_array())
@@ -359,7 +366,7 @@ pub fn validation_inputs(v: &serde_json::Value) -> ValidationInputs {
 pub fn validation_for(
     opts: &ReproduceOptions,
 ) -> Result<(serde_json::Value, ValidationInputs), ReproduceError> {
-    use crate::validate;
+    use crate::validation::validate;
     let stored = PathBuf::from("paper/validation.json");
     let value = if opts.full && stored.exists() {
         let text = std::fs::read_to_string(&stored).map_err(|source| ReproduceError::Write {
@@ -480,7 +487,7 @@ pub fn markdown(r: &Reproduction) -> String {
         let _ = writeln!(s, "![Fig. 2](fig2_e.svg)\n\n![Fig. 4](fig4_mu.svg)\n");
     }
     let v = &r.validation_inputs;
-    let m = |x: &Option<report::Measured>, d: usize| {
+    let m = |x: &Option<Measured>, d: usize| {
         x.map_or("–".to_string(), |m| {
             format!("{} ± {} (sd, n = {})", fmt(m.mean, d), fmt(m.sd, d), m.n)
         })

@@ -19,8 +19,8 @@
 //! ends: uniaxial stress) and clamped grips (both ends held rigidly, the right one moved by
 //! δ along x: lateral contraction suppressed near the grips).
 
-use crate::lattice::{self, Body, LatticeError};
-use crate::params::ModelParams;
+use crate::model::lattice::{self, Body, LatticeError};
+use crate::model::params::ModelParams;
 use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
 

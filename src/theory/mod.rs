@@ -21,6 +21,9 @@
 //! projections. A natural cubic spline ([`CubicSpline`]) draws the smooth curve through the
 //! per-angle theory points, as the paper does for its Fig. 2.
 
+pub mod fit;
+pub mod refit;
+
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use thiserror::Error;

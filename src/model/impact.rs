@@ -18,10 +18,10 @@
 //! `energy_bound`, a value is not finite, the disk comes within [`END_CLEARANCE`] of a fixed end
 //! of the wall while touching it, or the disk is still on the wall at `max_time`.
 
-use crate::integrator::Scheme;
-use crate::lattice::{Lattice, LatticeError};
-use crate::params::{validate_psi1, ModelParams, ParamsError};
-use crate::system::{DiskMotion, System};
+use crate::model::integrator::Scheme;
+use crate::model::lattice::{Lattice, LatticeError};
+use crate::model::params::{validate_psi1, ModelParams, ParamsError};
+use crate::model::system::{DiskMotion, System};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -82,7 +82,7 @@ impl ImpactError {
             | Self::SlidOff { step, .. }
             | Self::Captured { step, .. }
             | Self::NoContact { step, .. } => Some(*step),
-            _ => None,
+            Self::Params(_) | Self::Lattice(_) => None,
         }
     }
 }

@@ -18,7 +18,7 @@
 //! | `smooth` | roughness σ = 0 (no spin expected) | C12 |
 //! | `quick` | 200/1000 points, Ψ1 ∈ {0, 2, 4, 6}, 3 disks: a smoke test, not a result | — |
 
-use crate::params::{Incidence, ModelParams};
+use crate::model::params::{Incidence, ModelParams};
 
 /// The paper's number of disk points (text above eq. 2).
 pub const PAPER_DISK_POINTS: usize = 800;
@@ -109,7 +109,7 @@ fn main_changes(p: &mut ModelParams) {
 /// Looks a preset up by name.
 ///
 /// ```
-/// let p = restitution::presets::preset("hard-wall").unwrap();
+/// let p = restitution::ensemble::presets::preset("hard-wall").unwrap();
 /// assert_eq!(p.params().wall_spring_ratio, 10.0);
 /// assert_eq!(p.angles.len(), 21);
 /// ```

@@ -1,0 +1,79 @@
+//! `restitution sweep`, `merge` and `summarize`: options as typed on the command line.
+
+use restitution::ensemble::spec::SweepRequest;
+use std::path::PathBuf;
+
+/// `restitution sweep`: options as typed on the command line.
+#[derive(clap::Args, Clone, Debug)]
+pub struct SweepArgs {
+    /// Angle grid Ψ1 = tan γ: start:stop:step (e.g. 0:10:0.5), a list (0,2,4,6) or one value.
+    /// Overrides the preset's grid.
+    #[arg(long)]
+    pub psi: Option<String>,
+    /// Disks (lattice realisations) per angle; overrides the preset's.
+    #[arg(long)]
+    pub disks: Option<usize>,
+    /// Run directory: created if new, resumed if it holds the same sweep.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Named sweep: main, hard-wall, fixed-vn, slow, small, smooth, quick.
+    #[arg(long)]
+    pub preset: Option<String>,
+    /// Run only pairs p with p mod n = i (i/n, e.g. 0/4); join shards with `restitution merge`.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Worker threads (default: all cores). Does not change the results.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Seed base: disk k uses realisation seed BASE + k at every angle.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// TOML file of model parameters; omitted fields keep the paper's values. A preset's
+    /// changes are applied on top.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Units reading: literal, lattice-sound, wall-sound or scale:<s>; overrides config and
+    /// preset.
+    #[arg(long)]
+    pub reading: Option<String>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+impl SweepArgs {
+    /// The library's request for these options (`--out` and `--quiet` do not enter the spec).
+    pub fn request(&self) -> SweepRequest {
+        SweepRequest {
+            psi: self.psi.clone(),
+            disks: self.disks,
+            preset: self.preset.clone(),
+            shard: self.shard.clone(),
+            threads: self.threads,
+            seed: self.seed,
+            config: self.config.clone(),
+            reading: self.reading.clone(),
+        }
+    }
+}
+
+/// `restitution merge`: options as typed on the command line.
+#[derive(clap::Args, Clone, Debug)]
+pub struct MergeArgs {
+    /// Run directories of one sweep (e.g. its shards).
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// The merged run directory.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// `restitution summarize`: options as typed on the command line.
+#[derive(clap::Args, Clone, Debug)]
+pub struct SummarizeArgs {
+    /// The run directory.
+    pub dir: PathBuf,
+    /// Print a JSON array of per-angle objects instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}

@@ -1,0 +1,141 @@
+//! Ensembles: every (Ψ1, disk) pair of a sweep, run in parallel, recorded line by line,
+//! resumable, shardable and mergeable (MODEL.md §5, "Ensemble"; the paper's Figs. 2 and 4 average
+//! 100 disks per angle).
+//!
+//! A sweep is a [`RunSpec`]: the full [`ModelParams`], the angles Ψ1 = tan γ (dimensionless,
+//! increasing), the number of disks per angle and a seed base. Pair p = a·disks + k is angle a and
+//! disk k; disk k has the realisation seed `seed_base + k` at *every* angle, so the lattices are
+//! common to all angles. These are common random numbers: the difference e(Ψ1) − e(Ψ1') then
+//! carries no lattice-to-lattice scatter of its own, and the shape of the mean curve is less
+//! noisy than the ±1 sd error bars (up to 0.6 in e, MODEL.md §6) suggest.
+//!
+//! # The run directory
+//! - `run.json` (canonical) and `run.toml` (for people; its `[params]` table is a valid
+//!   `--config` file): the spec, the preset, the shard and the program version. A sweep into a
+//!   directory that holds a different spec is refused with every difference named.
+//! - `impacts.jsonl`: one [`ImpactRecord`] a line, appended and flushed as each impact finishes
+//!   (one writer thread; workers send records over a channel). A rerun of the same command reads
+//!   it back and runs only the pairs that are missing; a torn last line (a kill mid-write) is
+//!   detected, dropped and cut off before appending. Any other malformed line is an error.
+//! - `results.csv`: one row per pair, sorted by Ψ1 then disk, written at the end through a
+//!   temporary file and a rename. It is built from the records read back from `impacts.jsonl`
+//!   (one code path for fresh and resumed runs) and holds no timings, so it is identical, byte for
+//!   byte, whatever the thread count or the number of interruptions.
+//!
+//! Two sweeps must not write into one directory at the same time (there is no lock file: a
+//! stale lock after a kill would stand in the way of the resume); run shards into separate
+//! directories and merge them instead.
+//!
+//! # Shards and clusters
+//! `--shard i/n` runs the pairs with p mod n = i (every shard gets a share of every angle, so
+//! shards take about equally long). [`merge`] joins shard directories (same spec apart from the
+//! shard), deduplicates, and writes a complete run directory; a merged directory with missing
+//! pairs can be completed by `restitution sweep` with the same options. See `paper/cluster.md`
+//! for a Slurm job array and a GNU parallel line.
+
+pub mod merge;
+pub mod presets;
+pub mod records;
+pub mod run;
+pub mod spec;
+pub mod summary;
+
+use crate::ensemble::presets::UnknownPreset;
+use crate::ensemble::spec::MAX_DISKS;
+use crate::model::params::ParamsError;
+use std::path::Path;
+
+/// The spec, machine-readable and compared on resume.
+pub const SPEC_JSON: &str = "run.json";
+/// The spec, for people.
+pub const SPEC_TOML: &str = "run.toml";
+/// One JSON record per finished impact.
+pub const RECORDS_FILE: &str = "impacts.jsonl";
+/// The final table.
+pub const RESULTS_FILE: &str = "results.csv";
+
+/// What can go wrong with a sweep, a merge or the records of a run.
+#[derive(Debug, thiserror::Error)]
+pub enum EnsembleError {
+    #[error("bad angle grid `{text}`: {reason}")]
+    BadGrid { text: String, reason: String },
+    #[error("--disks must be between 1 and {MAX_DISKS}, not {0}")]
+    BadDisks(usize),
+    #[error("bad shard `{0}`: expected i/n with 0 <= i < n, e.g. 0/4")]
+    BadShard(String),
+    #[error("seed base {base} with {disks} disks passes 2^63 - 1, the largest seed a TOML record can hold")]
+    BadSeed { base: u64, disks: usize },
+    #[error("--threads must be at least 1")]
+    BadThreads,
+    #[error("no angles given: use --psi (e.g. 0:10:0.5) or --preset")]
+    NoAngles,
+    #[error("no number of disks given: use --disks (e.g. 100) or --preset")]
+    NoDisks,
+    #[error(transparent)]
+    Params(#[from] ParamsError),
+    #[error(transparent)]
+    Preset(#[from] UnknownPreset),
+    #[error("cannot use {path} as a run directory: {reason}")]
+    BadOut { path: String, reason: String },
+    #[error("{path} is not a run directory (no run.json)")]
+    NotRun { path: String },
+    #[error("{dir} holds a run with other settings ({differences}); repeat the original command or use another --out")]
+    Mismatch { dir: String, differences: String },
+    #[error("cannot merge {a} with {b}: their settings differ ({differences})")]
+    MergeMismatch {
+        a: String,
+        b: String,
+        differences: String,
+    },
+    #[error("{path}, line {line}, is malformed ({message}); only a torn last line is dropped")]
+    Corrupt {
+        path: String,
+        line: usize,
+        message: String,
+    },
+    #[error("{path}, line {line}: the record does not belong to this run ({reason})")]
+    Foreign {
+        path: String,
+        line: usize,
+        reason: String,
+    },
+    #[error("Ψ1 = {psi1}, disk {disk} was recorded twice with different results ({path}); the runs were not made by the same program")]
+    Conflict {
+        path: String,
+        psi1: f64,
+        disk: usize,
+    },
+    #[error("{action} {path}: {source}")]
+    Io {
+        action: &'static str,
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("cannot start {threads} worker threads: {message}")]
+    Pool { threads: usize, message: String },
+}
+
+impl EnsembleError {
+    /// Whether the error is the user's input (exit status 2) rather than a failed run (1).
+    pub fn is_input(&self) -> bool {
+        !matches!(
+            self,
+            Self::Io { .. } | Self::Pool { .. } | Self::Corrupt { .. } | Self::Conflict { .. }
+        )
+    }
+}
+
+fn io(action: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> EnsembleError {
+    let path = path.display().to_string();
+    move |source| EnsembleError::Io {
+        action,
+        path,
+        source,
+    }
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so a
+/// reader sees either the old file or the whole new one.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), EnsembleError> {
+    crate::files::write_atomic(path, bytes).map_err(io("cannot write", path))
+}

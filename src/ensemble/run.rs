@@ -1,0 +1,240 @@
+//! Running a sweep ([`sweep`]): every pair of the share that `impacts.jsonl` lacks, on a rayon
+//! pool ([`pool`]), one writer thread appending the records, a progress bar; then `results.csv`.
+
+use crate::ensemble::records::{read_records, results_table, run_pair, ImpactRecord};
+use crate::ensemble::spec::RunSpec;
+use crate::ensemble::{io, write_atomic, EnsembleError, RECORDS_FILE, RESULTS_FILE, SPEC_JSON};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::fmt;
+use std::fs::{self, OpenOptions};
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
+use std::time::Instant;
+
+/// Options of a sweep that do not change its results.
+#[derive(Clone, Debug, Default)]
+pub struct SweepOptions {
+    /// Worker threads; `None` for all cores.
+    pub threads: Option<usize>,
+    /// No progress bar (it is also hidden when standard error is not a terminal).
+    pub quiet: bool,
+}
+
+/// What a sweep did.
+#[derive(Clone, Debug, Serialize)]
+pub struct SweepReport {
+    pub dir: PathBuf,
+    /// Pairs of this directory's share.
+    pub share: usize,
+    /// Pairs already recorded before this run.
+    pub already_done: usize,
+    /// Pairs run now.
+    pub ran: usize,
+    pub ok: usize,
+    /// Failed impacts of the share, by status.
+    pub failed: BTreeMap<String, usize>,
+    pub torn_line_dropped: bool,
+    pub threads: usize,
+    pub seconds: f64,
+}
+
+impl fmt::Display for SweepReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}: {} pairs ({} already done, {} run now on {} threads in {:.1} s); {} ok",
+            self.dir.display(),
+            self.share,
+            self.already_done,
+            self.ran,
+            self.threads,
+            self.seconds,
+            self.ok
+        )?;
+        for (status, n) in &self.failed {
+            write!(f, ", {n} {status}")?;
+        }
+        if self.torn_line_dropped {
+            write!(
+                f,
+                " (a torn last line of impacts.jsonl was dropped and rerun)"
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// Creates `dir` for `spec`, or checks that the run it holds has the same spec.
+pub(super) fn open_run_dir(dir: &Path, spec: &RunSpec) -> Result<(), EnsembleError> {
+    let shown = dir.display().to_string();
+    let bad = |reason: String| EnsembleError::BadOut {
+        path: shown.clone(),
+        reason,
+    };
+    if dir.exists() {
+        if !dir.is_dir() {
+            return Err(bad("it exists and is not a directory".into()));
+        }
+        if dir.join(SPEC_JSON).exists() {
+            let old = RunSpec::load(dir)?;
+            let diff = old.differences(spec);
+            if !diff.is_empty() {
+                return Err(EnsembleError::Mismatch {
+                    dir: shown,
+                    differences: diff.join("; "),
+                });
+            }
+            return Ok(());
+        }
+        let mut entries = fs::read_dir(dir).map_err(|e| bad(e.to_string()))?;
+        if entries.next().is_some() {
+            return Err(bad("it is not empty and holds no run.json".into()));
+        }
+    } else {
+        fs::create_dir_all(dir).map_err(|e| bad(e.to_string()))?;
+    }
+    spec.save(dir).map_err(|e| bad(e.to_string()))
+}
+
+/// A rayon pool of `threads` workers (all cores for `None`).
+pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, EnsembleError> {
+    let n = match threads {
+        Some(0) => return Err(EnsembleError::BadThreads),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .thread_name(|i| format!("impact-{i}"))
+        .build()
+        .map_err(|e| EnsembleError::Pool {
+            threads: n,
+            message: e.to_string(),
+        })
+}
+
+/// Runs (or resumes) the sweep `spec` in `dir`: every pair of its share that `impacts.jsonl`
+/// lacks, in parallel, then writes `results.csv`.
+pub fn sweep(
+    spec: &RunSpec,
+    dir: &Path,
+    options: &SweepOptions,
+) -> Result<SweepReport, EnsembleError> {
+    spec.check()?;
+    let started = Instant::now();
+    let pool = pool(options.threads)?;
+    open_run_dir(dir, spec)?;
+    let records_path = dir.join(RECORDS_FILE);
+    let existing = read_records(dir, spec)?;
+    let share = spec.share();
+    let done: std::collections::HashSet<usize> = existing.records.iter().map(|r| r.pair).collect();
+    let mut pending: Vec<usize> = share
+        .iter()
+        .copied()
+        .filter(|p| !done.contains(p))
+        .collect();
+    // Disk-major order: an interrupted run has the first disks at every angle. The workers
+    // take pairs one at a time in this order (`par_bridge`); splitting the list instead
+    // (`par_iter`) would hand each thread a block, so a partial run would hold disks 0, 1, …
+    // and 50, 51, … rather than the first ones.
+    pending.sort_by_key(|&p| {
+        let pair = spec.pair(p);
+        (pair.disk, pair.psi_index)
+    });
+
+    let mut file = OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&records_path)
+        .map_err(io("cannot open", &records_path))?;
+    if file
+        .metadata()
+        .map_err(io("cannot stat", &records_path))?
+        .len()
+        != existing.good_len
+    {
+        // Cut a torn last line so the next record starts on a fresh line.
+        file.set_len(existing.good_len)
+            .map_err(io("cannot truncate", &records_path))?;
+    }
+
+    let bar = progress_bar(pending.len(), existing.records.len(), options.quiet);
+    let abort = AtomicBool::new(false);
+    let (tx, rx) = mpsc::channel::<ImpactRecord>();
+    let written: Result<(), EnsembleError> = std::thread::scope(|scope| {
+        let writer = scope.spawn(|| -> Result<(), EnsembleError> {
+            for record in rx {
+                let mut line = serde_json::to_string(&record).expect("a record serialises");
+                line.push('\n');
+                // One unbuffered write per line: a kill leaves at most one torn last line.
+                let result = file
+                    .write_all(line.as_bytes())
+                    .and_then(|_| file.flush())
+                    .map_err(io("cannot append to", &records_path));
+                if let Err(e) = result {
+                    abort.store(true, Ordering::Relaxed);
+                    return Err(e);
+                }
+                bar.set_message(format!(
+                    "last: Ψ1 = {}, disk {}: {}",
+                    record.psi1, record.disk, record.status
+                ));
+                bar.inc(1);
+            }
+            Ok(())
+        });
+        pool.install(|| {
+            pending.iter().par_bridge().for_each_with(tx, |tx, &p| {
+                if abort.load(Ordering::Relaxed) {
+                    return;
+                }
+                let record = run_pair(spec, spec.pair(p));
+                if tx.send(record).is_err() {
+                    abort.store(true, Ordering::Relaxed);
+                }
+            });
+        });
+        writer.join().expect("the writer thread does not panic")
+    });
+    bar.finish_and_clear();
+    written?;
+    drop(file);
+
+    let records = read_records(dir, spec)?;
+    write_atomic(&dir.join(RESULTS_FILE), &results_table(&records.records))?;
+    let mut failed = BTreeMap::new();
+    for r in records.records.iter().filter(|r| !r.is_ok()) {
+        *failed.entry(r.status.clone()).or_insert(0) += 1;
+    }
+    Ok(SweepReport {
+        dir: dir.to_path_buf(),
+        share: share.len(),
+        already_done: existing.records.len(),
+        ran: pending.len(),
+        ok: records.records.iter().filter(|r| r.is_ok()).count(),
+        failed,
+        torn_line_dropped: existing.torn_last_line,
+        threads: pool.current_num_threads(),
+        seconds: started.elapsed().as_secs_f64(),
+    })
+}
+
+fn progress_bar(pending: usize, done: usize, quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let style = ProgressStyle::with_template(
+        "{prefix}[{elapsed_precise}] {wide_bar} {pos}/{len} impacts, {eta} left  {msg}",
+    )
+    .expect("a valid template");
+    let bar = ProgressBar::new(pending as u64).with_style(style);
+    if done > 0 {
+        bar.set_prefix(format!("resumed after {done} ... "));
+    }
+    bar
+}

@@ -1,0 +1,12 @@
+//! The model, one module a stage: [`params`] (every number of the paper's model and every open
+//! choice) → [`lattice`] (the random Delaunay lattices of disk and wall) → [`system`] (positions,
+//! velocities, springs, contact) → [`forces`] (eq. 2: springs and the surface repulsion) →
+//! [`integrator`] (symplectic schemes, Δτ = 10⁻³ R/c) → [`impact`] (one oblique impact and its
+//! observables: e of eq. 1, μ, ω, τc).
+
+pub mod forces;
+pub mod impact;
+pub mod integrator;
+pub mod lattice;
+pub mod params;
+pub mod system;
