@@ -8,7 +8,7 @@
 //! [`claims`] (the verdict on each claim, and the reproduction that runs every stage).
 //! Beside them: [`validation`] checks the model against the paper (elastic constants, energy
 //! conservation, integrator order, the units reading); [`plot`] draws Figs. 2 and 4 and the
-//! collision picture; [`files`] writes output files atomically.
+//! collision picture; [`files`] writes output files atomically; [`stats`] holds the one mean/sd rule.
 //! The command line lives in the binary (`src/main.rs`); the library holds no argument parsing.
 
 pub mod claims;
@@ -16,5 +16,6 @@ pub mod ensemble;
 pub mod files;
 pub mod model;
 pub mod plot;
+pub mod stats;
 pub mod theory;
 pub mod validation;

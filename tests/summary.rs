@@ -59,7 +59,7 @@ fn mean_sd_sem_and_counts_per_angle() {
     // e = 1, 2, 3, 4: mean 2.5, sd = √(5/3), sem = sd/2.
     assert!(close(a.e.mean, 2.5));
     assert!(close(a.e.sd, (5.0f64 / 3.0).sqrt()));
-    assert!(close(a.e.sem, (5.0f64 / 3.0).sqrt() / 2.0));
+    assert!(close(a.e.sem(), (5.0f64 / 3.0).sqrt() / 2.0));
     assert_eq!(a.e.n, 4);
     assert!(close(a.mu.mean, 0.25) && close(a.omega.mean, -2.5) && close(a.tau_c.mean, 25.0));
 
@@ -110,10 +110,10 @@ fn one_sample_has_a_mean_but_no_spread_and_none_has_nothing() {
     ];
     let s = summarize_records(&spec, &recs);
     assert_eq!(s.rows[0].e.mean, 0.9);
-    assert!(s.rows[0].e.sd.is_nan() && s.rows[0].e.sem.is_nan());
+    assert!(s.rows[0].e.checked_sd().is_none() && s.rows[0].e.checked_sem().is_none());
     assert_eq!(s.rows[0].n_missing, 1);
     assert_eq!((s.rows[1].n_ok, s.rows[1].n_failed), (0, 2));
-    assert!(s.rows[1].e.mean.is_nan());
+    assert!(s.rows[1].e.checked_mean().is_none());
     assert!(
         summary_json(&s.rows)[1]["e_mean"].is_null(),
         "NaN is written as null"

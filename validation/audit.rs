@@ -143,8 +143,8 @@ fn smoke_report_has_the_summary_keys_and_is_written_atomically() {
 /// threshold count as meeting it, so the tie goes to the τc nearest the formula.
 #[test]
 fn clues_on_means_allow_for_their_standard_errors() {
+    use restitution::stats::Stat;
     use restitution::validation::audit::{choose_reading, AuditLine};
-    use restitution::validation::elastic::Stat;
     let spec = AuditSpec::standard(400, 2000, 3);
     let stat = |mean: f64| {
         Some(Stat {

@@ -5,6 +5,7 @@
 //! fits of the theory). A claim whose input is missing, or whose sample cannot decide, is
 //! [`Verdict::Inconclusive`] with the reason.
 
+use crate::stats::Stat;
 use serde::{Deserialize, Serialize};
 
 /// The ledger, compiled in so that the binary needs no file to judge.
@@ -98,18 +99,7 @@ impl AngleStats {
 }
 
 /// A measured constant: mean, standard deviation over lattices, and their number.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
-pub struct Measured {
-    pub mean: f64,
-    pub sd: f64,
-    pub n: usize,
-}
-
-impl Measured {
-    pub fn sem(&self) -> f64 {
-        self.sd / (self.n.max(1) as f64).sqrt()
-    }
-}
+pub type Measured = Stat;
 
 /// Everything the verdicts need; `None` where the stage has not been run.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]

@@ -18,6 +18,7 @@ use crate::ensemble::run::{sweep, SweepOptions};
 use crate::ensemble::spec::RunSpec;
 use crate::ensemble::summary;
 use crate::ensemble::EnsembleError;
+use crate::files::{write_atomic, WriteError};
 use crate::theory::refit;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -117,12 +118,14 @@ pub fn angle_stats(dir: &Path) -> Result<RunStats, EnsembleError> {
             AngleStats {
                 psi1: r.psi1,
                 n: r.n_ok,
-                e_mean: r.e.mean,
-                e_sd: r.e.sd,
-                mu_mean: r.mu.mean,
-                mu_sd: r.mu.sd,
+                // An undefined statistic stays NaN here: it is `null` in reproduction.json and
+                // the judge skips angles with fewer than two impacts.
+                e_mean: r.e.checked_mean().unwrap_or(f64::NAN),
+                e_sd: r.e.checked_sd().unwrap_or(f64::NAN),
+                mu_mean: r.mu.checked_mean().unwrap_or(f64::NAN),
+                mu_sd: r.mu.checked_sd().unwrap_or(f64::NAN),
                 omega_abs_mean: obs.iter().map(|o| o.omega.abs()).sum::<f64>() / n,
-                tau_c_mean: r.tau_c.mean,
+                tau_c_mean: r.tau_c.checked_mean().unwrap_or(f64::NAN),
                 xc_xa_mean: (!rear.is_empty())
                     .then(|| rear.iter().sum::<f64>() / rear.len() as f64),
                 energy_error_max: obs.iter().map(|o| o.energy_error).fold(0.0, f64::max),
@@ -175,11 +178,13 @@ fn part(name: &str, dir: &Path) -> Result<Option<SweepPart>, ReproduceError> {
     }))
 }
 
-fn write(path: &Path, bytes: &[u8]) -> Result<(), ReproduceError> {
-    crate::files::write_atomic(path, bytes).map_err(|source| ReproduceError::Write {
-        path: path.display().to_string(),
-        source,
-    })
+impl From<WriteError> for ReproduceError {
+    fn from(e: WriteError) -> Self {
+        ReproduceError::Write {
+            path: e.path.display().to_string(),
+            source: e.source,
+        }
+    }
 }
 
 /// Runs the reproduction and writes the report; returns it.
@@ -290,13 +295,13 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         validation_inputs,
         params,
     };
-    write(
+    write_atomic(
         &opts.out.join("reproduction.json"),
         serde_json::to_string_pretty(&rep)
             .expect("serialisable")
             .as_bytes(),
     )?;
-    write(&opts.out.join("REPRODUCTION.md"), markdown(&rep).as_bytes())?;
+    write_atomic(&opts.out.join("REPRODUCTION.md"), markdown(&rep).as_bytes())?;
     Ok(rep)
 }
 

@@ -3,7 +3,8 @@
 use crate::ensemble::records::{read_records, results_table, ImpactRecord};
 use crate::ensemble::run::open_run_dir;
 use crate::ensemble::spec::RunSpec;
-use crate::ensemble::{write_atomic, EnsembleError, RECORDS_FILE, RESULTS_FILE, SPEC_JSON};
+use crate::ensemble::{EnsembleError, RECORDS_FILE, RESULTS_FILE, SPEC_JSON};
+use crate::files::write_atomic;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt;

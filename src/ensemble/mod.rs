@@ -42,6 +42,7 @@ pub mod summary;
 
 use crate::ensemble::presets::UnknownPreset;
 use crate::ensemble::spec::MAX_DISKS;
+use crate::files::WriteError;
 use crate::model::params::ParamsError;
 use std::path::Path;
 
@@ -134,8 +135,8 @@ fn io(action: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> Ensem
     }
 }
 
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so a
-/// reader sees either the old file or the whole new one.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), EnsembleError> {
-    crate::files::write_atomic(path, bytes).map_err(io("cannot write", path))
+impl From<WriteError> for EnsembleError {
+    fn from(e: WriteError) -> Self {
+        io("cannot write", &e.path)(e.source)
+    }
 }

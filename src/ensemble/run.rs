@@ -3,7 +3,8 @@
 
 use crate::ensemble::records::{read_records, results_table, run_pair, ImpactRecord};
 use crate::ensemble::spec::RunSpec;
-use crate::ensemble::{io, write_atomic, EnsembleError, RECORDS_FILE, RESULTS_FILE, SPEC_JSON};
+use crate::ensemble::{io, EnsembleError, RECORDS_FILE, RESULTS_FILE, SPEC_JSON};
+use crate::files::write_atomic;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;

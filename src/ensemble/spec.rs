@@ -3,7 +3,8 @@
 //! shard ([`Shard`]); stored as `run.json` and `run.toml` and compared on resume.
 
 use crate::ensemble::presets;
-use crate::ensemble::{io, write_atomic, EnsembleError, SPEC_JSON, SPEC_TOML};
+use crate::ensemble::{io, EnsembleError, SPEC_JSON, SPEC_TOML};
+use crate::files::write_atomic;
 use crate::model::params::{validate_psi1, ModelParams, UnitsReading};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -288,7 +289,8 @@ impl RunSpec {
                 source: std::io::Error::other(e.to_string()),
             })?
         );
-        write_atomic(&dir.join(SPEC_TOML), toml.as_bytes())
+        write_atomic(&dir.join(SPEC_TOML), toml.as_bytes())?;
+        Ok(())
     }
 }
 

@@ -2,8 +2,9 @@
 //!
 //! For each Ψ1 = tan γ and each observable X ∈ {e (eq. 1), μ = |J·t|/|J·n|, ω (c/R), τc (R/c),
 //! slide length (R), relative energy error}, over the n successful impacts at that angle:
-//! mean X̄ = Σ X_k / n, sample standard deviation s = √(Σ (X_k − X̄)² / (n − 1)) (NaN for n < 2),
-//! and standard error s/√n (statrs computes mean and s). The paper's error bars are s over 100
+//! mean X̄ = Σ X_k / n, sample standard deviation s = √(Σ (X_k − X̄)² / (n − 1)) (none for n < 2),
+//! and standard error s/√n ([`crate::stats::Stat`]; an undefined value is an empty CSV cell
+//! and a JSON `null`). The paper's error bars are s over 100
 //! disks. Failed impacts (energy bound, slid off, captured, …) are counted per status and listed
 //! with seed and message, never silently dropped; pairs not yet run are counted as missing.
 //!
@@ -13,8 +14,8 @@
 use crate::ensemble::records::{read_records, ImpactRecord, Observables};
 use crate::ensemble::spec::RunSpec;
 use crate::ensemble::EnsembleError;
+use crate::stats::Stat;
 use serde::Serialize;
-use statrs::statistics::Statistics;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -22,47 +23,6 @@ use std::path::Path;
 /// Per-angle statistics, one file each.
 pub const SUMMARY_CSV: &str = "summary.csv";
 pub const SUMMARY_JSON: &str = "summary.json";
-
-/// Mean, sample standard deviation, standard error and count of one observable at one angle.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Stat {
-    pub mean: f64,
-    pub sd: f64,
-    pub sem: f64,
-    /// Finite values that entered.
-    pub n: usize,
-}
-
-impl Stat {
-    /// Statistics of the finite values among `values` (non-finite ones are not counted).
-    ///
-    /// ```
-    /// let s = restitution::ensemble::summary::Stat::of([1.0, 2.0, 3.0, 4.0]);
-    /// assert_eq!(s.mean, 2.5);
-    /// assert!((s.sd - 1.2909944487358056).abs() < 1e-15);
-    /// assert!((s.sem - s.sd / 2.0).abs() < 1e-15);
-    /// ```
-    pub fn of(values: impl IntoIterator<Item = f64>) -> Stat {
-        let v: Vec<f64> = values.into_iter().filter(|x| x.is_finite()).collect();
-        let n = v.len();
-        if n == 0 {
-            return Stat {
-                mean: f64::NAN,
-                sd: f64::NAN,
-                sem: f64::NAN,
-                n,
-            };
-        }
-        let mean = v.iter().mean();
-        let sd = if n > 1 { v.iter().std_dev() } else { f64::NAN };
-        Stat {
-            mean,
-            sd,
-            sem: sd / (n as f64).sqrt(),
-            n,
-        }
-    }
-}
 
 /// One failed impact, for the list under the table.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -112,19 +72,21 @@ impl AngleSummary {
 
     /// A flat JSON object: psi1, n_ok, n_failed, n_missing, then `<x>_mean`, `<x>_sd`,
     /// `<x>_sem`, `<x>_n` for every observable, `failures` (counts per status) and `failed`
-    /// (each failed impact). NaN becomes `null`.
+    /// (each failed impact). An undefined value (n < 2 for sd and sem, n = 0 for the mean)
+    /// is `null`.
     pub fn to_json(&self) -> serde_json::Value {
         let mut m = serde_json::Map::new();
         let f = |v: f64| serde_json::to_value(v).expect("a number");
+        let opt = |v: Option<f64>| serde_json::to_value(v).expect("a number or null");
         m.insert("psi1".into(), f(self.psi1));
         m.insert("n_expected".into(), self.n_expected.into());
         m.insert("n_ok".into(), self.n_ok.into());
         m.insert("n_failed".into(), self.n_failed.into());
         m.insert("n_missing".into(), self.n_missing.into());
         for (name, s) in self.stats() {
-            m.insert(format!("{name}_mean"), f(s.mean));
-            m.insert(format!("{name}_sd"), f(s.sd));
-            m.insert(format!("{name}_sem"), f(s.sem));
+            m.insert(format!("{name}_mean"), opt(s.checked_mean()));
+            m.insert(format!("{name}_sd"), opt(s.checked_sd()));
+            m.insert(format!("{name}_sem"), opt(s.checked_sem()));
             m.insert(format!("{name}_n"), s.n.into());
         }
         m.insert(
@@ -251,6 +213,11 @@ fn num(v: f64) -> String {
     }
 }
 
+/// An undefined statistic is an empty cell.
+fn num_opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), num)
+}
+
 /// The rows as CSV: psi1, counts, then mean/sd/sem/n of each observable, then the failures as
 /// `status:count` separated by `;`.
 pub fn summary_csv(rows: &[AngleSummary]) -> Vec<u8> {
@@ -278,7 +245,12 @@ pub fn summary_csv(rows: &[AngleSummary]) -> Vec<u8> {
             r.n_missing.to_string(),
         ];
         for (_, s) in r.stats() {
-            row.extend([num(s.mean), num(s.sd), num(s.sem), s.n.to_string()]);
+            row.extend([
+                num_opt(s.checked_mean()),
+                num_opt(s.checked_sd()),
+                num_opt(s.checked_sem()),
+                s.n.to_string(),
+            ]);
         }
         let failures: Vec<String> = r.failures.iter().map(|(k, v)| format!("{k}:{v}")).collect();
         row.push(failures.join(";"));
@@ -325,14 +297,10 @@ pub fn summary_text(summary: &EnsembleSummary) -> String {
         "τc (R/c)",
         "slide R"
     );
-    let pm = |st: &Stat, w: usize, p: usize| {
-        if st.n == 0 {
-            format!("{:>w$}", "-")
-        } else if st.sd.is_finite() {
-            format!("{:>w$}", format!("{:.p$} ± {:.p$}", st.mean, st.sd))
-        } else {
-            format!("{:>w$}", format!("{:.p$}", st.mean))
-        }
+    let pm = |st: &Stat, w: usize, p: usize| match (st.checked_mean(), st.checked_sd()) {
+        (None, _) => format!("{:>w$}", "-"),
+        (Some(mean), Some(sd)) => format!("{:>w$}", format!("{mean:.p$} ± {sd:.p$}")),
+        (Some(mean), None) => format!("{:>w$}", format!("{mean:.p$}")),
     };
     for r in &summary.rows {
         let _ = writeln!(
@@ -379,7 +347,7 @@ pub fn summarize_dir(dir: &Path, json: bool) -> Result<String, EnsembleError> {
     let summary = load(dir)?;
     let rows_json = summary_json(&summary.rows);
     let pretty = serde_json::to_string_pretty(&rows_json).expect("serialisable") + "\n";
-    crate::ensemble::write_atomic(&dir.join(SUMMARY_CSV), &summary_csv(&summary.rows))?;
-    crate::ensemble::write_atomic(&dir.join(SUMMARY_JSON), pretty.as_bytes())?;
+    crate::files::write_atomic(&dir.join(SUMMARY_CSV), &summary_csv(&summary.rows))?;
+    crate::files::write_atomic(&dir.join(SUMMARY_JSON), pretty.as_bytes())?;
     Ok(if json { pretty } else { summary_text(&summary) })
 }

@@ -19,6 +19,7 @@ use crate::ensemble::summary::{self, AngleSummary};
 use crate::ensemble::EnsembleError;
 use crate::model::impact::{prepare, ImpactError, ImpactOutcome, Snapshot};
 use crate::model::params::ModelParams;
+use crate::stats::Stat;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
@@ -152,8 +153,8 @@ pub fn read_theory(path: &Path) -> Result<Vec<TheoryPoint>, PlotError> {
 struct Figure<'a> {
     title: String,
     y_label: &'a str,
-    /// (Ψ1, mean, sd) at every angle with data.
-    points: Vec<(f64, f64, f64)>,
+    /// (Ψ1, mean, sd) at every angle with data; no sd (no error bar) below two impacts.
+    points: Vec<(f64, f64, Option<f64>)>,
     /// Draw the line y = 1 (Fig. 2).
     unit_line: bool,
     theory: Vec<(f64, f64)>,
@@ -172,11 +173,10 @@ fn figure_ranges(fig: &Figure) -> ((f64, f64), (f64, f64)) {
     let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
         (a.min(x), b.max(x))
     });
-    let sd = |s: f64| if s.is_finite() { s } else { 0.0 };
     let ys = fig
         .points
         .iter()
-        .flat_map(|p| [p.1 - sd(p.2), p.1 + sd(p.2)])
+        .flat_map(|p| [p.1 - p.2.unwrap_or(0.0), p.1 + p.2.unwrap_or(0.0)])
         .chain(fig.theory.iter().map(|t| t.1))
         .chain(fig.paper.iter().map(|t| t.1))
         .chain(if fig.unit_line { vec![1.0] } else { vec![] });
@@ -252,8 +252,8 @@ fn draw_figure<DB: DrawingBackend>(
         .draw_series(
             fig.points
                 .iter()
-                .filter(|p| p.2.is_finite())
-                .map(|&(x, m, s)| PathElement::new([(x, m - s), (x, m + s)], bar)),
+                .filter_map(|&(x, m, s)| s.map(|s| (x, m, s)))
+                .map(|(x, m, s)| PathElement::new([(x, m - s), (x, m + s)], bar)),
         )
         .map_err(e)?;
     for sign in [-1.0, 1.0] {
@@ -261,8 +261,8 @@ fn draw_figure<DB: DrawingBackend>(
             .draw_series(
                 fig.points
                     .iter()
-                    .filter(|p| p.2.is_finite())
-                    .map(|&(x, m, s)| {
+                    .filter_map(|&(x, m, s)| s.map(|s| (x, m, s)))
+                    .map(|(x, m, s)| {
                         PathElement::new([(x - cap, m + sign * s), (x + cap, m + sign * s)], bar)
                     }),
             )
@@ -302,14 +302,10 @@ fn write_figure(fig: &Figure, base: &Path) -> Result<Vec<PathBuf>, PlotError> {
     Ok(vec![svg, png])
 }
 
-fn mean_sd(
-    rows: &[AngleSummary],
-    pick: fn(&AngleSummary) -> crate::ensemble::summary::Stat,
-) -> Vec<(f64, f64, f64)> {
+fn mean_sd(rows: &[AngleSummary], pick: fn(&AngleSummary) -> Stat) -> Vec<(f64, f64, Option<f64>)> {
     rows.iter()
         .map(|r| (r.psi1, pick(r)))
-        .filter(|(_, s)| s.n > 0 && s.mean.is_finite())
-        .map(|(x, s)| (x, s.mean, s.sd))
+        .filter_map(|(x, s)| Some((x, s.checked_mean()?, s.checked_sd())))
         .collect()
 }
 

@@ -62,9 +62,9 @@ pub fn fit_input(dir: &Path) -> Result<FitInput, crate::ensemble::EnsembleError>
         .map(|r| AnglePoint {
             psi1: r.psi1,
             e: r.e.mean,
-            e_err: Some(r.e.sem),
+            e_err: r.e.checked_sem(),
             mu: r.mu.mean,
-            mu_err: Some(r.mu.sem),
+            mu_err: r.mu.checked_sem(),
         })
         .collect();
     let samples = summary
@@ -208,12 +208,11 @@ pub fn write(dir: &Path, r: &Refit, rows: &[CurvesRow]) -> Result<(), FitError> 
     std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
     let json = serde_json::to_string_pretty(r).expect("serialisable");
     crate::files::write_atomic(&dir.join("fit.json"), json.as_bytes())
-        .map_err(|e| io(&dir.join("fit.json"), e))?;
+        .map_err(|e| io(&e.path, e.source))?;
     let mut w = csv::Writer::from_writer(Vec::new());
     for row in rows {
         w.serialize(row).expect("in-memory CSV");
     }
     let bytes = w.into_inner().expect("in-memory CSV");
-    crate::files::write_atomic(&dir.join("curves.csv"), &bytes)
-        .map_err(|e| io(&dir.join("curves.csv"), e))
+    crate::files::write_atomic(&dir.join("curves.csv"), &bytes).map_err(|e| io(&e.path, e.source))
 }

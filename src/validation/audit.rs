@@ -20,7 +20,8 @@ use crate::model::forces::SpringSet;
 use crate::model::impact::{run_impact, ImpactOutcome, END_CLEARANCE};
 use crate::model::lattice::Lattice;
 use crate::model::params::{ContactForm, ModelParams, UnitsReading};
-use crate::validation::elastic::{linear_moduli, ElasticError, Protocol, Specimen, Stat};
+use crate::stats::Stat;
+use crate::validation::elastic::{linear_moduli, ElasticError, Protocol, Specimen};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -423,7 +424,7 @@ pub fn run_audit(spec: &AuditSpec, progress: bool) -> Result<AuditResult, Elasti
 }
 
 fn stat_of(v: Vec<f64>) -> Option<Stat> {
-    (!v.is_empty()).then(|| Stat::of(&v))
+    (!v.is_empty()).then(|| Stat::of(v))
 }
 
 /// The audit table, one line a variant, from the raw rows.
@@ -488,14 +489,7 @@ pub fn choose_reading(spec: &AuditSpec, lines: &[AuditLine]) -> ReadingChoice {
         let tau_ok = tau.is_some_and(|t| {
             t / l.tau_c_formula <= TAU_FACTOR && l.tau_c_formula / t <= TAU_FACTOR
         });
-        let sem = |s: &Stat| {
-            let se = s.sd / (s.n as f64).sqrt();
-            if se.is_finite() {
-                se
-            } else {
-                0.0
-            }
-        };
+        let sem = |s: &Stat| s.sem();
         let mu3s = idx(3.0).and_then(|i| l.mu[i]);
         let mu3 = mu3s.map(|s| s.mean);
         let mu_ok = mu3s.is_some_and(|s| {

@@ -23,7 +23,8 @@ use crate::model::integrator::Scheme;
 use crate::model::lattice::{body_rng, Lattice};
 use crate::model::params::{ContactForm, IntegratorKind, ModelParams};
 use crate::model::system::System;
-use crate::validation::elastic::{stiffness_matrix, Stat};
+use crate::stats::Stat;
+use crate::validation::elastic::stiffness_matrix;
 use rand_distr::{Distribution, Normal};
 use serde::Serialize;
 
@@ -493,5 +494,5 @@ pub fn contact_order(
 
 /// Summary statistic of several impact errors.
 pub fn error_stat(runs: &[ImpactEnergy]) -> Stat {
-    Stat::of(&runs.iter().map(|r| r.max_error).collect::<Vec<_>>())
+    Stat::of(runs.iter().map(|r| r.max_error))
 }

@@ -21,6 +21,7 @@
 
 use crate::model::lattice::{self, Body, LatticeError};
 use crate::model::params::ModelParams;
+use crate::stats::Stat;
 use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
 
@@ -771,32 +772,6 @@ pub fn relaxed_moduli(
     })
 }
 
-/// Mean, standard deviation and count of a sample.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Stat {
-    pub mean: f64,
-    pub sd: f64,
-    pub n: usize,
-}
-
-impl Stat {
-    pub fn of(v: &[f64]) -> Self {
-        let n = v.len();
-        let mean = v.iter().sum::<f64>() / n.max(1) as f64;
-        let sd = if n > 1 {
-            (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
-        } else {
-            0.0
-        };
-        Self { mean, sd, n }
-    }
-
-    /// Standard error of the mean.
-    pub fn se(&self) -> f64 {
-        self.sd / (self.n.max(1) as f64).sqrt()
-    }
-}
-
 /// One protocol case of the survey.
 #[derive(Clone, Debug, Serialize)]
 pub struct CaseSpec {
@@ -904,9 +879,9 @@ fn case_result(
     m: &[Moduli],
     linear: Option<&[Moduli]>,
 ) -> CaseResult {
-    let col = |f: &dyn Fn(&Moduli) -> f64| Stat::of(&m.iter().map(f).collect::<Vec<_>>());
+    let col = |f: &dyn Fn(&Moduli) -> f64| Stat::of(m.iter().map(f));
     let versus = |f: &dyn Fn(&Moduli, &Moduli) -> f64| {
-        linear.map(|lin| Stat::of(&m.iter().zip(lin).map(|(a, b)| f(a, b)).collect::<Vec<_>>()))
+        linear.map(|lin| Stat::of(m.iter().zip(lin).map(|(a, b)| f(a, b))))
     };
     CaseResult {
         protocol,

@@ -2,8 +2,8 @@
 //! constants (C1, C2), energy conservation and integrator order (C14), and the audit of the units
 //! reading (MODEL.md §6). Every number is taken from the [`ValidationReport`].
 
+use crate::stats::Stat;
 use crate::validation::conservation::ImpactEnergy;
-use crate::validation::elastic::Stat;
 use crate::validation::validate::{
     case_label, ValidationReport, DRIFT_TOLERANCE, PAPER_E, PAPER_NU,
 };

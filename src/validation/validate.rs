@@ -8,15 +8,17 @@
 //! measured value lies within [`PAPER_SIGMAS`] combined standard deviations (the paper's and the
 //! standard error of our mean) or within [`RELATIVE_TOLERANCE`] of it.
 
+use crate::files::{write_atomic, WriteError};
 use crate::model::impact::ImpactError;
 use crate::model::lattice::Lattice;
 use crate::model::params::{ContactForm, IntegratorKind, ModelParams, UnitsReading};
+use crate::stats::Stat;
 use crate::validation::audit::{run_audit, AuditResult, AuditSpec};
 use crate::validation::conservation::{
     contact_order, disk_omega_max, drift_study, impact_energy, order_study, ContactOrder,
     DriftResult, ImpactEnergy, Network, OrderResult, OrderSpec,
 };
-use crate::validation::elastic::{survey, CaseResult, ElasticError, Protocol, Stat, SurveySpec};
+use crate::validation::elastic::{survey, CaseResult, ElasticError, Protocol, SurveySpec};
 use crate::validation::markdown::markdown;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -445,7 +447,7 @@ pub fn run_validation(plan: &Plan, progress: bool) -> Result<ValidationReport, V
 /// Compares a measured mean (with its standard error) with a paper value (with its σ).
 fn compare(measured: Stat, paper: (f64, f64)) -> (f64, f64, bool) {
     let diff = measured.mean - paper.0;
-    let sigma = (paper.1.powi(2) + measured.se().powi(2)).sqrt();
+    let sigma = (paper.1.powi(2) + measured.sem().powi(2)).sqrt();
     let z = diff.abs() / sigma;
     let ok = z <= PAPER_SIGMAS || diff.abs() <= RELATIVE_TOLERANCE * paper.0.abs();
     (diff, z, ok)
@@ -644,21 +646,25 @@ pub fn json_summary(r: &ValidationReport) -> serde_json::Value {
     })
 }
 
-/// Writes `contents` to `path` through a temporary file in the same folder and a rename.
-pub fn write_atomic(path: &Path, contents: &str) -> Result<(), ValidateError> {
-    let err = |source| ValidateError::Write {
-        path: path.display().to_string(),
-        source,
-    };
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(err)?;
+impl From<WriteError> for ValidateError {
+    fn from(e: WriteError) -> Self {
+        ValidateError::Write {
+            path: e.path.display().to_string(),
+            source: e.source,
+        }
     }
-    crate::files::write_atomic(path, contents.as_bytes()).map_err(err)
 }
 
-/// Writes `VALIDATION.md` and `validation.json` under `dir`.
+/// Writes `validation.json` and `VALIDATION.md` under `dir` (created if missing), each
+/// atomically.
 pub fn write_report(r: &ValidationReport, dir: &Path) -> Result<(), ValidateError> {
     let json = serde_json::to_string_pretty(r).expect("the report serialises");
-    write_atomic(&dir.join("validation.json"), &json)?;
-    write_atomic(&dir.join("VALIDATION.md"), &markdown(r))
+    let json_path = dir.join("validation.json");
+    std::fs::create_dir_all(dir).map_err(|source| ValidateError::Write {
+        path: json_path.display().to_string(),
+        source,
+    })?;
+    write_atomic(&json_path, json.as_bytes())?;
+    write_atomic(&dir.join("VALIDATION.md"), markdown(r).as_bytes())?;
+    Ok(())
 }

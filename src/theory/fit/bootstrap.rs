@@ -1,6 +1,7 @@
 //! Ensembles of disks: per-angle means and standard errors of e and μ, and the bootstrap that
 //! resamples disks within each angle and refits.
 
+use crate::stats::Stat;
 use crate::theory::fit::{
     fit_e_alpha, fit_mu, AnglePoint, BootstrapSummary, DiskSample, EBootstrap, EFit, FitError,
     MuBootstrap, MuFit, ANGLE_GROUP_TOL, BOOT_LOWER_QUANTILE, BOOT_UPPER_QUANTILE,
@@ -37,14 +38,11 @@ fn group_samples(samples: &[DiskSample]) -> Result<Vec<Vec<DiskSample>>, FitErro
     Ok(groups)
 }
 
-fn mean_sem(xs: impl Iterator<Item = f64> + Clone) -> (f64, Option<f64>) {
-    let n = xs.clone().count();
-    let mean = xs.clone().sum::<f64>() / n as f64;
-    if n < 2 {
-        return (mean, None);
-    }
-    let var = xs.map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1) as f64;
-    (mean, Some((var / n as f64).sqrt()))
+/// Mean and standard error of one angle's disks (no standard error for a single disk). The
+/// inputs are checked finite, and a group is never empty.
+fn mean_sem(xs: impl Iterator<Item = f64>) -> (f64, Option<f64>) {
+    let s = Stat::of(xs);
+    (s.mean, s.checked_sem())
 }
 
 /// Per-angle means and SEMs. With `reference` (the full-sample points) the weighting follows it
@@ -104,13 +102,11 @@ fn resample(groups: &[Vec<DiskSample>], rng: &mut ChaCha8Rng) -> Vec<Vec<DiskSam
 }
 
 fn summarize(values: Vec<f64>) -> BootstrapSummary {
-    let n = values.len() as f64;
-    let mean = values.iter().sum::<f64>() / n;
-    let sd = (values.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (n - 1.0)).sqrt();
+    let s = Stat::of(values.iter().copied());
     let mut data = Data::new(values);
     BootstrapSummary {
-        mean,
-        sd,
+        mean: s.mean,
+        sd: s.sd,
         p16: data.quantile(BOOT_LOWER_QUANTILE),
         p84: data.quantile(BOOT_UPPER_QUANTILE),
     }
