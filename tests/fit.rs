@@ -6,6 +6,7 @@ use proptest::test_runner::{FileFailurePersistence, RngSeed};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::Distribution;
+use restitution::theory::curves::*;
 use restitution::theory::fit::bootstrap::*;
 use restitution::theory::fit::lsq::*;
 use restitution::theory::fit::table::*;

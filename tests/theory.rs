@@ -3,6 +3,7 @@
 
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
+use restitution::theory::curves::*;
 use restitution::theory::*;
 
 /// Closed forms vs projections: a few dozen roundings of O(1) terms whose denominators are kept

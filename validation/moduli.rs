@@ -3,9 +3,9 @@
 
 use restitution::model::params::ModelParams;
 use restitution::validation::elastic::{
-    affine_fit, linear_moduli, relaxed_moduli, solve_constrained, survey, Protocol, SparseMatrix,
-    Specimen, SurveySpec,
+    linear_moduli, relaxed_moduli, survey, Protocol, Specimen, SurveySpec,
 };
+use restitution::validation::network::{affine_fit, solve_constrained, SparseMatrix};
 
 /// The linear solve stops at a relative residual of 1e-10, so an exact law holds to ~1e-8.
 const EXACT_TOLERANCE: f64 = 1e-7;

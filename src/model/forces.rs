@@ -389,8 +389,9 @@ impl Contact {
         }
         self.rebuild_bins(x);
         let reach = wall_top + self.cutoff;
-        if self.form == ContactForm::SegmentSum {
-            return self.segment_sum(x, y, Some((fx, fy)), reach);
+        match self.form {
+            ContactForm::SegmentSum => return self.segment_sum(x, y, Some((fx, fy)), reach),
+            ContactForm::Gradient | ContactForm::Literal => {} // the nearest segment, below
         }
         for idx in 0..self.disk_points.len() {
             let p = self.disk_points[idx] as usize;
@@ -480,8 +481,9 @@ impl Contact {
             return stats;
         }
         self.rebuild_bins(x);
-        if self.form == ContactForm::SegmentSum {
-            return self.segment_sum(x, y, None, f64::INFINITY);
+        match self.form {
+            ContactForm::SegmentSum => return self.segment_sum(x, y, None, f64::INFINITY),
+            ContactForm::Gradient | ContactForm::Literal => {} // the nearest segment, below
         }
         for idx in 0..self.disk_points.len() {
             let p = self.disk_points[idx] as usize;

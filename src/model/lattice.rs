@@ -318,8 +318,9 @@ fn build_wall(params: &ModelParams, rng: &mut ChaCha8Rng) -> Result<Body, Lattic
         if body.fixed[k] {
             continue;
         }
-        if params.roughness_direction == RoughnessDirection::Isotropic {
-            body.x[k] += normal.sample(rng);
+        match params.roughness_direction {
+            RoughnessDirection::Isotropic => body.x[k] += normal.sample(rng),
+            RoughnessDirection::Normal => {}
         }
         body.y[k] += normal.sample(rng);
     }

@@ -7,8 +7,9 @@
 //! (β = 0.21, η0ρR = 0.18, e_α = 0.95), the μ fed to eqs. (4)–(9) and the e fed to eq. (11) being
 //! natural cubic splines through the data.
 
+use crate::theory::curves::{self, CubicSpline, CurveRow, TheoryParams};
 use crate::theory::fit::{self, AnglePoint, DiskSample, EFit, FitError, MuFit};
-use crate::theory::{self, CubicSpline, CurveRow, TanAlphaSign, TheoryParams};
+use crate::theory::TanAlphaSign;
 use serde::Serialize;
 use std::path::Path;
 
@@ -157,8 +158,8 @@ fn spline(
 
 fn curve(points: &[AnglePoint], params: &TheoryParams) -> Result<Vec<CurveRow>, FitError> {
     let (mu, e) = (spline(points, |p| p.mu)?, spline(points, |p| p.e)?);
-    let grid = theory::psi1_grid(CURVE_POINTS);
-    theory::paper_curves(&grid, |x| mu.eval(x), |x| e.eval(x), params)
+    let grid = curves::psi1_grid(CURVE_POINTS);
+    curves::paper_curves(&grid, |x| mu.eval(x), |x| e.eval(x), params)
         .map_err(|e| FitError::InvalidArgument(e.to_string()))
 }
 

@@ -126,10 +126,11 @@ impl AuditSpec {
             reading: v.reading,
             roughness: v.roughness,
             contact_form: v.contact_form,
-            max_time: if v.reading == UnitsReading::Literal {
-                self.literal_max_time
-            } else {
-                self.max_time
+            max_time: match v.reading {
+                UnitsReading::Literal => self.literal_max_time,
+                UnitsReading::LatticeSound | UnitsReading::WallSound | UnitsReading::Scale(_) => {
+                    self.max_time
+                }
             },
             ..ModelParams::default()
         }

@@ -24,7 +24,7 @@ use crate::model::lattice::{body_rng, Lattice};
 use crate::model::params::{ContactForm, IntegratorKind, ModelParams};
 use crate::model::system::System;
 use crate::stats::Stat;
-use crate::validation::elastic::stiffness_matrix;
+use crate::validation::network::stiffness_matrix;
 use rand_distr::{Distribution, Normal};
 use serde::Serialize;
 

@@ -1,8 +1,8 @@
 //! Files of the fits: a user's table of per-angle points (CSV), the theory curves (CSV) and
 //! the fitted values (JSON).
 
+use crate::theory::curves::CurveRow;
 use crate::theory::fit::{AnglePoint, FitError};
-use crate::theory::CurveRow;
 use serde::Serialize;
 use std::path::Path;
 
