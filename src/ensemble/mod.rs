@@ -2,7 +2,8 @@
 //! resumable, shardable and mergeable (MODEL.md §5, "Ensemble"; the paper's Figs. 2 and 4 average
 //! 100 disks per angle).
 //!
-//! A sweep is a [`RunSpec`]: the full [`ModelParams`], the angles Ψ1 = tan γ (dimensionless,
+//! A sweep is a [`RunSpec`](spec::RunSpec): the full
+//! [`ModelParams`](crate::model::params::ModelParams), the angles Ψ1 = tan γ (dimensionless,
 //! increasing), the number of disks per angle and a seed base. Pair p = a·disks + k is angle a and
 //! disk k; disk k has the realisation seed `seed_base + k` at *every* angle, so the lattices are
 //! common to all angles. These are common random numbers: the difference e(Ψ1) − e(Ψ1') then
@@ -13,9 +14,9 @@
 //! - `run.json` (canonical) and `run.toml` (for people; its `[params]` table is a valid
 //!   `--config` file): the spec, the preset, the shard and the program version. A sweep into a
 //!   directory that holds a different spec is refused with every difference named.
-//! - `impacts.jsonl`: one [`ImpactRecord`] a line, appended and flushed as each impact finishes
-//!   (one writer thread; workers send records over a channel). A rerun of the same command reads
-//!   it back and runs only the pairs that are missing; a torn last line (a kill mid-write) is
+//! - `impacts.jsonl`: one [`ImpactRecord`](records::ImpactRecord) a line, appended and flushed
+//!   as each impact finishes (one writer thread; workers send records over a channel). A rerun of
+//!   the same command reads it back and runs only the pairs that are missing; a torn last line (a kill mid-write) is
 //!   detected, dropped and cut off before appending. Any other malformed line is an error.
 //! - `results.csv`: one row per pair, sorted by Ψ1 then disk, written at the end through a
 //!   temporary file and a rename. It is built from the records read back from `impacts.jsonl`
@@ -28,10 +29,15 @@
 //!
 //! # Shards and clusters
 //! `--shard i/n` runs the pairs with p mod n = i (every shard gets a share of every angle, so
-//! shards take about equally long). [`merge`] joins shard directories (same spec apart from the
+//! shards take about equally long). [`merge::merge`] joins shard directories (same spec apart from the
 //! shard), deduplicates, and writes a complete run directory; a merged directory with missing
 //! pairs can be completed by `restitution sweep` with the same options. See `paper/cluster.md`
 //! for a Slurm job array and a GNU parallel line.
+//!
+//! # Files
+//! [`spec`] (the spec, the angle grid, shards), [`run`] (the pool, the progress bar, the sweep),
+//! [`records`] (`impacts.jsonl` and `results.csv`), [`merge`], [`summary`] (per-angle
+//! statistics, `summary.csv`) and [`presets`] (the paper's sweeps).
 
 pub mod merge;
 pub mod presets;

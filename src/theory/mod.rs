@@ -49,10 +49,10 @@ pub const WALTON_FACTOR_DISK: f64 = 3.0;
 /// The 4 in τc = π (R/c) √ln(4c/v_n) (Hertz-like 2D contact time quoted with eq. (11)).
 pub const CONTACT_TIME_LOG_FACTOR: f64 = 4.0;
 
-/// Fixed point tolerance of [`closed_loop_restitution`]: far below any resolution of the
+/// Fixed point tolerance of [`curves::closed_loop_restitution`]: far below any resolution of the
 /// simulation; the map e ↦ e(μ(e)) contracts strongly (|de/dμ · dμ/de| ≲ 0.1).
 pub const FIXED_POINT_TOL: f64 = 1e-13;
-/// Iteration cap of [`closed_loop_restitution`]; a contraction of ratio 0.1 needs ~15.
+/// Iteration cap of [`curves::closed_loop_restitution`]; a contraction of ratio 0.1 needs ~15.
 pub const FIXED_POINT_MAX_ITER: usize = 500;
 
 /// Errors of the theory module (spline construction, fixed point, non-finite results).

@@ -123,7 +123,7 @@ pub fn write_curves_csv(path: impl AsRef<Path>, rows: &[CurveRow]) -> Result<(),
     })
 }
 
-/// Writes any result (e.g. [`MuFit`], [`EFit`]) as pretty JSON.
+/// Writes any result (e.g. [`MuFit`](super::MuFit), [`EFit`](super::EFit)) as pretty JSON.
 pub fn write_json(path: impl AsRef<Path>, value: &impl Serialize) -> Result<(), FitError> {
     let path = path.as_ref();
     let text = serde_json::to_string_pretty(value)?;
