@@ -8,19 +8,22 @@
 //! measured value lies within [`PAPER_SIGMAS`] combined standard deviations (the paper's and the
 //! standard error of our mean) or within [`RELATIVE_TOLERANCE`] of it.
 
-use crate::audit::{run_audit, AuditResult, AuditSpec};
-use crate::conservation::{
+use crate::files::{write_atomic, WriteError};
+use crate::model::impact::ImpactError;
+use crate::model::lattice::Lattice;
+use crate::model::params::{ContactForm, IntegratorKind, ModelParams, UnitsReading};
+use crate::stats::Stat;
+use crate::validation::audit::{run_audit, AuditResult, AuditSpec};
+use crate::validation::conservation::{
     contact_order, disk_omega_max, drift_study, impact_energy, order_study, ContactOrder,
     DriftResult, ImpactEnergy, Network, OrderResult, OrderSpec,
 };
-use crate::elastic::{survey, CaseResult, ElasticError, Protocol, Stat, SurveySpec};
-use crate::impact::ImpactError;
-use crate::lattice::Lattice;
-use crate::params::{ContactForm, IntegratorKind, ModelParams, UnitsReading};
+use crate::validation::elastic::{survey, CaseResult, ElasticError, Protocol, SurveySpec};
+use crate::validation::markdown::markdown;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Paper: ν = (7.50 ± 0.11)×10⁻².
 pub const PAPER_NU: (f64, f64) = (7.50e-2, 0.11e-2);
@@ -134,16 +137,6 @@ impl Plan {
         p.audit = AuditSpec::standard(400, 2000, 3);
         p
     }
-}
-
-/// Options of the `validate` command.
-#[derive(Clone, Debug)]
-pub struct ValidateOptions {
-    pub full: bool,
-    pub json: bool,
-    pub out_dir: PathBuf,
-    /// Progress lines on stderr.
-    pub progress: bool,
 }
 
 /// E in m c²/R² of disk and wall under one reading, for one protocol case.
@@ -270,8 +263,7 @@ fn moduli_section(plan: &Plan, progress: bool) -> Result<ModuliSection, Validate
             reading: r,
             ..params.clone()
         };
-        let kd = p.disk_spring_constant(ld, lw);
-        let kw = kd * p.wall_spring_ratio;
+        let (kd, kw) = p.spring_constants(ld, lw);
         for c in cases.iter().filter(|c| c.strain.is_none()) {
             let scale = |k: f64| Stat {
                 mean: c.youngs.mean * k,
@@ -320,11 +312,7 @@ fn conservation_section(plan: &Plan, progress: bool) -> Result<ConservationSecti
     };
     let mut orders = Vec::new();
     for network in [Network::FreeDisk, Network::DiskAndWall] {
-        for integrator in [
-            IntegratorKind::ForestRuth,
-            IntegratorKind::Pefrl,
-            IntegratorKind::Verlet,
-        ] {
+        for integrator in IntegratorKind::ALL {
             let spec = OrderSpec {
                 network,
                 integrator,
@@ -459,7 +447,7 @@ pub fn run_validation(plan: &Plan, progress: bool) -> Result<ValidationReport, V
 /// Compares a measured mean (with its standard error) with a paper value (with its σ).
 fn compare(measured: Stat, paper: (f64, f64)) -> (f64, f64, bool) {
     let diff = measured.mean - paper.0;
-    let sigma = (paper.1.powi(2) + measured.se().powi(2)).sqrt();
+    let sigma = (paper.1.powi(2) + measured.sem().powi(2)).sqrt();
     let z = diff.abs() / sigma;
     let ok = z <= PAPER_SIGMAS || diff.abs() <= RELATIVE_TOLERANCE * paper.0.abs();
     (diff, z, ok)
@@ -546,9 +534,10 @@ pub fn verdicts(
 fn energy_verdict(cons: &ConservationSection, audit: &AuditResult) -> Verdict {
     let mut failures = Vec::new();
     for o in &cons.orders {
-        let (want, tol) = match o.integrator {
-            IntegratorKind::Verlet => (2.0, ORDER_TOLERANCE_SECOND),
-            _ => (4.0, ORDER_TOLERANCE_FOURTH),
+        let (want, tol) = match o.integrator.order() {
+            2 => (2.0, ORDER_TOLERANCE_SECOND),
+            4 => (4.0, ORDER_TOLERANCE_FOURTH),
+            p => unreachable!("no tolerance for an integrator of order {p}"),
         };
         if (o.slope - want).abs() > tol {
             failures.push(format!(
@@ -597,13 +586,13 @@ fn energy_verdict(cons: &ConservationSection, audit: &AuditResult) -> Verdict {
     let fourth: Vec<f64> = cons
         .orders
         .iter()
-        .filter(|o| o.integrator != IntegratorKind::Verlet)
+        .filter(|o| o.integrator.order() == 4)
         .map(|o| o.slope)
         .collect();
     let verlet: Vec<f64> = cons
         .orders
         .iter()
-        .filter(|o| o.integrator == IntegratorKind::Verlet)
+        .filter(|o| o.integrator.order() == 2)
         .map(|o| o.slope)
         .collect();
     let reason = format!(
@@ -657,395 +646,25 @@ pub fn json_summary(r: &ValidationReport) -> serde_json::Value {
     })
 }
 
-/// Writes `contents` to `path` through a temporary file in the same folder and a rename.
-pub fn write_atomic(path: &Path, contents: &str) -> Result<(), ValidateError> {
-    let err = |source| ValidateError::Write {
-        path: path.display().to_string(),
-        source,
-    };
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(err)?;
+impl From<WriteError> for ValidateError {
+    fn from(e: WriteError) -> Self {
+        ValidateError::Write {
+            path: e.path.display().to_string(),
+            source: e.source,
+        }
     }
-    crate::files::write_atomic(path, contents.as_bytes()).map_err(err)
 }
 
-/// Writes `VALIDATION.md` and `validation.json` under `dir`.
+/// Writes `validation.json` and `VALIDATION.md` under `dir` (created if missing), each
+/// atomically.
 pub fn write_report(r: &ValidationReport, dir: &Path) -> Result<(), ValidateError> {
     let json = serde_json::to_string_pretty(r).expect("the report serialises");
-    write_atomic(&dir.join("validation.json"), &json)?;
-    write_atomic(&dir.join("VALIDATION.md"), &markdown(r))
-}
-
-fn contact_span(i: &ImpactEnergy) -> String {
-    match (i.contact_start, i.contact_end) {
-        (Some(a), Some(b)) => format!("{a:.1}–{b:.1}"),
-        _ => "—".into(),
-    }
-}
-
-fn fmt_stat(s: &Option<Stat>, digits: usize) -> String {
-    match s {
-        Some(s) if s.n > 1 => format!("{:.*} ± {:.*}", digits, s.mean, digits, s.sd),
-        Some(s) => format!("{:.*}", digits, s.mean),
-        None => "—".into(),
-    }
-}
-
-/// The Markdown report.
-pub fn markdown(r: &ValidationReport) -> String {
-    let mut m = String::new();
-    let w = &mut m;
-    let _ = writeln!(w, "# Validation report ({} run)\n", r.mode);
-    let _ = writeln!(
-        w,
-        "Generated by `restitution validate{}` (version {}) in {:.0} s. Every number below is computed; \
-the raw rows are in `validation.json`. Paper: Kuninaka & Hayakawa, PRL 93, 154301 (2004).\n",
-        if r.mode == "full" { " --full" } else { "" },
-        r.version,
-        r.seconds
-    );
-    let _ = writeln!(
-        w,
-        "## Verdicts\n\n| claim | verdict | reason |\n|---|---|---|"
-    );
-    for (k, v) in &r.verdicts {
-        let _ = writeln!(
-            w,
-            "| {k} | {} | {} |",
-            v.verdict,
-            v.reason.replace('|', "/")
-        );
-    }
-    // Moduli.
-    let mo = &r.moduli;
-    let _ = writeln!(
-        w,
-        "\n## Elastic constants (C1, C2; MODEL.md §7)\n\nRectangles of the random lattice (area {} R², \
-{:.1} points/R² = the disk's density, placement as the wall's), stretched along x. E in units of k_a (in 2D \
-E/k_a does not depend on the density), ν = -ε_yy/ε_xx from an affine fit to the central half, \
-{} lattices (seeds from {}); finite-strain rows relax the nonlinear network (eq. 2 with k_b) on the first {} \
-lattices and give the change from the linear value on the same lattices. \"End\" columns use grip travel and \
-waist width instead of the fit.\n",
-        mo.spec.area, mo.spec.density, mo.spec.lattices, mo.spec.first_seed, mo.spec.relaxed_lattices
-    );
-    let _ = writeln!(
-        w,
-        "| protocol | points | E/k_a | ν | E_end/k_a | ν_end | non-affinity | ΔE/E vs linear | Δν vs linear |\n|---|---|---|---|---|---|---|---|---|"
-    );
-    for c in &mo.cases {
-        let _ = writeln!(
-            w,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            case_label(c),
-            c.points,
-            fmt_stat(&Some(c.youngs), 4),
-            fmt_stat(&Some(c.poisson), 4),
-            fmt_stat(&Some(c.youngs_end), 4),
-            fmt_stat(&Some(c.poisson_end), 4),
-            fmt_stat(&Some(c.nonaffinity), 3),
-            fmt_stat(&c.youngs_vs_linear, 5),
-            fmt_stat(&c.poisson_vs_linear, 5),
-        );
-    }
-    let _ = writeln!(
-        w,
-        "\nIn m c²/R² under each reading (k_a from the mean rest lengths l̄_d = {:.5} R, l̄_w = {:.5} R of paper-size \
-lattices). Paper: E = ({:.2} ± {:.3})×10³ m c²/R², ν = {:.4} ± {:.4}.\n",
-        mo.disk_mean_rest,
-        mo.wall_mean_rest,
-        PAPER_E.0 / 1e3,
-        PAPER_E.1 / 1e3,
-        PAPER_NU.0,
-        PAPER_NU.1
-    );
-    let _ = writeln!(
-        w,
-        "| reading | k_a^(d) | k_a^(w) | protocol | E disk | E wall | E disk / paper |\n|---|---|---|---|---|---|---|"
-    );
-    for c in &mo.conversions {
-        let _ = writeln!(
-            w,
-            "| {} | {:.4} | {:.4} | {} | {:.4e} ± {:.2e} | {:.4e} | {:.3} |",
-            c.reading,
-            c.disk_ka,
-            c.wall_ka,
-            c.case,
-            c.youngs_disk.mean,
-            c.youngs_disk.sd,
-            c.youngs_wall.mean,
-            c.disk_over_paper
-        );
-    }
-    let lowest = mo
-        .cases
-        .iter()
-        .filter(|c| c.strain.is_none())
-        .min_by(|a, b| a.poisson.mean.total_cmp(&b.poisson.mean))
-        .expect("linear cases");
-    let stiffest = mo
-        .cases
-        .iter()
-        .filter(|c| c.strain.is_none())
-        .max_by(|a, b| a.youngs.mean.total_cmp(&b.youngs.mean))
-        .expect("linear cases");
-    let _ = writeln!(
-        w,
-        "\nThe disk's E would equal the paper's at reading scale:{:.1}. The lowest apparent ν is {:.4} ({}), \
-{:.1} times the paper's {:.3}; the stiffest case is E = {:.4} k_a ({}).",
-        mo.matching_scale,
-        lowest.poisson.mean,
-        case_label(lowest),
-        lowest.poisson.mean / PAPER_NU.0,
-        PAPER_NU.0,
-        stiffest.youngs.mean,
-        case_label(stiffest)
-    );
-    // Conservation.
-    let c = &r.conservation;
-    let _ = writeln!(
-        w,
-        "\n## Energy conservation and integrator order (C14)\n\nSpring network alone, random initial velocities \
-(rms 0.01c a component), ω_max from a power iteration on the disk's stiffness matrix; max relative energy \
-error over {} periods of the stiffest mode.\n",
-        r.plan.order_periods
-    );
-    let _ = writeln!(
-        w,
-        "| network | integrator | reading | points | ω_max (c/R) | ω_max Δτ | max error | slope |\n|---|---|---|---|---|---|---|---|"
-    );
-    for o in &c.orders {
-        let _ = writeln!(
-            w,
-            "| {:?} | {:?} | {} | {} | {:.1} | {} | {} | {:.3} |",
-            o.network,
-            o.integrator,
-            o.reading,
-            o.points,
-            o.omega_max,
-            o.omega_dt
-                .iter()
-                .map(|v| format!("{v:.3}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            o.max_errors
-                .iter()
-                .map(|v| format!("{v:.2e}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            o.slope
-        );
-    }
-    let _ = writeln!(
-        w,
-        "\nThe disk's stiffest mode under each reading (paper size, seed 1):\n\n| reading | k_a^(d) | ω_max (c/R) | ω_max × 10⁻³ |\n|---|---|---|---|"
-    );
-    for s in &c.stiffness {
-        let _ = writeln!(
-            w,
-            "| {} | {:.4} | {:.2} | {:.4} |",
-            s.reading, s.disk_ka, s.omega_max, s.omega_dt_paper
-        );
-    }
-    let d = &c.drift;
-    let _ = writeln!(
-        w,
-        "\nDrift: Forest–Ruth, free disk of {} points, ω_max Δτ = {}, {} steps in {} blocks: block means {} ; \
-block maxima {}; (last − first mean)/max = {:.3} (tolerance {DRIFT_TOLERANCE}).\n",
-        d.points,
-        d.omega_dt,
-        d.steps,
-        d.block_means.len(),
-        d.block_means
-            .iter()
-            .map(|v| format!("{v:.2e}"))
-            .collect::<Vec<_>>()
-            .join(", "),
-        d.block_max
-            .iter()
-            .map(|v| format!("{v:.2e}"))
-            .collect::<Vec<_>>()
-            .join(", "),
-        d.drift_ratio
-    );
-    let _ = writeln!(
-        w,
-        "Full impacts at the paper's Δτ (seed 1, {}/{} points, capped at {} R/c). \"/E_n\" is the error in units of \
-the initial normal kinetic energy, which sets e².\n\n| reading | contact | Ψ1 | end | τ (R/c) | contact (R/c) | error rises (10%→90%) | ω_max Δτ | max error | in contact | /E_n |\n|---|---|---|---|---|---|---|---|---|---|---|",
-        r.plan.impact_sizes.0, r.plan.impact_sizes.1, r.plan.impact_max_time
-    );
-    for i in &c.impacts {
-        let _ = writeln!(
-            w,
-            "| {} | {:?} | {} | {:?} | {:.1} | {} | {:.1}→{:.1} | {:.3} | {:.2e} | {:.2e} | {:.2e} |",
-            i.reading,
-            i.contact_form,
-            i.psi1,
-            i.end,
-            i.simulated_time,
-            contact_span(i),
-            i.error_rise[0],
-            i.error_rise[1],
-            i.omega_dt,
-            i.max_error,
-            i.max_error_in_contact,
-            i.max_error_over_normal_energy
-        );
-    }
-    let _ = writeln!(
-        w,
-        "\nEnergy error of one impact against Δτ ({}/{} points, wall-sound, seed 1):\n\n| contact | Ψ1 | Δτ | max error | slope | contact (R/c) | error rises (10%→90%) |\n|---|---|---|---|---|---|---|",
-        r.plan.contact_sizes.0, r.plan.contact_sizes.1
-    );
-    for co in &c.contact_orders {
-        let _ = writeln!(
-            w,
-            "| {:?} | {} | {} | {} | {:.2} | {} | {} |",
-            co.contact_form,
-            co.psi1,
-            co.time_steps
-                .iter()
-                .map(|v| format!("{v:.1e}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            co.max_errors
-                .iter()
-                .map(|v| format!("{v:.2e}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            co.slope,
-            co.runs.first().map_or("—".into(), contact_span),
-            co.runs
-                .iter()
-                .map(|r| format!("{:.1}→{:.1}", r.error_rise[0], r.error_rise[1]))
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
-    }
-    let _ = writeln!(
-        w,
-        "\nThe simulator stops a run whose relative energy error passes energy_bound = {:.0e}: beyond it the \
-run is not Hamiltonian enough to trust e. At Ψ1 = 6 the normal kinetic energy is only 1/(1 + Ψ1²) = 1/37 of \
-the total, so the bound allows an error of up to 37% of the normal energy there (see the /E_n column).\n\n\
-The nearest-segment distance of the paper's contact (gradient form) has a kink wherever the nearest wall \
-segment changes, at every valley of the rough wall, where the force direction jumps; integrating across such \
-kinks loses the integrator's order, which is what the slopes of the Δτ table show for that form (compare 4 on \
-the smooth network). The segment-sum form is smooth inside the cutoff; its remaining error, flat in Δτ, is set \
-by the cutoff jumps V0 e^(−a l_th) (≈ 10⁻⁷ m c² per crossing at the paper's values).",
-        c.energy_bound
-    );
-    // Audit.
-    let a = &r.audit;
-    let _ = writeln!(
-        w,
-        "\n## The units reading and the other open choices (MODEL.md §6)\n\nBudget: {} impacts ({} disks per \
-variant and Ψ1, {}/{} points, Δτ = 10⁻³ R/c, forest-ruth, cap {} R/c, literal reading capped at {} R/c), {:.0} s. \
-Sound speed c_L of the lattice: C = c_L/(l̄ √(k_a/m)) = {:.3} from a plane pulse through a strip of {} points \
-(top and bottom on rollers), {:.3} from the moduli (√(E/((1 − ν²) ρ))). τc formula π √ln(4c/v_n) at v_n = 0.1c. \
-Room = wall width − 2 × end clearance.\n",
-        a.spec.impacts(),
-        a.spec.disks,
-        a.spec.disk_points,
-        a.spec.wall_points,
-        a.spec.max_time,
-        a.spec.literal_max_time,
-        a.seconds,
-        a.sound.pulse,
-        a.sound.strip_points,
-        a.sound.from_moduli
-    );
-    let mut header = String::from(
-        "| variant | c_L disk (c) | c_L wall (c) | τc(0) | formula | slide(6) / room |",
-    );
-    let mut rule = String::from("|---|---|---|---|---|---|");
-    for p in &a.spec.psi {
-        let _ = write!(header, " e({p}) |");
-        rule.push_str("---|");
-    }
-    for p in &a.spec.psi {
-        let _ = write!(header, " μ({p}) |");
-        rule.push_str("---|");
-    }
-    header.push_str(" released | statuses |");
-    rule.push_str("---|---|");
-    let _ = writeln!(w, "{header}\n{rule}");
-    for l in &a.lines {
-        let slide = l.slide_at_6.map_or("—".to_string(), |s| {
-            format!("{:.2} / {:.0}", s.mean, l.room)
-        });
-        let mut row = format!(
-            "| {} | {:.3} | {:.3} | {} | {:.2} | {} |",
-            l.variant,
-            l.sound_disk,
-            l.sound_wall,
-            fmt_stat(&l.tau_c_normal, 2),
-            l.tau_c_formula,
-            slide
-        );
-        for e in &l.e {
-            let _ = write!(row, " {} |", fmt_stat(e, 3));
-        }
-        for mu in &l.mu {
-            let _ = write!(row, " {} |", fmt_stat(mu, 3));
-        }
-        let statuses: Vec<String> = l.statuses.iter().map(|(k, v)| format!("{k} {v}")).collect();
-        let _ = write!(
-            row,
-            " {}/{} | {} |",
-            l.released,
-            l.impacts,
-            statuses.join(", ")
-        );
-        let _ = writeln!(w, "{row}");
-    }
-    let _ = writeln!(
-        w,
-        "\nPaper: τc ≈ 6 R/c at normal incidence, μ of order 0.05–0.1 near Ψ1 = 3, e > 1 near Ψ1 = 6.\n\n\
-**Default reading.** {}\n\nThe clues scored (baseline variants only): every impact released; τc(0) within a \
-factor {} of the formula; μ(3) in [{}, {}]; e(6) > 1. This chooses among the readings tried; the current \
-default of `ModelParams` is not changed by the report.",
-        a.choice.reasoning,
-        crate::audit::TAU_FACTOR,
-        crate::audit::MU_RANGE.0,
-        crate::audit::MU_RANGE.1
-    );
-    m
-}
-
-/// The `validate` command: runs the plan, writes the report under `opts.out_dir`, prints the
-/// JSON summary (`--json`) or a short text summary.
-pub fn run_command(opts: &ValidateOptions) -> Result<(), ValidateError> {
-    let plan = if opts.full {
-        Plan::full()
-    } else {
-        Plan::default_run()
-    };
-    let report = run_validation(&plan, opts.progress)?;
-    write_report(&report, &opts.out_dir)?;
-    if opts.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&json_summary(&report)).expect("serialisable")
-        );
-    } else {
-        let head = headline(&report.moduli.cases);
-        println!(
-            "validation ({}) in {:.0} s; report in {}",
-            report.mode,
-            report.seconds,
-            opts.out_dir.display()
-        );
-        println!(
-            "  E = {:.4} ± {:.4} k_a, ν = {:.4} ± {:.4} ({})",
-            head.youngs.mean,
-            head.youngs.sd,
-            head.poisson.mean,
-            head.poisson.sd,
-            case_label(head)
-        );
-        println!("  recommended reading: {}", report.audit.choice.reading);
-        for (k, v) in &report.verdicts {
-            println!("  {k}: {}", v.verdict);
-        }
-    }
+    let json_path = dir.join("validation.json");
+    std::fs::create_dir_all(dir).map_err(|source| ValidateError::Write {
+        path: json_path.display().to_string(),
+        source,
+    })?;
+    write_atomic(&json_path, json.as_bytes())?;
+    write_atomic(&dir.join("VALIDATION.md"), markdown(r).as_bytes())?;
     Ok(())
 }

@@ -16,11 +16,12 @@
 //!
 //! Every number of the table is computed from the raw per-impact rows, which are kept.
 
-use crate::elastic::{linear_moduli, ElasticError, Protocol, Specimen, Stat};
-use crate::forces::SpringSet;
-use crate::impact::{run_impact, ImpactOutcome, END_CLEARANCE};
-use crate::lattice::Lattice;
-use crate::params::{ContactForm, ModelParams, UnitsReading};
+use crate::model::forces::SpringSet;
+use crate::model::impact::{run_impact, ImpactOutcome, END_CLEARANCE};
+use crate::model::lattice::Lattice;
+use crate::model::params::{ContactForm, ModelParams, UnitsReading};
+use crate::stats::Stat;
+use crate::validation::elastic::{linear_moduli, ElasticError, Protocol, Specimen};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -125,10 +126,11 @@ impl AuditSpec {
             reading: v.reading,
             roughness: v.roughness,
             contact_form: v.contact_form,
-            max_time: if v.reading == UnitsReading::Literal {
-                self.literal_max_time
-            } else {
-                self.max_time
+            max_time: match v.reading {
+                UnitsReading::Literal => self.literal_max_time,
+                UnitsReading::LatticeSound | UnitsReading::WallSound | UnitsReading::Scale(_) => {
+                    self.max_time
+                }
             },
             ..ModelParams::default()
         }
@@ -305,8 +307,7 @@ pub fn sound_speed(
                 reading: r,
                 ..params.clone()
             };
-            let kd = p.disk_spring_constant(ld, lw);
-            let kw = kd * p.wall_spring_ratio;
+            let (kd, kw) = p.spring_constants(ld, lw);
             (
                 r.to_string(),
                 [pulse * ld * kd.sqrt(), pulse * lw * kw.sqrt()],
@@ -424,7 +425,7 @@ pub fn run_audit(spec: &AuditSpec, progress: bool) -> Result<AuditResult, Elasti
 }
 
 fn stat_of(v: Vec<f64>) -> Option<Stat> {
-    (!v.is_empty()).then(|| Stat::of(&v))
+    (!v.is_empty()).then(|| Stat::of(v))
 }
 
 /// The audit table, one line a variant, from the raw rows.
@@ -489,14 +490,7 @@ pub fn choose_reading(spec: &AuditSpec, lines: &[AuditLine]) -> ReadingChoice {
         let tau_ok = tau.is_some_and(|t| {
             t / l.tau_c_formula <= TAU_FACTOR && l.tau_c_formula / t <= TAU_FACTOR
         });
-        let sem = |s: &Stat| {
-            let se = s.sd / (s.n as f64).sqrt();
-            if se.is_finite() {
-                se
-            } else {
-                0.0
-            }
-        };
+        let sem = |s: &Stat| s.sem();
         let mu3s = idx(3.0).and_then(|i| l.mu[i]);
         let mu3 = mu3s.map(|s| s.mean);
         let mu_ok = mu3s.is_some_and(|s| {

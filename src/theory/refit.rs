@@ -1,14 +1,15 @@
 //! Refitting the phenomenological parameters on a sweep or on a user's own table: the stage
 //! between the ensemble statistics and the claims report.
 //!
-//! Fits eq. (11) (η0ρR, β) to μ(Ψ1) and eqs. (4)–(9) (e_α) to e(Ψ1) with [`crate::fit`], under
+//! Fits eq. (11) (η0ρR, β) to μ(Ψ1) and eqs. (4)–(9) (e_α) to e(Ψ1) with [`crate::theory::fit`], under
 //! the derived sign of tan α (and, for comparison, the printed one), and writes the theory curves
 //! Ψ1 ∈ [0, 10] for Figs. 2 and 4: with the fitted parameters and with the paper's
 //! (β = 0.21, η0ρR = 0.18, e_α = 0.95), the μ fed to eqs. (4)–(9) and the e fed to eq. (11) being
 //! natural cubic splines through the data.
 
-use crate::fit::{self, AnglePoint, DiskSample, EFit, FitError, MuFit};
-use crate::theory::{self, CubicSpline, CurveRow, TanAlphaSign, TheoryParams};
+use crate::theory::curves::{self, CubicSpline, CurveRow, TheoryParams};
+use crate::theory::fit::{self, AnglePoint, DiskSample, EFit, FitError, MuFit};
+use crate::theory::TanAlphaSign;
 use serde::Serialize;
 use std::path::Path;
 
@@ -54,7 +55,7 @@ pub struct FitInput {
 
 /// Reads a run directory's finished impacts as fit input.
 pub fn fit_input(dir: &Path) -> Result<FitInput, crate::ensemble::EnsembleError> {
-    let summary = crate::summary::load(dir)?;
+    let summary = crate::ensemble::summary::load(dir)?;
     let points = summary
         .rows
         .iter()
@@ -62,9 +63,9 @@ pub fn fit_input(dir: &Path) -> Result<FitInput, crate::ensemble::EnsembleError>
         .map(|r| AnglePoint {
             psi1: r.psi1,
             e: r.e.mean,
-            e_err: Some(r.e.sem),
+            e_err: r.e.checked_sem(),
             mu: r.mu.mean,
-            mu_err: Some(r.mu.sem),
+            mu_err: r.mu.checked_sem(),
         })
         .collect();
     let samples = summary
@@ -98,8 +99,8 @@ pub fn refit(
     };
     let (mu_fit, e_fit, seed) = match samples {
         Some(s) if !s.is_empty() && enough(s) => (
-            fit::bootstrap_mu(s, v0_over_c, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED)?,
-            fit::bootstrap_e_alpha(
+            fit::bootstrap::bootstrap_mu(s, v0_over_c, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED)?,
+            fit::bootstrap::bootstrap_e_alpha(
                 s,
                 nu,
                 TanAlphaSign::Derived,
@@ -157,8 +158,8 @@ fn spline(
 
 fn curve(points: &[AnglePoint], params: &TheoryParams) -> Result<Vec<CurveRow>, FitError> {
     let (mu, e) = (spline(points, |p| p.mu)?, spline(points, |p| p.e)?);
-    let grid = theory::psi1_grid(CURVE_POINTS);
-    theory::paper_curves(&grid, |x| mu.eval(x), |x| e.eval(x), params)
+    let grid = curves::psi1_grid(CURVE_POINTS);
+    curves::paper_curves(&grid, |x| mu.eval(x), |x| e.eval(x), params)
         .map_err(|e| FitError::InvalidArgument(e.to_string()))
 }
 
@@ -208,12 +209,11 @@ pub fn write(dir: &Path, r: &Refit, rows: &[CurvesRow]) -> Result<(), FitError> 
     std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
     let json = serde_json::to_string_pretty(r).expect("serialisable");
     crate::files::write_atomic(&dir.join("fit.json"), json.as_bytes())
-        .map_err(|e| io(&dir.join("fit.json"), e))?;
+        .map_err(|e| io(&e.path, e.source))?;
     let mut w = csv::Writer::from_writer(Vec::new());
     for row in rows {
         w.serialize(row).expect("in-memory CSV");
     }
     let bytes = w.into_inner().expect("in-memory CSV");
-    crate::files::write_atomic(&dir.join("curves.csv"), &bytes)
-        .map_err(|e| io(&dir.join("curves.csv"), e))
+    crate::files::write_atomic(&dir.join("curves.csv"), &bytes).map_err(|e| io(&e.path, e.source))
 }

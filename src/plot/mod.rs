@@ -15,10 +15,11 @@
 //! The PNG backend rasterises text with ab_glyph from a bundled font (DejaVu Sans, Bitstream Vera
 //! licence in `src/plot/DejaVuSans-LICENSE.txt`), so no system font is needed.
 
+use crate::ensemble::summary::{self, AngleSummary};
 use crate::ensemble::EnsembleError;
-use crate::impact::{prepare, ImpactError, ImpactOutcome, Snapshot};
-use crate::params::ModelParams;
-use crate::summary::{self, AngleSummary};
+use crate::model::impact::{prepare, ImpactError, ImpactOutcome, Snapshot};
+use crate::model::params::ModelParams;
+use crate::stats::Stat;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
@@ -26,7 +27,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Once;
 
 /// The bundled font (DejaVu Sans 2.37, Bitstream Vera licence).
-static FONT: &[u8] = include_bytes!("plot/DejaVuSans.ttf");
+static FONT: &[u8] = include_bytes!("DejaVuSans.ttf");
 /// Font family every text style here asks for.
 const FAMILY: &str = "sans-serif";
 
@@ -68,7 +69,7 @@ impl PlotError {
             Self::Ensemble(e) => e.is_input(),
             Self::Impact(ImpactError::Params(_) | ImpactError::Lattice(_)) => true,
             Self::Theory { .. } | Self::NoData => true,
-            _ => false,
+            Self::Impact(_) | Self::Draw { .. } | Self::NoSnapshot => false,
         }
     }
 }
@@ -152,8 +153,8 @@ pub fn read_theory(path: &Path) -> Result<Vec<TheoryPoint>, PlotError> {
 struct Figure<'a> {
     title: String,
     y_label: &'a str,
-    /// (Ψ1, mean, sd) at every angle with data.
-    points: Vec<(f64, f64, f64)>,
+    /// (Ψ1, mean, sd) at every angle with data; no sd (no error bar) below two impacts.
+    points: Vec<(f64, f64, Option<f64>)>,
     /// Draw the line y = 1 (Fig. 2).
     unit_line: bool,
     theory: Vec<(f64, f64)>,
@@ -172,11 +173,10 @@ fn figure_ranges(fig: &Figure) -> ((f64, f64), (f64, f64)) {
     let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
         (a.min(x), b.max(x))
     });
-    let sd = |s: f64| if s.is_finite() { s } else { 0.0 };
     let ys = fig
         .points
         .iter()
-        .flat_map(|p| [p.1 - sd(p.2), p.1 + sd(p.2)])
+        .flat_map(|p| [p.1 - p.2.unwrap_or(0.0), p.1 + p.2.unwrap_or(0.0)])
         .chain(fig.theory.iter().map(|t| t.1))
         .chain(fig.paper.iter().map(|t| t.1))
         .chain(if fig.unit_line { vec![1.0] } else { vec![] });
@@ -252,8 +252,8 @@ fn draw_figure<DB: DrawingBackend>(
         .draw_series(
             fig.points
                 .iter()
-                .filter(|p| p.2.is_finite())
-                .map(|&(x, m, s)| PathElement::new([(x, m - s), (x, m + s)], bar)),
+                .filter_map(|&(x, m, s)| s.map(|s| (x, m, s)))
+                .map(|(x, m, s)| PathElement::new([(x, m - s), (x, m + s)], bar)),
         )
         .map_err(e)?;
     for sign in [-1.0, 1.0] {
@@ -261,8 +261,8 @@ fn draw_figure<DB: DrawingBackend>(
             .draw_series(
                 fig.points
                     .iter()
-                    .filter(|p| p.2.is_finite())
-                    .map(|&(x, m, s)| {
+                    .filter_map(|&(x, m, s)| s.map(|s| (x, m, s)))
+                    .map(|(x, m, s)| {
                         PathElement::new([(x - cap, m + sign * s), (x + cap, m + sign * s)], bar)
                     }),
             )
@@ -302,14 +302,10 @@ fn write_figure(fig: &Figure, base: &Path) -> Result<Vec<PathBuf>, PlotError> {
     Ok(vec![svg, png])
 }
 
-fn mean_sd(
-    rows: &[AngleSummary],
-    pick: fn(&AngleSummary) -> crate::summary::Stat,
-) -> Vec<(f64, f64, f64)> {
+fn mean_sd(rows: &[AngleSummary], pick: fn(&AngleSummary) -> Stat) -> Vec<(f64, f64, Option<f64>)> {
     rows.iter()
         .map(|r| (r.psi1, pick(r)))
-        .filter(|(_, s)| s.n > 0 && s.mean.is_finite())
-        .map(|(x, s)| (x, s.mean, s.sd))
+        .filter_map(|(x, s)| Some((x, s.checked_mean()?, s.checked_sd())))
         .collect()
 }
 
@@ -389,24 +385,6 @@ pub fn figures(
     Ok(files)
 }
 
-/// `restitution plot`: options as typed on the command line.
-#[derive(clap::Args, Clone, Debug)]
-pub struct PlotArgs {
-    /// The run directory.
-    pub dir: PathBuf,
-    /// Theory curves: CSV with columns psi1,e_theory,mu_theory.
-    #[arg(long)]
-    pub theory: Option<PathBuf>,
-    /// Directory for the figures (default: the run directory).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-}
-
-/// `restitution plot`: returns the files written.
-pub fn plot_command(args: &PlotArgs) -> Result<Vec<PathBuf>, PlotError> {
-    figures(&args.dir, args.theory.as_deref(), args.out.as_deref())
-}
-
 /// Diverging colour of a strain scaled to [-1, 1]: blue (compressed) – grey – red (stretched).
 fn strain_colour(t: f64) -> RGBColor {
     let t = t.clamp(-1.0, 1.0);
@@ -423,7 +401,7 @@ fn strain_colour(t: f64) -> RGBColor {
 
 /// Draws the deformed lattice of one impact at maximum compression (springs coloured by strain)
 /// into `path`: SVG if it ends in `.svg`, PNG otherwise. `snapshot` is the one returned by
-/// [`crate::impact::run_impact_with`] with `keep_snapshot`; the springs are rebuilt from
+/// [`crate::model::impact::run_impact_with`] with `keep_snapshot`; the springs are rebuilt from
 /// `(params, psi1, seed)`.
 pub fn collision_picture(
     params: &ModelParams,
