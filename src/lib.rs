@@ -9,6 +9,8 @@
 //! Beside them: [`validation`] checks the model against the paper (elastic constants, energy
 //! conservation, integrator order, the units reading); [`plot`] draws Figs. 2 and 4 and the
 //! collision picture; [`files`] writes output files atomically; [`stats`] holds the one mean/sd rule.
+//! [`record`] runs one impact with its recordings: the extended-XYZ trajectory and the GIF movie,
+//! fed by an [`model::observe::Observer`] that watches the run without changing it.
 //! The command line lives in the binary (`src/main.rs`); the library holds no argument parsing.
 
 pub mod claims;
@@ -16,6 +18,7 @@ pub mod ensemble;
 pub mod files;
 pub mod model;
 pub mod plot;
+pub mod record;
 pub mod stats;
 pub mod theory;
 pub mod validation;

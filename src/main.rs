@@ -4,9 +4,10 @@
 
 use clap::{Parser, Subcommand};
 use restitution::ensemble::{self, summary};
-use restitution::model::impact::{run_impact_with, ImpactError, RunOptions};
+use restitution::model::impact::RunOptions;
 use restitution::model::params::{ModelParams, UnitsReading};
 use restitution::plot;
+use restitution::record::{run_recorded, Recording};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -71,6 +72,21 @@ enum Command {
         /// ends in .svg), springs coloured by strain.
         #[arg(long)]
         picture: Option<PathBuf>,
+        /// Write the trajectory into this file as extended XYZ (OVITO, ASE, VMD): every point's
+        /// body, position, velocity and surface flag, a frame every --every steps and at the end.
+        #[arg(long)]
+        trajectory: Option<PathBuf>,
+        /// Steps between trajectory frames.
+        #[arg(
+            long,
+            default_value_t = restitution::record::trajectory::DEFAULT_EVERY,
+            value_parser = clap::value_parser!(u64).range(1..),
+            requires = "trajectory"
+        )]
+        every: u64,
+        /// Animate the collision into this GIF file: springs coloured by strain, near the contact.
+        #[arg(long)]
+        movie: Option<PathBuf>,
     },
     /// Run every (Ψ1, disk) pair of a sweep in parallel; resumes an interrupted run.
     Sweep(cli::ensemble::SweepArgs),
@@ -310,17 +326,26 @@ fn run(cli: Cli) -> Result<(), Failure> {
             model,
             json,
             picture,
+            trajectory,
+            every,
+            movie,
         } => {
             let params = model.params().map_err(Failure::Input)?;
             let options = RunOptions {
                 keep_snapshot: picture.is_some(),
             };
-            let (outcome, snapshot) =
-                run_impact_with(&params, psi, seed, options).map_err(|e| match e {
-                    ImpactError::Params(_) | ImpactError::Lattice(_) => {
+            let recording = Recording {
+                trajectory,
+                every,
+                movie,
+            };
+            let (outcome, snapshot, recorded) =
+                run_recorded(&params, psi, seed, options, &recording).map_err(|e| {
+                    if e.is_input() {
                         Failure::Input(e.to_string())
+                    } else {
+                        Failure::Run(e.to_string())
                     }
-                    other => Failure::Run(other.to_string()),
                 })?;
             if json {
                 let obj = serde_json::json!({
@@ -378,6 +403,14 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 plot::collision_picture(&params, psi, seed, &outcome, snapshot.as_ref(), &path)
                     .map_err(plot_failure)?;
                 eprintln!("picture written to {}", path.display());
+            }
+            for (path, frames) in [
+                (&recording.trajectory, recorded.trajectory_frames),
+                (&recording.movie, recorded.movie_frames),
+            ] {
+                if let (Some(path), Some(frames)) = (path, frames) {
+                    eprintln!("{frames} frames written to {}", path.display());
+                }
             }
             Ok(())
         }

@@ -20,9 +20,11 @@
 
 use crate::model::integrator::Scheme;
 use crate::model::lattice::{Lattice, LatticeError};
+use crate::model::observe::{Frame, NoObserver, Observer};
 use crate::model::params::{validate_psi1, ModelParams, ParamsError};
 use crate::model::system::{DiskMotion, System};
 use serde::Serialize;
+use std::ops::ControlFlow;
 use std::time::Instant;
 
 /// Closest the disk's centre may come to a fixed side of the wall (R): within about one radius
@@ -59,6 +61,8 @@ pub enum ImpactError {
     Captured { step: u64, time: f64 },
     #[error("the disk never touched the wall before τ = {time:.1} R/c (step {step})")]
     NoContact { step: u64, time: f64 },
+    #[error("the run was stopped by its observer at step {step} (τ = {time:.3} R/c)")]
+    Stopped { step: u64, time: f64 },
 }
 
 impl ImpactError {
@@ -71,6 +75,7 @@ impl ImpactError {
             Self::SlidOff { .. } => "slid-off",
             Self::Captured { .. } => "captured",
             Self::NoContact { .. } => "no-contact",
+            Self::Stopped { .. } => "stopped",
         }
     }
 
@@ -81,7 +86,8 @@ impl ImpactError {
             | Self::NonFinite { step, .. }
             | Self::SlidOff { step, .. }
             | Self::Captured { step, .. }
-            | Self::NoContact { step, .. } => Some(*step),
+            | Self::NoContact { step, .. }
+            | Self::Stopped { step, .. } => Some(*step),
             Self::Params(_) | Self::Lattice(_) => None,
         }
     }
@@ -217,6 +223,40 @@ pub fn run_impact_with(
     seed: u64,
     options: RunOptions,
 ) -> Result<(ImpactOutcome, Option<Snapshot>), ImpactError> {
+    run_impact_observed(params, psi1, seed, options, &mut NoObserver)
+}
+
+/// Hands the state after `step` steps to `observer`.
+fn show<O: Observer + ?Sized>(
+    observer: &mut O,
+    sys: &mut System,
+    step: u64,
+    time: f64,
+    end: bool,
+) -> Result<(), ImpactError> {
+    let energy = sys.energy();
+    let frame = Frame {
+        step,
+        time,
+        system: sys,
+        energy,
+        end,
+    };
+    match observer.observe(&frame) {
+        ControlFlow::Continue(()) => Ok(()),
+        ControlFlow::Break(()) => Err(ImpactError::Stopped { step, time }),
+    }
+}
+
+/// [`run_impact_with`], showing the states `observer` wants as the run proceeds (see
+/// [`crate::observe`]); the observer cannot change the run.
+pub fn run_impact_observed<O: Observer + ?Sized>(
+    params: &ModelParams,
+    psi1: f64,
+    seed: u64,
+    options: RunOptions,
+    observer: &mut O,
+) -> Result<(ImpactOutcome, Option<Snapshot>), ImpactError> {
     let started = Instant::now();
     let (lattice, mut sys) = prepare(params, psi1, seed)?;
     let scheme = Scheme::new(params.integrator);
@@ -236,10 +276,16 @@ pub fn run_impact_with(
     let mut step: u64 = 0;
     let mut closest = f64::INFINITY;
     let nd = sys.n_disk as f64;
+    if observer.wants(0) {
+        show(observer, &mut sys, 0, 0.0, false)?;
+    }
     loop {
         scheme.step(&mut sys, dt);
         step += 1;
         let time = step as f64 * dt;
+        if observer.wants(step) {
+            show(observer, &mut sys, step, time, false)?;
+        }
         let in_contact = sys.last_contact.points_in_contact > 0;
         closest = closest.min(sys.last_contact.min_distance);
         if in_contact {
@@ -295,6 +341,9 @@ pub fn run_impact_with(
         let (wall_top, disk_bottom) = sys.contact.extremes(&sys.y);
         let clear = disk_bottom - wall_top > cutoff + params.release_gap;
         if let Some(first) = first_contact.filter(|_| !in_contact && motion.vy > 0.0 && clear) {
+            if observer.wants_end() {
+                show(observer, &mut sys, step, time, true)?;
+            }
             let outcome = measure(
                 psi1,
                 seed,

@@ -9,8 +9,9 @@
 //!
 //! The collision picture draws every spring of disk and wall at the moment the disk's
 //! centre-of-mass normal velocity turns positive (maximum compression), coloured by its strain
-//! x/l = (|r_ij| − l_ij)/l_ij: blue compressed, red stretched, grey unstrained; cropped to the disk
-//! and the wall beneath it. Lengths on the axes are in R.
+//! x/l = (|r_ij| − l_ij)/l_ij: blue compressed, red stretched, grey unstrained; cropped to the
+//! disk's lower half and the wall beneath it. Lengths on the axes are in R. [`movie`] animates the
+//! same drawing through the whole collision.
 //!
 //! The PNG backend rasterises text with ab_glyph from a bundled font (DejaVu Sans, Bitstream Vera
 //! licence in `src/plot/DejaVuSans-LICENSE.txt`), so no system font is needed.
@@ -19,12 +20,15 @@ use crate::ensemble::summary::{self, AngleSummary};
 use crate::ensemble::EnsembleError;
 use crate::model::impact::{prepare, ImpactError, ImpactOutcome, Snapshot};
 use crate::model::params::ModelParams;
+use crate::model::system::System;
 use crate::stats::Stat;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use std::path::{Path, PathBuf};
 use std::sync::Once;
+
+pub mod movie;
 
 /// The bundled font (DejaVu Sans 2.37, Bitstream Vera licence).
 static FONT: &[u8] = include_bytes!("DejaVuSans.ttf");
@@ -34,16 +38,21 @@ const FAMILY: &str = "sans-serif";
 /// Figure size in pixels (PNG) and SVG units.
 pub const FIGURE_SIZE: (u32, u32) = (900, 640);
 /// Width of the collision picture's plotting area in pixels: enough to tell the springs of an
-/// 800-point disk apart.
-pub const PICTURE_WIDTH: u32 = 1400;
+/// 800-point disk apart (about 20 pixels a spring), few enough for a PNG of about 0.3 MB.
+pub const PICTURE_WIDTH: u32 = 800;
 /// Space around the disk in the picture (R): room for the wall's deformed surface either side.
 pub const PICTURE_SIDE_MARGIN: f64 = 0.25;
 /// Depth of wall shown below the disk's lowest point (R): the strain field of the contact fades
 /// within about the contact width, a fraction of R.
 pub const PICTURE_WALL_DEPTH: f64 = 0.6;
+/// Height of disk shown above its lowest point (R): its lower half, where the contact strains it.
+pub const PICTURE_DISK_HEIGHT: f64 = 1.0;
 /// Colour scale of the strain: this quantile of |x/l| maps to full colour, so that a few extreme
 /// springs at the contact do not wash out the rest.
 pub const STRAIN_QUANTILE: f64 = 0.995;
+/// Colour steps a sign of strain in a movie frame: enough to read the strain field, few enough
+/// for a small palette (GIF).
+pub const MOVIE_COLOUR_STEPS: u32 = 6;
 
 /// Why a figure could not be drawn.
 #[derive(Debug, thiserror::Error)]
@@ -424,28 +433,12 @@ pub fn collision_picture(
     let (dx0, dx1) = fold(&x[..nd]);
     let (dy0, dy1) = fold(&y[..nd]);
     let view_x = (dx0 - PICTURE_SIDE_MARGIN, dx1 + PICTURE_SIDE_MARGIN);
-    let view_y = (dy0 - PICTURE_WALL_DEPTH, dy1 + 0.05);
-    let inside =
-        |k: usize| (view_x.0..=view_x.1).contains(&x[k]) && (view_y.0..=view_y.1).contains(&y[k]);
-    // (x_i, y_i, x_j, y_j, strain) of every spring with an end in view.
-    let mut springs: Vec<(f64, f64, f64, f64, f64)> = Vec::new();
-    for set in [&sys.wall_springs, &sys.disk_springs] {
-        for s in 0..set.i.len() {
-            let (i, j) = (set.i[s] as usize, set.j[s] as usize);
-            if !(inside(i) || inside(j)) {
-                continue;
-            }
-            let len = (x[i] - x[j]).hypot(y[i] - y[j]);
-            springs.push((x[i], y[i], x[j], y[j], (len - set.rest[s]) / set.rest[s]));
-        }
-    }
-    let mut mags: Vec<f64> = springs.iter().map(|s| s.4.abs()).collect();
-    mags.sort_by(f64::total_cmp);
-    let scale = mags
-        .get(((mags.len() as f64 - 1.0) * STRAIN_QUANTILE) as usize)
-        .copied()
-        .filter(|&s| s > 0.0)
-        .unwrap_or(1e-6);
+    let view_y = (
+        dy0 - PICTURE_WALL_DEPTH,
+        (dy0 + PICTURE_DISK_HEIGHT).min(dy1 + 0.05),
+    );
+    let springs = strained_springs(&sys, x, y, view_x, view_y);
+    let scale = strain_scale(&springs);
 
     let mc = outcome.max_compression.as_ref();
     let title = format!(
@@ -468,6 +461,9 @@ pub fn collision_picture(
         .into_iter()
         .filter(|(v, _)| v.is_finite())
         .collect();
+    let is_svg = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
     let picture = Picture {
         title,
         view_x,
@@ -477,11 +473,12 @@ pub fn collision_picture(
         marks,
         mark_y: dy0,
         sizes: (label_x, label_y, margin, bar_w, title_h),
+        font: 1.0,
+        // Antialiased lines cost a PNG about twice the bytes; an SVG has real lines.
+        sharp: !is_svg,
+        colour_steps: None,
     };
     register_fonts();
-    let is_svg = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
     if is_svg {
         draw_picture(SVGBackend::new(path, size).into_drawing_area(), &picture)
     } else {
@@ -490,27 +487,120 @@ pub fn collision_picture(
     .map_err(draw_err(path))
 }
 
-struct Picture<'a> {
-    title: String,
+/// One spring as drawn: its ends (x_i, y_i, x_j, y_j) and its strain x/l = (|r_ij| − l_ij)/l_ij.
+pub(crate) type DrawnSpring = (f64, f64, f64, f64, f64);
+
+/// The springs of wall and disk (in that order) with an end inside the view, at positions (x, y)
+/// of the points of `sys` (whose springs and rest lengths are used).
+pub(crate) fn strained_springs(
+    sys: &System,
+    x: &[f64],
+    y: &[f64],
     view_x: (f64, f64),
     view_y: (f64, f64),
-    springs: Vec<(f64, f64, f64, f64, f64)>,
-    scale: f64,
-    marks: Vec<(f64, &'a str)>,
-    mark_y: f64,
-    /// (x label area, y label area, margin, colour bar width, title height), pixels.
-    sizes: (u32, u32, u32, u32, u32),
+) -> Vec<DrawnSpring> {
+    let inside =
+        |k: usize| (view_x.0..=view_x.1).contains(&x[k]) && (view_y.0..=view_y.1).contains(&y[k]);
+    let mut springs = Vec::new();
+    for set in [&sys.wall_springs, &sys.disk_springs] {
+        for s in 0..set.i.len() {
+            let (i, j) = (set.i[s] as usize, set.j[s] as usize);
+            if !(inside(i) || inside(j)) {
+                continue;
+            }
+            let len = (x[i] - x[j]).hypot(y[i] - y[j]);
+            springs.push((x[i], y[i], x[j], y[j], (len - set.rest[s]) / set.rest[s]));
+        }
+    }
+    springs
 }
 
-fn draw_picture<DB: DrawingBackend>(
+/// The strain that maps to full colour: the [`STRAIN_QUANTILE`] of |x/l| (10⁻⁶ if all are 0).
+pub(crate) fn strain_scale(springs: &[DrawnSpring]) -> f64 {
+    let mut mags: Vec<f64> = springs.iter().map(|s| s.4.abs()).collect();
+    mags.sort_by(f64::total_cmp);
+    mags.get(((mags.len() as f64 - 1.0) * STRAIN_QUANTILE) as usize)
+        .copied()
+        .filter(|&s| s > 0.0)
+        .unwrap_or(1e-6)
+}
+
+/// A picture of the lattice with its springs coloured by strain (the collision picture, a frame
+/// of the movie).
+pub(crate) struct Picture<'a> {
+    pub title: String,
+    pub view_x: (f64, f64),
+    pub view_y: (f64, f64),
+    pub springs: Vec<DrawnSpring>,
+    /// The strain drawn in full colour.
+    pub scale: f64,
+    /// Ticks below the contact, (x, name).
+    pub marks: Vec<(f64, &'a str)>,
+    pub mark_y: f64,
+    /// (x label area, y label area, margin, colour bar width, title height), pixels.
+    pub sizes: (u32, u32, u32, u32, u32),
+    /// Text size relative to the collision picture's.
+    pub font: f64,
+    /// Springs as pixels without antialiasing (bitmaps), not as lines (SVG).
+    pub sharp: bool,
+    /// Colour steps a sign of strain, if the scale is to be stepped (GIF frames: few colours).
+    pub colour_steps: Option<u32>,
+}
+
+impl Picture<'_> {
+    /// The colour of a strain scaled to [-1, 1], stepped if the picture asks for steps.
+    fn colour(&self, t: f64) -> RGBColor {
+        strain_colour(match self.colour_steps {
+            Some(n) => (t * n as f64).round() / n as f64,
+            None => t,
+        })
+    }
+}
+
+/// Draws the springs of `p` in `order` as single pixels a step apart, without antialiasing (a
+/// PNG of them takes about half the bytes, a GIF with few colour steps a third). Pixels outside
+/// the view are left out.
+fn draw_sharp_springs<DB: DrawingBackend>(
+    chart: &mut ChartContext<
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    p: &Picture,
+    order: &[usize],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (w, h) = chart.plotting_area().dim_in_pixel();
+    let ((vx0, vx1), (vy0, vy1)) = (p.view_x, p.view_y);
+    let (sx, sy) = (w as f64 / (vx1 - vx0), h as f64 / (vy1 - vy0));
+    chart.draw_series(order.iter().flat_map(|&k| {
+        let (x0, y0, x1, y1, s) = p.springs[k];
+        let colour = p.colour(s / p.scale);
+        let n = ((x1 - x0) * sx)
+            .abs()
+            .max(((y1 - y0) * sy).abs())
+            .ceil()
+            .max(1.0) as usize;
+        (0..=n)
+            .map(move |i| {
+                let t = i as f64 / n as f64;
+                (x0 + t * (x1 - x0), y0 + t * (y1 - y0))
+            })
+            .filter(move |&(x, y)| (vx0..=vx1).contains(&x) && (vy0..=vy1).contains(&y))
+            .map(move |q| Pixel::new(q, colour))
+    }))?;
+    Ok(())
+}
+
+/// Draws `p` onto `root` and presents it (for a GIF backend: adds a frame).
+pub(crate) fn draw_picture<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     p: &Picture,
 ) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let (label_x, label_y, margin, bar_w, title_h) = p.sizes;
+    let pt = |size: f64| (size * p.font).round() as u32;
     root.fill(&WHITE).map_err(e)?;
     let (title, body) = root.split_vertically(title_h);
-    title.titled(&p.title, (FAMILY, 20)).map_err(e)?;
+    title.titled(&p.title, (FAMILY, pt(20.0))).map_err(e)?;
     let (w, _) = body.dim_in_pixel();
     let (main, bar) = body.split_horizontally(w - bar_w);
     let mut chart = ChartBuilder::on(&main)
@@ -524,22 +614,23 @@ fn draw_picture<DB: DrawingBackend>(
         .disable_mesh()
         .x_desc("x (R)")
         .y_desc("y (R)")
-        .label_style((FAMILY, 14))
-        .axis_desc_style((FAMILY, 16))
+        .label_style((FAMILY, pt(14.0)))
+        .axis_desc_style((FAMILY, pt(16.0)))
         .draw()
         .map_err(e)?;
     // Weakly strained springs first, so the strained ones at the contact are drawn on top.
     let mut order: Vec<usize> = (0..p.springs.len()).collect();
     order.sort_by(|&a, &b| p.springs[a].4.abs().total_cmp(&p.springs[b].4.abs()));
-    chart
-        .draw_series(order.iter().map(|&k| {
-            let (x0, y0, x1, y1, s) = p.springs[k];
-            PathElement::new(
-                [(x0, y0), (x1, y1)],
-                strain_colour(s / p.scale).stroke_width(1),
-            )
-        }))
-        .map_err(e)?;
+    if p.sharp {
+        draw_sharp_springs(&mut chart, p, &order).map_err(e)?;
+    } else {
+        chart
+            .draw_series(order.iter().map(|&k| {
+                let (x0, y0, x1, y1, s) = p.springs[k];
+                PathElement::new([(x0, y0), (x1, y1)], p.colour(s / p.scale).stroke_width(1))
+            }))
+            .map_err(e)?;
+    }
     let dy = (p.view_y.1 - p.view_y.0) * 0.03;
     for &(mx, name) in &p.marks {
         chart
@@ -552,7 +643,7 @@ fn draw_picture<DB: DrawingBackend>(
             .draw_series([Text::new(
                 name.to_string(),
                 (mx, p.mark_y - 3.2 * dy),
-                (FAMILY, 14).into_font().color(&BLACK),
+                (FAMILY, pt(14.0)).into_font().color(&BLACK),
             )])
             .map_err(e)?;
     }
@@ -561,16 +652,23 @@ fn draw_picture<DB: DrawingBackend>(
         .margin(margin)
         .margin_left(2 * margin)
         .x_label_area_size(label_x)
-        .y_label_area_size(110)
+        .y_label_area_size(pt(110.0))
         .build_cartesian_2d(0.0..1.0, -p.scale..p.scale)
         .map_err(e)?;
     cb.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
         .y_desc("strain x/l")
-        .y_label_formatter(&|v| format!("{v:.1e}"))
-        .label_style((FAMILY, 13))
-        .axis_desc_style((FAMILY, 15))
+        // A tick at 0 may come out as ±1e-17 of the scale: print it as 0.
+        .y_label_formatter(&|v| {
+            if v.abs() < 1e-9 * p.scale {
+                "0".to_string()
+            } else {
+                format!("{v:.1e}")
+            }
+        })
+        .label_style((FAMILY, pt(13.0)))
+        .axis_desc_style((FAMILY, pt(15.0)))
         .draw()
         .map_err(e)?;
     let steps = 100;
@@ -579,7 +677,7 @@ fn draw_picture<DB: DrawingBackend>(
         let t1 = -1.0 + 2.0 * (k + 1) as f64 / steps as f64;
         Rectangle::new(
             [(0.0, t0 * p.scale), (1.0, t1 * p.scale)],
-            strain_colour(0.5 * (t0 + t1)).filled(),
+            p.colour(0.5 * (t0 + t1)).filled(),
         )
     }))
     .map_err(e)?;
