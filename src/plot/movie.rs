@@ -1,5 +1,5 @@
 //! A movie of one impact: an animated GIF of the lattice with its springs coloured by strain,
-//! drawn as the collision picture is ([`super::draw_picture`]), through the whole run.
+//! drawn as the collision picture is ([`super::collision_picture`]), through the whole run.
 //!
 //! The [`Movie`] watches the run ([`crate::model::observe::Observer`]) and keeps the positions at evenly
 //! spaced steps: every step at first, and whenever it holds 2 [`MOVIE_FRAMES`] states it drops
