@@ -36,7 +36,7 @@ pub const MOVIE_HALF_WIDTH: f64 = 0.9;
 /// Text size relative to the collision picture's.
 const FONT_SCALE: f64 = 0.65;
 /// (x label area, y label area, margin, colour bar width, title height), pixels.
-const SIZES: (u32, u32, u32, u32, u32) = (30, 40, 6, 110, 26);
+const SIZES: (u32, u32, u32, u32, u32) = (30, 40, 6, 150, 26);
 
 /// Why a movie could not be made.
 #[derive(Debug, thiserror::Error)]
