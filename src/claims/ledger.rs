@@ -1,20 +1,32 @@
 //! The ledger of the paper's claims (C1–C16 of `paper/claims.toml`, compiled in) and the types a
 //! verdict is made of: each claim's rule is judged in [`crate::claims::judge`] on the products of
 //! the other stages ([`ClaimInputs`]: per-angle ensemble statistics of each sweep
-//! ([`AngleStats`]), the elastic constants and the integrator orders of the validation suite, the
-//! fits of the theory). A claim whose input is missing, or whose sample cannot decide, is
-//! [`Verdict::Inconclusive`] with the reason.
+//! ([`AngleStats`]), the typed validation report (elastic constants, integrator orders, energy
+//! errors), the fits of the theory). Every number a rule uses is in the entry's `numbers` table;
+//! the judge reads it there, typed. A claim whose input is missing, or whose sample cannot
+//! decide, is [`Verdict::Inconclusive`] with the reason.
 
 use crate::stats::Stat;
+use crate::validation::validate::ValidationReport;
 use serde::{Deserialize, Serialize};
 
 /// The ledger, compiled in so that the binary needs no file to judge.
 pub const CLAIMS_TOML: &str = include_str!("../../paper/claims.toml");
 
-/// Standard errors a mean must clear to count as above (or below) a bound: one-sided 2.3%.
-pub const SIGNIFICANCE_SE: f64 = 2.0;
-/// Combined standard errors within which a measured constant counts as the paper's (C1, C2).
-pub const AGREEMENT_SE: f64 = 3.0;
+/// A ledger that cannot be read, or a claim whose rule cannot be applied as written.
+#[derive(Debug, thiserror::Error)]
+pub enum LedgerError {
+    #[error("paper/claims.toml is not a valid ledger: {0}")]
+    Toml(String),
+    #[error("claim {id}: the numbers of its rule are invalid: {message}")]
+    Numbers { id: String, message: String },
+    #[error("claim {id}: its paper_value (and paper_uncertainty) must be numbers for this rule")]
+    PaperValue { id: String },
+    #[error("claim {0} is in the ledger but has no judge in src/claims/judge.rs")]
+    NoJudge(String),
+    #[error("claim {0} stands twice in the ledger")]
+    Duplicate(String),
+}
 
 /// One entry of `paper/claims.toml`.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -28,17 +40,58 @@ pub struct Claim {
     pub command: String,
     pub rule: String,
     pub reason: String,
+    /// Every number the rule uses (tolerances, windows, thresholds, minimum counts), read by the
+    /// claim's judge into its own typed struct ([`Claim::numbers`]).
+    #[serde(default)]
+    pub numbers: toml::Table,
+}
+
+impl Claim {
+    /// The rule's numbers as the judge's typed struct; a missing, unknown or ill-typed number is
+    /// an error naming the claim and the field.
+    pub fn numbers<T: serde::de::DeserializeOwned>(&self) -> Result<T, LedgerError> {
+        toml::Value::Table(self.numbers.clone())
+            .try_into()
+            .map_err(|e: toml::de::Error| LedgerError::Numbers {
+                id: self.id.clone(),
+                message: e.message().to_string(),
+            })
+    }
+
+    /// The paper's value and uncertainty, for a rule that compares with them as numbers.
+    pub fn paper_number(&self) -> Result<(f64, f64), LedgerError> {
+        let err = || LedgerError::PaperValue {
+            id: self.id.clone(),
+        };
+        let v = match self.paper_value {
+            toml::Value::Float(f) => f,
+            toml::Value::Integer(i) => i as f64,
+            _ => return Err(err()),
+        };
+        Ok((v, self.paper_uncertainty.unwrap_or(0.0)))
+    }
 }
 
 #[derive(Deserialize)]
-struct Ledger {
+struct LedgerFile {
     claim: Vec<Claim>,
 }
 
-/// The claims of the ledger, in order.
+/// Reads a ledger from its TOML text: the claims in order, each id once.
+pub fn parse(text: &str) -> Result<Vec<Claim>, LedgerError> {
+    let ledger: LedgerFile = toml::from_str(text).map_err(|e| LedgerError::Toml(e.to_string()))?;
+    let mut seen = std::collections::BTreeSet::new();
+    for c in &ledger.claim {
+        if !seen.insert(c.id.as_str()) {
+            return Err(LedgerError::Duplicate(c.id.clone()));
+        }
+    }
+    Ok(ledger.claim)
+}
+
+/// The claims of the compiled-in ledger, in order.
 pub fn claims() -> Vec<Claim> {
-    let ledger: Ledger = toml::from_str(CLAIMS_TOML).expect("paper/claims.toml is valid TOML");
-    ledger.claim
+    parse(CLAIMS_TOML).expect("paper/claims.toml is a valid ledger (tests/report.rs)")
 }
 
 /// What the evidence says about a claim.
@@ -104,12 +157,8 @@ pub type Measured = Stat;
 /// Everything the verdicts need; `None` where the stage has not been run.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct ClaimInputs {
-    /// ν (free edges, small strain).
-    pub poisson_ratio: Option<Measured>,
-    /// E in m c²/R² under the default reading (free edges, small strain).
-    pub youngs_modulus_default_reading: Option<Measured>,
-    pub order_fourth: Option<f64>,
-    pub order_verlet: Option<f64>,
+    /// The validation suite's measurements (C1, C2, C14), as `validation.json` holds them.
+    pub validation: Option<Box<ValidationReport>>,
     pub main: Option<Vec<AngleStats>>,
     pub hard_wall: Option<Vec<AngleStats>>,
     pub fixed_vn: Option<Vec<AngleStats>>,

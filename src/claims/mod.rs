@@ -1,9 +1,13 @@
 //! The claims of the paper and their verdicts: [`ledger`] holds the claims (C1–C16 of
-//! `paper/claims.toml`) and what a verdict is made of, [`judge`] judges each claim on the other
-//! stages' products, [`report`] writes the verdict table, and [`reproduce`] runs (or reuses) every
-//! stage a claim needs and writes `REPRODUCTION.md`.
+//! `paper/claims.toml`, each rule with its numbers) and what a verdict is made of, [`judge`]
+//! registers one rule function per claim and judges the other stages' products with them
+//! ([`suite`]: the validation suite's claims C1, C2, C14; [`sweeps`]: the sweeps' claims),
+//! [`report`] writes the verdict table, and [`reproduce`] runs (or reuses) every stage a claim
+//! needs and writes `REPRODUCTION.md` and `VALIDATION.md` from the same rulings.
 
 pub mod judge;
 pub mod ledger;
 pub mod report;
 pub mod reproduce;
+pub mod suite;
+pub mod sweeps;

@@ -7,11 +7,16 @@
 //!   about a reduced system and say so.
 //! - `--full`: the paper-size sweeps of every preset in `paper/results/<preset>/` (each
 //!   resumable; `--reuse` judges what is there without running more), the full validation
-//!   (reused from `paper/validation.json` when present), into `paper/`.
+//!   (reused from `paper/validation.json` when present, read back into the typed
+//!   [`ValidationReport`]), into `paper/`.
+//!
+//! Both modes write `VALIDATION.md` (and `validation.json`) beside `REPRODUCTION.md` from the same
+//! judged claims, so the two reports cannot rule differently on C1, C2 and C14.
 
 use crate::claims::judge::judge;
-use crate::claims::ledger::{AngleStats, ClaimInputs, ClaimResult, Measured};
+use crate::claims::ledger::{AngleStats, ClaimInputs, ClaimResult, LedgerError, Measured};
 use crate::claims::report;
+use crate::claims::suite::validation_verdicts_md;
 use crate::ensemble::presets;
 use crate::ensemble::records::{read_records, Observables};
 use crate::ensemble::run::{sweep, SweepOptions};
@@ -19,7 +24,11 @@ use crate::ensemble::spec::RunSpec;
 use crate::ensemble::summary;
 use crate::ensemble::EnsembleError;
 use crate::files::{write_atomic, WriteError};
+use crate::model::params::{IntegratorKind, ModelParams};
 use crate::theory::refit;
+use crate::validation::conservation::Network;
+use crate::validation::elastic::Protocol;
+use crate::validation::validate::{self, ValidationReport};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -42,6 +51,8 @@ pub enum ReproduceError {
     Plot(#[from] crate::plot::PlotError),
     #[error("validation failed: {0}")]
     Validation(String),
+    #[error(transparent)]
+    Ledger(#[from] LedgerError),
     #[error("cannot write {path}: {source}")]
     Write {
         path: String,
@@ -83,10 +94,17 @@ pub struct Reproduction {
     pub claims: Vec<ClaimResult>,
     pub sweeps: Vec<SweepPart>,
     pub fit: Option<refit::Refit>,
-    pub validation: Option<serde_json::Value>,
+    pub validation: Option<ValidationSummary>,
     /// ν, E (default reading) and integrator orders used by the verdicts.
     pub validation_inputs: ValidationInputs,
     pub params: serde_json::Value,
+}
+
+/// Which validation run the report used.
+#[derive(Clone, Debug, Serialize)]
+pub struct ValidationSummary {
+    pub mode: String,
+    pub recommended_reading: String,
 }
 
 /// A run's spec, its per-angle statistics and its failures counted by status.
@@ -249,7 +267,8 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
             }
         }
     }
-    let (validation_json, v) = validation_for(opts)?;
+    let validation = validation_for(opts)?;
+    let v = validation_inputs(&validation);
     let main_rows = sweeps.first().map(|p| p.rows.clone());
     let pair = |f: &refit::Refit| {
         [
@@ -258,11 +277,12 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         ]
     };
     let validation_inputs = v.clone();
+    let summary = ValidationSummary {
+        mode: validation.mode.clone(),
+        recommended_reading: validation.audit.choice.reading.clone(),
+    };
     let inputs = ClaimInputs {
-        poisson_ratio: v.poisson_ratio,
-        youngs_modulus_default_reading: v.youngs_modulus_default_reading,
-        order_fourth: v.order_fourth,
-        order_verlet: v.order_verlet,
+        validation: Some(Box::new(validation)),
         main: main_rows,
         hard_wall: variant_rows.remove("hard-wall"),
         fixed_vn: variant_rows.remove("fixed-vn"),
@@ -275,7 +295,12 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
             .map(|p| p.params().speed)
             .unwrap_or(0.1),
     };
-    let claims = judge(&inputs);
+    let claims = judge(&inputs)?;
+    // The validation report, headed by the same rulings as REPRODUCTION.md.
+    if let Some(v) = inputs.validation.as_deref() {
+        validate::write_report(v, &opts.out, &validation_verdicts_md(&claims))
+            .map_err(|e| ReproduceError::Validation(e.to_string()))?;
+    }
     let params = presets::preset(&main_name)
         .map(|p| serde_json::to_value(p.params()).expect("serialisable"))
         .unwrap_or(serde_json::Value::Null);
@@ -287,11 +312,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         claims,
         sweeps,
         fit,
-        validation: Some(serde_json::json!({
-            "mode": validation_json.get("mode"),
-            "verdicts": validation_json.get("verdicts"),
-            "recommended_reading": validation_json.pointer("/audit/choice/reading"),
-        })),
+        validation: Some(summary),
         validation_inputs,
         params,
     };
@@ -314,86 +335,59 @@ pub struct ValidationInputs {
     pub order_verlet: Option<f64>,
 }
 
-/// Reads the verdicts' inputs out of a validation report (as written to `validation.json`):
-/// ν and E from the free-edge, linear, aspect-4 case (E under the default reading), the slopes
-/// of the free-disk order studies.
-pub fn validation_inputs(v: &serde_json::Value) -> ValidationInputs {
-    let stat = |s: &serde_json::Value| -> Option<Measured> {
-        Some(Measured {
-            mean: s.get("mean")?.as_f64()?,
-            sd: s.get("sd")?.as_f64()?,
-            n: s.get("n")?.as_u64()? as usize,
-        })
-    };
-    let cases = v.pointer("/moduli/cases").and_then(|c| c.as_array());
-    let headline = cases.and_then(|cs| {
-        cs.iter().find(|c| {
-            c["protocol"] == "free-edges"
-                && c["strain"].is_null()
-                && c["aspect"].as_f64() == Some(4.0)
-        })
-    });
-    let default_reading = crate::model::params::ModelParams::default()
-        .reading
-        .to_string();
-    let youngs = v
-        .pointer("/moduli/conversions")
-        .and_then(|c| c.as_array())
-        .and_then(|cs| {
-            cs.iter().find(|c| {
-                c["reading"] == default_reading.as_str()
-                    && c["case"]
-                        .as_str()
-                        .is_some_and(|s| s.starts_with("free edges, aspect 4, linear"))
-            })
-        })
-        .and_then(|c| stat(&c["youngs_disk"]));
-    let slope = |integrator: &str| {
-        v.pointer("/conservation/orders")
-            .and_then(|o| o.as_array())
-            .and_then(|os| {
-                os.iter()
-                    .find(|o| o["integrator"] == integrator && o["network"] == "free-disk")
-            })
-            .and_then(|o| o["slope"].as_f64())
+/// The report's validation table out of the typed validation report: ν and E (default reading)
+/// of the free-edge, linear case of the first aspect ratio, the slopes of the free-disk order
+/// studies. The verdicts rule on the whole report, not on these.
+pub fn validation_inputs(v: &ValidationReport) -> ValidationInputs {
+    let headline = v
+        .moduli
+        .cases
+        .iter()
+        .find(|c| c.protocol == Protocol::FreeEdges && c.strain.is_none());
+    let youngs = headline.and_then(|c| v.moduli.youngs_disk(c, ModelParams::default().reading));
+    let slope = |integrator: IntegratorKind| {
+        v.conservation
+            .orders
+            .iter()
+            .find(|o| o.integrator == integrator && o.network == Network::FreeDisk)
+            .map(|o| o.slope)
     };
     ValidationInputs {
-        poisson_ratio: headline.and_then(|c| stat(&c["poisson"])),
+        poisson_ratio: headline.map(|c| c.poisson),
         youngs_modulus_default_reading: youngs,
-        order_fourth: slope("forest-ruth"),
-        order_verlet: slope("verlet"),
+        order_fourth: slope(IntegratorKind::ForestRuth),
+        order_verlet: slope(IntegratorKind::Verlet),
     }
 }
 
-/// The validation behind the report: in quick mode the default (fast) plan, run now and written
-/// beside the report; in full mode `paper/validation.json` of the last `validate --full`, or a
-/// full run when it is missing.
-pub fn validation_for(
-    opts: &ReproduceOptions,
-) -> Result<(serde_json::Value, ValidationInputs), ReproduceError> {
-    use crate::validation::validate;
-    let stored = PathBuf::from("paper/validation.json");
-    let value = if opts.full && stored.exists() {
-        let text = std::fs::read_to_string(&stored).map_err(|source| ReproduceError::Write {
-            path: stored.display().to_string(),
-            source,
-        })?;
-        serde_json::from_str(&text)
-            .map_err(|e| ReproduceError::Validation(format!("{}: {e}", stored.display())))?
+/// Where a full reproduction finds the last `validate --full`.
+pub const STORED_VALIDATION: &str = "paper/validation.json";
+
+/// Reads a `validation.json` back into the typed report.
+pub fn read_validation(path: &Path) -> Result<ValidationReport, ReproduceError> {
+    let text = std::fs::read_to_string(path).map_err(|source| ReproduceError::Write {
+        path: path.display().to_string(),
+        source,
+    })?;
+    serde_json::from_str(&text)
+        .map_err(|e| ReproduceError::Validation(format!("{}: {e}", path.display())))
+}
+
+/// The validation behind the report: in quick mode the default (fast) plan, run now; in full
+/// mode `paper/validation.json` of the last `validate --full`, or a full run when it is missing.
+/// The caller writes the report beside REPRODUCTION.md once the claims are judged.
+pub fn validation_for(opts: &ReproduceOptions) -> Result<ValidationReport, ReproduceError> {
+    let stored = PathBuf::from(STORED_VALIDATION);
+    if opts.full && stored.exists() {
+        return read_validation(&stored);
+    }
+    let plan = if opts.full {
+        validate::Plan::full()
     } else {
-        let plan = if opts.full {
-            validate::Plan::full()
-        } else {
-            validate::Plan::default_run()
-        };
-        let r = validate::run_validation(&plan, !opts.quiet)
-            .map_err(|e| ReproduceError::Validation(e.to_string()))?;
-        validate::write_report(&r, &opts.out)
-            .map_err(|e| ReproduceError::Validation(e.to_string()))?;
-        serde_json::to_value(&r).expect("serialisable")
+        validate::Plan::default_run()
     };
-    let inputs = validation_inputs(&value);
-    Ok((value, inputs))
+    validate::run_validation(&plan, !opts.quiet)
+        .map_err(|e| ReproduceError::Validation(e.to_string()))
 }
 
 fn fmt(v: f64, d: usize) -> String {
@@ -506,12 +500,12 @@ pub fn markdown(r: &Reproduction) -> String {
          | energy-error order, fourth-order scheme | 4 | {} |\n\
          | energy-error order, Verlet | 2 | {} |\n\
          | recommended units reading (audit) | – | {} |\n",
-        r.validation.as_ref().and_then(|x| x.get("mode")).and_then(|x| x.as_str()).unwrap_or("no"),
+        r.validation.as_ref().map_or("no", |x| x.mode.as_str()),
         m(&v.poisson_ratio, 4),
         m(&v.youngs_modulus_default_reading, 0),
         v.order_fourth.map_or("–".into(), |x| fmt(x, 2)),
         v.order_verlet.map_or("–".into(), |x| fmt(x, 2)),
-        r.validation.as_ref().and_then(|x| x.get("recommended_reading")).and_then(|x| x.as_str()).unwrap_or("–"),
+        r.validation.as_ref().map_or("–", |x| x.recommended_reading.as_str()),
     );
     let _ = writeln!(
         s,

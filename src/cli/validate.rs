@@ -1,9 +1,22 @@
-//! `restitution validate`: runs the validation suite, writes the report and prints a summary.
+//! `restitution validate`: runs the validation suite, has the claims judge rule on C1, C2 and
+//! C14, writes the report and prints a summary.
 
+use restitution::claims::judge::judge;
+use restitution::claims::ledger::{ClaimInputs, LedgerError};
+use restitution::claims::suite::{validation_verdicts_md, VALIDATION_CLAIMS};
 use restitution::validation::validate::{
     case_label, headline, json_summary, run_validation, write_report, Plan, ValidateError,
 };
 use std::path::PathBuf;
+
+/// Why the `validate` command failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ValidateCommandError {
+    #[error(transparent)]
+    Validate(#[from] ValidateError),
+    #[error(transparent)]
+    Ledger(#[from] LedgerError),
+}
 
 /// Options of the `validate` command.
 #[derive(Clone, Debug)]
@@ -17,18 +30,41 @@ pub struct ValidateOptions {
 
 /// The `validate` command: runs the plan, writes the report under `opts.out_dir`, prints the
 /// JSON summary (`--json`) or a short text summary.
-pub fn run(opts: &ValidateOptions) -> Result<(), ValidateError> {
+pub fn run(opts: &ValidateOptions) -> Result<(), ValidateCommandError> {
     let plan = if opts.full {
         Plan::full()
     } else {
         Plan::default_run()
     };
     let report = run_validation(&plan, opts.progress)?;
-    write_report(&report, &opts.out_dir)?;
+    // The judge rules on the validation alone here: C14 waits for the main sweep
+    // (`restitution reproduce` judges it with the sweep and rewrites the report).
+    let inputs = ClaimInputs {
+        validation: Some(Box::new(report)),
+        ..ClaimInputs::default()
+    };
+    let judged = judge(&inputs)?;
+    let report = inputs.validation.expect("set above");
+    let verdicts: Vec<_> = judged
+        .iter()
+        .filter(|r| VALIDATION_CLAIMS.contains(&r.id.as_str()))
+        .collect();
+    write_report(&report, &opts.out_dir, &validation_verdicts_md(&judged))?;
     if opts.json {
+        let mut summary = json_summary(&report);
+        summary["verdicts"] = verdicts
+            .iter()
+            .map(|r| {
+                (
+                    r.id.clone(),
+                    serde_json::json!({"verdict": r.verdict.to_string(), "reason": r.reason}),
+                )
+            })
+            .collect::<serde_json::Map<_, _>>()
+            .into();
         println!(
             "{}",
-            serde_json::to_string_pretty(&json_summary(&report)).expect("serialisable")
+            serde_json::to_string_pretty(&summary).expect("serialisable")
         );
     } else {
         let head = headline(&report.moduli.cases);
@@ -47,8 +83,8 @@ pub fn run(opts: &ValidateOptions) -> Result<(), ValidateError> {
             case_label(head)
         );
         println!("  recommended reading: {}", report.audit.choice.reading);
-        for (k, v) in &report.verdicts {
-            println!("  {k}: {}", v.verdict);
+        for r in &verdicts {
+            println!("  {}: {}", r.id, r.verdict);
         }
     }
     Ok(())

@@ -22,7 +22,7 @@ use crate::model::lattice::Lattice;
 use crate::model::params::{ContactForm, ModelParams, UnitsReading};
 use crate::stats::Stat;
 use crate::validation::elastic::{linear_moduli, ElasticError, Protocol, Specimen};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// A clue is met by τc if it is within this factor of the formula's value: the paper says only
@@ -38,7 +38,7 @@ pub const CLUE_SE: f64 = 2.0;
 pub const AUDIT_PSI: [f64; 3] = [0.0, 3.0, 6.0];
 
 /// One configuration of the open choices.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Variant {
     pub reading: UnitsReading,
     /// σ of the roughness (R).
@@ -64,7 +64,7 @@ impl Variant {
 }
 
 /// The compute budget and the configurations of one audit.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct AuditSpec {
     pub disk_points: usize,
     pub wall_points: usize,
@@ -138,7 +138,7 @@ impl AuditSpec {
 }
 
 /// One impact of the audit: the outcome, or the status of its failure.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ImpactRow {
     pub variant: String,
     pub reading: String,
@@ -195,7 +195,7 @@ impl ImpactRow {
 }
 
 /// Sound speed of the lattice, per unit of l̄ √(k_a/m), and for disk and wall under each reading.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SoundSpeed {
     /// c_L/(l̄ √(k_a/m)) from the arrival of a plane pulse at two stations of a strip.
     pub pulse: f64,
@@ -323,7 +323,7 @@ pub fn sound_speed(
 }
 
 /// One line of the audit table.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct AuditLine {
     pub variant: String,
     pub reading: String,
@@ -346,7 +346,7 @@ pub struct AuditLine {
 }
 
 /// How the default reading was chosen.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ReadingChoice {
     pub reading: String,
     /// Reading → clues met (completes, τc, μ(3), e(6)).
@@ -355,7 +355,7 @@ pub struct ReadingChoice {
 }
 
 /// Everything the audit measured.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct AuditResult {
     pub spec: AuditSpec,
     pub sound: SoundSpeed,

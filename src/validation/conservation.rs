@@ -21,12 +21,12 @@ use crate::model::forces::{Contact, SpringSet};
 use crate::model::impact::{prepare, ImpactError, END_CLEARANCE};
 use crate::model::integrator::Scheme;
 use crate::model::lattice::{body_rng, Lattice};
-use crate::model::params::{ContactForm, IntegratorKind, ModelParams};
+use crate::model::params::{ContactForm, IntegratorKind, ModelParams, UnitsReading};
 use crate::model::system::System;
 use crate::stats::Stat;
 use crate::validation::network::stiffness_matrix;
 use rand_distr::{Distribution, Normal};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Iterations of the power method for ω_max: its Rayleigh quotient converges from below with an
 /// error quadratic in the eigenvector's, well within the 1% at which ω_max Δτ is quoted.
@@ -36,7 +36,7 @@ pub const POWER_ITERATIONS: usize = 300;
 const VELOCITY_STREAM: u64 = 7;
 
 /// Which network is integrated in an order study.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Network {
     /// The disk alone, its points given random velocities.
@@ -163,7 +163,7 @@ pub fn log_log_slope(x: &[f64], y: &[f64]) -> f64 {
 }
 
 /// Settings of one order study.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct OrderSpec {
     pub network: Network,
     pub integrator: IntegratorKind,
@@ -178,7 +178,7 @@ pub struct OrderSpec {
 }
 
 /// Error against step size, and the fitted order.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct OrderResult {
     pub network: Network,
     pub integrator: IntegratorKind,
@@ -233,7 +233,7 @@ pub fn order_study(params: &ModelParams, spec: &OrderSpec) -> Result<OrderResult
 }
 
 /// Energy error over a long run, in blocks: is there a secular drift?
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct DriftResult {
     pub integrator: IntegratorKind,
     pub points: usize,
@@ -299,7 +299,7 @@ pub fn drift_study(
 }
 
 /// How a traced impact ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum TraceEnd {
     /// The disk left the wall for good (the impact's own criterion).
@@ -313,11 +313,11 @@ pub enum TraceEnd {
 }
 
 /// The energy through one impact.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ImpactEnergy {
     pub psi1: f64,
     pub seed: u64,
-    pub reading: String,
+    pub reading: UnitsReading,
     pub contact_form: ContactForm,
     pub integrator: IntegratorKind,
     pub time_step: f64,
@@ -431,7 +431,7 @@ pub fn impact_energy(
         error_rise: [rise(0.1), rise(0.9)],
         psi1,
         seed,
-        reading: params.reading.to_string(),
+        reading: params.reading,
         contact_form: params.contact_form,
         integrator: params.integrator,
         time_step: dt,
@@ -448,7 +448,7 @@ pub fn impact_energy(
 
 /// Energy error of one impact against Δτ, for each contact form: the slope shows which form
 /// the integrator's order survives.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ContactOrder {
     pub contact_form: ContactForm,
     pub psi1: f64,

@@ -25,7 +25,7 @@ use crate::stats::Stat;
 use crate::validation::network::{
     affine_fit, solve_constrained, stiffness_matrix, AffineFit, SparseMatrix,
 };
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Relative residual ‖f - K u‖/‖f‖ at which the linear conjugate-gradient solve stops: well
 /// below the 10⁻⁴ level at which E and ν are reported.
@@ -67,7 +67,7 @@ pub enum ElasticError {
 }
 
 /// How the rectangle is held and pulled along x.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Protocol {
     /// Uniform tractions -σ and +σ on the left and right edges, top and bottom free, rigid
@@ -260,7 +260,7 @@ impl Specimen {
 }
 
 /// One measured pair of constants.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Moduli {
     /// Young's modulus in units of k_a (m c²/R² per unit of k_a).
     pub youngs: f64,
@@ -546,7 +546,7 @@ pub fn relaxed_moduli(
 }
 
 /// One protocol case of the survey.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CaseSpec {
     pub protocol: Protocol,
     /// Length along the pull over height.
@@ -556,7 +556,7 @@ pub struct CaseSpec {
 }
 
 /// E and ν of one case over many lattices.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CaseResult {
     pub protocol: Protocol,
     pub aspect: f64,
@@ -577,7 +577,7 @@ pub struct CaseResult {
 }
 
 /// Settings of the moduli survey.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SurveySpec {
     /// Specimen area (R²); each aspect ratio keeps it.
     pub area: f64,

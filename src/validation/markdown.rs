@@ -1,12 +1,11 @@
-//! The validation report `VALIDATION.md`, one function a section: the verdicts, the elastic
-//! constants (C1, C2), energy conservation and integrator order (C14), and the audit of the units
-//! reading (MODEL.md §6). Every number is taken from the [`ValidationReport`].
+//! The validation report `VALIDATION.md`, one function a section: the verdicts (the claims
+//! judge's, handed in as Markdown), the elastic constants (C1, C2), energy conservation and
+//! integrator order (C14), and the audit of the units reading (MODEL.md §6). Every number is
+//! taken from the [`ValidationReport`].
 
 use crate::stats::Stat;
 use crate::validation::conservation::ImpactEnergy;
-use crate::validation::validate::{
-    case_label, ValidationReport, DRIFT_TOLERANCE, PAPER_E, PAPER_NU,
-};
+use crate::validation::validate::{case_label, ValidationReport, PAPER_E, PAPER_NU};
 use std::fmt::Write as _;
 
 fn contact_span(i: &ImpactEnergy) -> String {
@@ -24,10 +23,12 @@ fn fmt_stat(s: &Option<Stat>, digits: usize) -> String {
     }
 }
 
-/// The Markdown report `VALIDATION.md`: one section after the other.
-pub fn markdown(r: &ValidationReport) -> String {
+/// The Markdown report `VALIDATION.md`: one section after the other; `verdicts_md` is the
+/// verdict section, ruled by the claims judge on this report.
+pub fn markdown(r: &ValidationReport, verdicts_md: &str) -> String {
     let mut m = String::new();
-    verdicts_md(&mut m, r);
+    title_md(&mut m, r);
+    m.push_str(verdicts_md);
     moduli_md(&mut m, r);
     conversions_md(&mut m, r);
     orders_md(&mut m, r);
@@ -38,8 +39,8 @@ pub fn markdown(r: &ValidationReport) -> String {
     m
 }
 
-/// The title, how the report was made, and the verdict table.
-fn verdicts_md(w: &mut String, r: &ValidationReport) {
+/// The title and how the report was made.
+fn title_md(w: &mut String, r: &ValidationReport) {
     let _ = writeln!(w, "# Validation report ({} run)\n", r.mode);
     let _ = writeln!(
         w,
@@ -49,18 +50,6 @@ the raw rows are in `validation.json`. Paper: Kuninaka & Hayakawa, PRL 93, 15430
         r.version,
         r.seconds
     );
-    let _ = writeln!(
-        w,
-        "## Verdicts\n\n| claim | verdict | reason |\n|---|---|---|"
-    );
-    for (k, v) in &r.verdicts {
-        let _ = writeln!(
-            w,
-            "| {k} | {} | {} |",
-            v.verdict,
-            v.reason.replace('|', "/")
-        );
-    }
 }
 
 /// The elastic constants of each protocol (C1, C2).
@@ -211,7 +200,7 @@ fn drift_md(w: &mut String, r: &ValidationReport) {
     let _ = writeln!(
         w,
         "\nDrift: Forest–Ruth, free disk of {} points, ω_max Δτ = {}, {} steps in {} blocks: block means {} ; \
-block maxima {}; (last − first mean)/max = {:.3} (tolerance {DRIFT_TOLERANCE}).\n",
+block maxima {}; (last − first mean)/max = {:.3} (C14's drift_max in paper/claims.toml bounds it).\n",
         d.points,
         d.omega_dt,
         d.steps,

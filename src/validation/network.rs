@@ -6,7 +6,7 @@
 
 use crate::validation::elastic::{ElasticError, CG_TOLERANCE};
 use nalgebra::{Matrix3, Vector3};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// A symmetric sparse matrix in compressed rows (both triangles stored).
 #[derive(Clone, Debug)]
@@ -90,7 +90,7 @@ pub fn stiffness_matrix(x: &[f64], y: &[f64], springs: &[[u32; 2]], k: f64) -> S
 }
 
 /// Result of a conjugate-gradient solve.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CgReport {
     pub iterations: usize,
     pub relative_residual: f64,
@@ -174,7 +174,7 @@ pub fn solve_constrained(
 }
 
 /// Strains of the affine fit u = u0 + ∇u · r.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AffineFit {
     /// ∂u_x/∂x
     pub exx: f64,

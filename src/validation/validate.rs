@@ -1,12 +1,13 @@
 //! The validation run: elastic constants (claims C1, C2), energy conservation and integrator
-//! order (C14), and the audit of the units reading (MODEL.md §6); the verdicts; the report.
+//! order (C14), and the audit of the units reading (MODEL.md §6); the report.
 //!
 //! [`run_validation`] measures everything of a [`Plan`] (the default plan is sized for minutes,
 //! [`Plan::full`] for the report); [`write_report`] writes `VALIDATION.md` and
-//! `validation.json` atomically (temporary file, then rename). Verdicts are computed from the
-//! named tolerances below, never written by hand: a paper value is reproduced when the closest
-//! measured value lies within [`PAPER_SIGMAS`] combined standard deviations (the paper's and the
-//! standard error of our mean) or within [`RELATIVE_TOLERANCE`] of it.
+//! `validation.json` atomically (temporary file, then rename). This stage measures and does not
+//! rule: the verdicts on C1, C2 and C14 are the claims judge's (`crate::claims::suite`, with the
+//! numbers of `paper/claims.toml`), handed to [`write_report`] as the report's verdict section.
+//! [`ValidationReport`] reads back from `validation.json` (serde), so a report can be judged and
+//! rewritten without measuring again.
 
 use crate::files::{write_atomic, WriteError};
 use crate::model::impact::ImpactError;
@@ -20,30 +21,14 @@ use crate::validation::conservation::{
 };
 use crate::validation::elastic::{survey, CaseResult, ElasticError, Protocol, SurveySpec};
 use crate::validation::markdown::markdown;
-use serde::Serialize;
-use std::collections::BTreeMap;
-use std::fmt::Write as _;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// Paper: ν = (7.50 ± 0.11)×10⁻².
+/// Paper: ν = (7.50 ± 0.11)×10⁻², as the ledger's C1 `paper_value` (tests/report.rs checks they
+/// agree); shown beside our values and used to express E relative to the paper's, never to rule.
 pub const PAPER_NU: (f64, f64) = (7.50e-2, 0.11e-2);
-/// Paper: E = (9.54 ± 0.231)×10³ m c²/R².
+/// Paper: E = (9.54 ± 0.231)×10³ m c²/R², as the ledger's C2 `paper_value` (likewise).
 pub const PAPER_E: (f64, f64) = (9.54e3, 0.231e3);
-/// Agreement within this many combined standard deviations counts as reproduced (a 3σ band
-/// leaves a 0.3% chance of calling a true match a miss).
-pub const PAPER_SIGMAS: f64 = 3.0;
-/// ... or within this relative distance: the paper's lattice differs from ours in details it
-/// does not give (placement rule, specimen shape), which can move E and ν by a few percent.
-pub const RELATIVE_TOLERANCE: f64 = 0.05;
-/// Fewest lattices for a "not reproduced": fewer leave the verdict inconclusive.
-pub const MIN_LATTICES_FOR_VERDICT: usize = 4;
-/// Fourth-order slopes must lie within 4 ± 0.3 and second-order within 2 ± 0.2: the fit runs
-/// over a factor 8 in Δτ in the asymptotic range, where higher-order terms shift it by < 0.1.
-pub const ORDER_TOLERANCE_FOURTH: f64 = 0.3;
-pub const ORDER_TOLERANCE_SECOND: f64 = 0.2;
-/// No secular drift: the mean error of the last block may differ from that of the first by at
-/// most this fraction of the largest error of the run (a bounded oscillation keeps its mean).
-pub const DRIFT_TOLERANCE: f64 = 0.5;
 
 /// Errors of a validation run.
 #[derive(Debug, thiserror::Error)]
@@ -60,7 +45,7 @@ pub enum ValidateError {
 }
 
 /// What one validation run measures, and at which size.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Plan {
     pub full: bool,
     pub moduli: SurveySpec,
@@ -140,9 +125,9 @@ impl Plan {
 }
 
 /// E in m c²/R² of disk and wall under one reading, for one protocol case.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Conversion {
-    pub reading: String,
+    pub reading: UnitsReading,
     pub disk_ka: f64,
     pub wall_ka: f64,
     pub case: String,
@@ -153,7 +138,7 @@ pub struct Conversion {
 }
 
 /// The elastic-constant section.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ModuliSection {
     pub spec: SurveySpec,
     pub cases: Vec<CaseResult>,
@@ -167,8 +152,25 @@ pub struct ModuliSection {
     pub seconds: f64,
 }
 
+impl ModuliSection {
+    /// E of the disk in m c²/R² for `case` under `reading`: the case's E/k_a times the disk's
+    /// k_a of that reading (as in [`Conversion::youngs_disk`]); `None` for a reading not converted.
+    pub fn youngs_disk(&self, case: &CaseResult, reading: UnitsReading) -> Option<Stat> {
+        let k = self
+            .conversions
+            .iter()
+            .find(|c| c.reading == reading)?
+            .disk_ka;
+        Some(Stat {
+            mean: case.youngs.mean * k,
+            sd: case.youngs.sd * k,
+            n: case.youngs.n,
+        })
+    }
+}
+
 /// Spring constant and stiffest mode of the disk under one reading.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ReadingStiffness {
     pub reading: String,
     pub disk_ka: f64,
@@ -178,7 +180,7 @@ pub struct ReadingStiffness {
 }
 
 /// The energy section.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ConservationSection {
     pub orders: Vec<OrderResult>,
     pub stiffness: Vec<ReadingStiffness>,
@@ -189,22 +191,8 @@ pub struct ConservationSection {
     pub seconds: f64,
 }
 
-/// A claim's verdict.
-#[derive(Clone, Debug, Serialize, PartialEq)]
-pub struct Verdict {
-    pub verdict: String,
-    pub reason: String,
-}
-
-fn verdict(v: &str, reason: String) -> Verdict {
-    Verdict {
-        verdict: v.into(),
-        reason,
-    }
-}
-
 /// Everything one validation run found.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ValidationReport {
     pub mode: String,
     pub version: String,
@@ -212,7 +200,6 @@ pub struct ValidationReport {
     pub moduli: ModuliSection,
     pub conservation: ConservationSection,
     pub audit: AuditResult,
-    pub verdicts: BTreeMap<String, Verdict>,
     pub seconds: f64,
 }
 
@@ -271,7 +258,7 @@ fn moduli_section(plan: &Plan, progress: bool) -> Result<ModuliSection, Validate
                 n: c.youngs.n,
             };
             conversions.push(Conversion {
-                reading: r.to_string(),
+                reading: r,
                 disk_ka: kd,
                 wall_ka: kw,
                 case: case_label(c),
@@ -431,7 +418,6 @@ pub fn run_validation(plan: &Plan, progress: bool) -> Result<ValidationReport, V
     let conservation = conservation_section(plan, progress)?;
     log(progress, format!("audit: {} impacts", plan.audit.impacts()));
     let audit = run_audit(&plan.audit, progress)?;
-    let verdicts = verdicts(&moduli, &conservation, &audit);
     Ok(ValidationReport {
         mode: if plan.full { "full" } else { "default" }.into(),
         version: env!("CARGO_PKG_VERSION").into(),
@@ -439,186 +425,8 @@ pub fn run_validation(plan: &Plan, progress: bool) -> Result<ValidationReport, V
         moduli,
         conservation,
         audit,
-        verdicts,
         seconds: t.elapsed().as_secs_f64(),
     })
-}
-
-/// Compares a measured mean (with its standard error) with a paper value (with its σ).
-fn compare(measured: Stat, paper: (f64, f64)) -> (f64, f64, bool) {
-    let diff = measured.mean - paper.0;
-    let sigma = (paper.1.powi(2) + measured.sem().powi(2)).sqrt();
-    let z = diff.abs() / sigma;
-    let ok = z <= PAPER_SIGMAS || diff.abs() <= RELATIVE_TOLERANCE * paper.0.abs();
-    (diff, z, ok)
-}
-
-fn moduli_verdict(
-    name: &str,
-    candidates: &[(String, Stat)],
-    paper: (f64, f64),
-    unit: &str,
-) -> Verdict {
-    let best = candidates
-        .iter()
-        .min_by(|a, b| {
-            let ra = (a.1.mean / paper.0).ln().abs();
-            let rb = (b.1.mean / paper.0).ln().abs();
-            ra.total_cmp(&rb)
-        })
-        .expect("at least one case");
-    let (diff, z, ok) = compare(best.1, paper);
-    let misses: Vec<String> = candidates
-        .iter()
-        .map(|(l, s)| {
-            format!(
-                "{l}: {:.4} ({:+.0}%)",
-                s.mean,
-                100.0 * (s.mean / paper.0 - 1.0)
-            )
-        })
-        .collect();
-    let reason = format!(
-        "{name} paper {:.4} ± {:.4}{unit}; closest: {} = {:.4} ± {:.4} (n = {}), off by {:+.4} ({:.0} combined σ, {:+.0}%); tolerance {} σ or {:.0}%. All: {}",
-        paper.0,
-        paper.1,
-        best.0,
-        best.1.mean,
-        best.1.sd,
-        best.1.n,
-        diff,
-        z,
-        100.0 * diff / paper.0,
-        PAPER_SIGMAS,
-        100.0 * RELATIVE_TOLERANCE,
-        misses.join("; ")
-    );
-    let v = if ok {
-        "reproduced"
-    } else if best.1.n >= MIN_LATTICES_FOR_VERDICT {
-        "not reproduced"
-    } else {
-        "inconclusive"
-    };
-    verdict(v, reason)
-}
-
-/// The verdicts for C1, C2 and C14 from the measurements and the named tolerances.
-pub fn verdicts(
-    moduli: &ModuliSection,
-    cons: &ConservationSection,
-    audit: &AuditResult,
-) -> BTreeMap<String, Verdict> {
-    let mut out = BTreeMap::new();
-    let linear: Vec<&CaseResult> = moduli.cases.iter().filter(|c| c.strain.is_none()).collect();
-    let nu: Vec<(String, Stat)> = linear.iter().map(|c| (case_label(c), c.poisson)).collect();
-    out.insert("C1".into(), moduli_verdict("ν:", &nu, PAPER_NU, ""));
-    let named = ["literal", "lattice-sound", "wall-sound"];
-    let e: Vec<(String, Stat)> = moduli
-        .conversions
-        .iter()
-        .filter(|c| named.contains(&c.reading.as_str()))
-        .map(|c| (format!("{} ({})", c.case, c.reading), c.youngs_disk))
-        .collect();
-    let mut c2 = moduli_verdict("E (disk, m c²/R²):", &e, PAPER_E, " m c²/R²");
-    let _ = write!(
-        c2.reason,
-        ". The disk's E would match at the free scale s = {:.1} (reading scale:s).",
-        moduli.matching_scale
-    );
-    out.insert("C2".into(), c2);
-    out.insert("C14".into(), energy_verdict(cons, audit));
-    out
-}
-
-fn energy_verdict(cons: &ConservationSection, audit: &AuditResult) -> Verdict {
-    let mut failures = Vec::new();
-    for o in &cons.orders {
-        let (want, tol) = match o.integrator.order() {
-            2 => (2.0, ORDER_TOLERANCE_SECOND),
-            4 => (4.0, ORDER_TOLERANCE_FOURTH),
-            p => unreachable!("no tolerance for an integrator of order {p}"),
-        };
-        if (o.slope - want).abs() > tol {
-            failures.push(format!(
-                "{:?} on {:?}: slope {:.2}, want {want} ± {tol}",
-                o.integrator, o.network, o.slope
-            ));
-        }
-    }
-    let drift_ok = cons.drift.drift_ratio.abs() <= DRIFT_TOLERANCE;
-    if !drift_ok {
-        failures.push(format!(
-            "drift ratio {:.2} over {} steps exceeds {DRIFT_TOLERANCE}",
-            cons.drift.drift_ratio, cons.drift.steps
-        ));
-    }
-    let paper_dt = ModelParams::default().time_step;
-    let at_paper_dt = |r: &&ImpactEnergy| r.time_step == paper_dt;
-    // The audit's reading where its impacts were traced; otherwise every reading traced.
-    let chosen = if cons
-        .impacts
-        .iter()
-        .any(|r| r.reading == audit.choice.reading)
-    {
-        audit.choice.reading.clone()
-    } else {
-        "every reading traced".to_string()
-    };
-    let mine: Vec<&ImpactEnergy> = cons
-        .impacts
-        .iter()
-        .filter(at_paper_dt)
-        .filter(|r| r.reading == chosen || chosen == "every reading traced")
-        .collect();
-    let worst = |form: ContactForm| {
-        mine.iter()
-            .filter(|r| r.contact_form == form)
-            .map(|r| r.max_error)
-            .fold(0.0, f64::max)
-    };
-    let (wg, ws) = (worst(ContactForm::Gradient), worst(ContactForm::SegmentSum));
-    let slopes: Vec<String> = cons
-        .contact_orders
-        .iter()
-        .map(|c| format!("{:?} Ψ1={}: slope {:.2}", c.contact_form, c.psi1, c.slope))
-        .collect();
-    let fourth: Vec<f64> = cons
-        .orders
-        .iter()
-        .filter(|o| o.integrator.order() == 4)
-        .map(|o| o.slope)
-        .collect();
-    let verlet: Vec<f64> = cons
-        .orders
-        .iter()
-        .filter(|o| o.integrator.order() == 2)
-        .map(|o| o.slope)
-        .collect();
-    let reason = format!(
-        "spring network: fourth-order slopes {:?}, Verlet {:?}, drift ratio {:.3} over {} steps; impacts at Δτ = {paper_dt} under {chosen}: largest error {:.2e} (nearest-segment contact), {:.2e} (segment-sum), bound {:.0e}; error against Δτ in contact: {}{}",
-        fourth.iter().map(|s| format!("{s:.2}")).collect::<Vec<_>>(),
-        verlet.iter().map(|s| format!("{s:.2}")).collect::<Vec<_>>(),
-        cons.drift.drift_ratio,
-        cons.drift.steps,
-        wg,
-        ws,
-        cons.energy_bound,
-        slopes.join(", "),
-        if failures.is_empty() {
-            String::new()
-        } else {
-            format!("; failures: {}", failures.join("; "))
-        }
-    );
-    let v = if !failures.is_empty() {
-        "not reproduced"
-    } else if mine.is_empty() || wg > cons.energy_bound {
-        "inconclusive"
-    } else {
-        "reproduced"
-    };
-    verdict(v, reason)
 }
 
 /// The short JSON object of `validate --json`.
@@ -641,7 +449,6 @@ pub fn json_summary(r: &ValidationReport) -> serde_json::Value {
         "order_pefrl": slope(Network::FreeDisk, IntegratorKind::Pefrl),
         "order_verlet": slope(Network::FreeDisk, IntegratorKind::Verlet),
         "recommended_reading": r.audit.choice.reading,
-        "verdicts": r.verdicts,
         "seconds": r.seconds,
     })
 }
@@ -656,8 +463,13 @@ impl From<WriteError> for ValidateError {
 }
 
 /// Writes `validation.json` and `VALIDATION.md` under `dir` (created if missing), each
-/// atomically.
-pub fn write_report(r: &ValidationReport, dir: &Path) -> Result<(), ValidateError> {
+/// atomically; `verdicts_md` is the verdict section, the claims judge's rulings
+/// (`crate::claims::suite::validation_verdicts_md`).
+pub fn write_report(
+    r: &ValidationReport,
+    dir: &Path,
+    verdicts_md: &str,
+) -> Result<(), ValidateError> {
     let json = serde_json::to_string_pretty(r).expect("the report serialises");
     let json_path = dir.join("validation.json");
     std::fs::create_dir_all(dir).map_err(|source| ValidateError::Write {
@@ -665,6 +477,9 @@ pub fn write_report(r: &ValidationReport, dir: &Path) -> Result<(), ValidateErro
         source,
     })?;
     write_atomic(&json_path, json.as_bytes())?;
-    write_atomic(&dir.join("VALIDATION.md"), markdown(r).as_bytes())?;
+    write_atomic(
+        &dir.join("VALIDATION.md"),
+        markdown(r, verdicts_md).as_bytes(),
+    )?;
     Ok(())
 }
