@@ -84,7 +84,8 @@ fn quick_preset_summary_and_figures() {
         main: Some(stats),
         speed: spec.params.speed,
         ..Default::default()
-    });
+    })
+    .expect("the ledger's numbers are valid");
     let table: Vec<String> = verdicts
         .iter()
         .map(|v| format!("{}: {}", v.id, v.verdict))

@@ -1,8 +1,20 @@
-//! The claims report judges by the ledger's rules: every claim C1–C16 has an entry and a rule,
-//! missing evidence is inconclusive, and synthetic sweeps get the verdicts the rules imply.
+//! The claims report judges by the ledger's rules: every claim C1–C16 has an entry and exactly
+//! one judge, every judge a ledger entry; missing evidence is inconclusive; synthetic sweeps get
+//! the verdicts the rules imply; the rules' numbers come from the ledger (change one, the verdict
+//! follows; drop one, the judge says which); and `REPRODUCTION.md` and `VALIDATION.md` rule alike
+//! on C1, C2 and C14 because both carry the same judged rows.
 
-use restitution::claims::judge::judge;
-use restitution::claims::ledger::{claims, AngleStats, ClaimInputs, Measured, Verdict};
+use restitution::claims::judge::{judge, judge_with, JUDGES};
+use restitution::claims::ledger::{
+    claims, parse, AngleStats, ClaimInputs, ClaimResult, LedgerError, Verdict, CLAIMS_TOML,
+};
+use restitution::claims::report::markdown_table;
+use restitution::claims::reproduce::{angle_stats, read_validation};
+use restitution::claims::suite::{validation_verdicts_md, VALIDATION_CLAIMS};
+use restitution::validation::elastic::Protocol;
+use restitution::validation::validate::{ValidationReport, PAPER_E, PAPER_NU};
+use std::collections::BTreeSet;
+use std::path::Path;
 
 fn row(psi1: f64, e: f64, mu: f64) -> AngleStats {
     AngleStats {
@@ -37,7 +49,7 @@ fn the_ledger_lists_c1_to_c16_each_with_a_rule() {
     let ids: Vec<String> = c.iter().map(|c| c.id.clone()).collect();
     let expected: Vec<String> = (1..=16).map(|k| format!("C{k}")).collect();
     assert_eq!(ids, expected);
-    for r in judge(&ClaimInputs::default()) {
+    for r in judge(&ClaimInputs::default()).unwrap() {
         assert_eq!(
             r.verdict,
             Verdict::Inconclusive,
@@ -55,7 +67,7 @@ fn a_paper_like_sweep_reproduces_the_shape_claims() {
         speed: 0.1,
         ..ClaimInputs::default()
     };
-    let v = judge(&inputs);
+    let v = judge(&inputs).unwrap();
     let verdict = |id: &str| v.iter().find(|r| r.id == id).unwrap().verdict;
     assert_eq!(verdict("C3"), Verdict::Reproduced);
     assert_eq!(verdict("C4"), Verdict::Reproduced);
@@ -73,31 +85,243 @@ fn a_flat_sweep_does_not_reproduce_them() {
         speed: 0.1,
         ..ClaimInputs::default()
     };
-    let v = judge(&inputs);
+    let v = judge(&inputs).unwrap();
     let verdict = |id: &str| v.iter().find(|r| r.id == id).unwrap().verdict;
     assert_eq!(verdict("C3"), Verdict::NotReproduced);
     assert_eq!(verdict("C4"), Verdict::Inconclusive);
     assert_eq!(verdict("C16"), Verdict::NotReproduced);
 }
 
+/// The quick configuration's committed validation report, read back typed.
+fn quick_validation() -> ValidationReport {
+    read_validation(Path::new("paper/quick/validation.json")).expect("paper/quick/validation.json")
+}
+
+fn verdict_of(results: &[ClaimResult], id: &str) -> Verdict {
+    results.iter().find(|r| r.id == id).unwrap().verdict
+}
+
 #[test]
 fn constants_are_judged_against_the_papers_uncertainty() {
-    let near = ClaimInputs {
-        poisson_ratio: Some(Measured {
-            mean: 0.0752,
-            sd: 0.002,
-            n: 20,
-        }),
-        youngs_modulus_default_reading: Some(Measured {
-            mean: 25_000.0,
-            sd: 500.0,
-            n: 20,
-        }),
+    let mut v = quick_validation();
+    let named = |c: &restitution::validation::elastic::CaseResult| {
+        c.protocol == Protocol::FreeEdges && c.aspect == 4.0 && c.strain.is_none()
+    };
+    // ν of the named case put at the paper's value: reproduced. E (unchanged, 2.3 times the
+    // paper's under the default reading, and no case near it): not reproduced.
+    let case = v.moduli.cases.iter_mut().find(|c| named(c)).unwrap();
+    case.poisson.mean = 0.0752;
+    case.poisson.sd = 0.002;
+    let inputs = ClaimInputs {
+        validation: Some(Box::new(v.clone())),
         ..ClaimInputs::default()
     };
-    let v = judge(&near);
-    assert_eq!(v[0].verdict, Verdict::Reproduced);
-    assert_eq!(v[1].verdict, Verdict::NotReproduced);
+    let judged = judge(&inputs).unwrap();
+    assert_eq!(verdict_of(&judged, "C1"), Verdict::Reproduced);
+    assert_eq!(verdict_of(&judged, "C2"), Verdict::NotReproduced);
+    // The named case far off, but another protocol at the paper's value: the paper does not
+    // say which protocol it used, so a miss cannot be declared.
+    let case = v.moduli.cases.iter_mut().find(|c| named(c)).unwrap();
+    case.poisson.mean = 0.29;
+    let other = v
+        .moduli
+        .cases
+        .iter_mut()
+        .find(|c| !named(c) && c.strain.is_none())
+        .unwrap();
+    other.poisson.mean = 0.075;
+    let inputs = ClaimInputs {
+        validation: Some(Box::new(v)),
+        ..ClaimInputs::default()
+    };
+    let c1 = judge(&inputs)
+        .unwrap()
+        .into_iter()
+        .find(|r| r.id == "C1")
+        .unwrap();
+    assert_eq!(c1.verdict, Verdict::Inconclusive, "{}", c1.reason);
+    assert!(c1.reason.contains("does not name"), "{}", c1.reason);
+}
+
+#[test]
+fn every_ledger_claim_has_exactly_one_judge_and_every_judge_a_claim() {
+    let ledger: Vec<String> = claims().into_iter().map(|c| c.id).collect();
+    let judges: Vec<&str> = JUDGES.iter().map(|(id, _)| *id).collect();
+    let unique: BTreeSet<&str> = judges.iter().copied().collect();
+    assert_eq!(
+        unique.len(),
+        judges.len(),
+        "a claim with two judges: {judges:?}"
+    );
+    let ledger_set: BTreeSet<&str> = ledger.iter().map(String::as_str).collect();
+    assert_eq!(ledger_set.len(), ledger.len(), "an id twice in the ledger");
+    assert_eq!(unique, ledger_set, "judges and ledger ids differ");
+    // A ledger claim without a judge is an error, not a silent inconclusive.
+    let extra = format!(
+        "{CLAIMS_TOML}\n[[claim]]\nid = \"C99\"\nstatement = \"s\"\npaper_value = 1.0\n\
+         location = \"l\"\ncommand = \"c\"\nrule = \"r\"\nreason = \"r\"\n"
+    );
+    let err = judge_with(&parse(&extra).unwrap(), &ClaimInputs::default()).unwrap_err();
+    assert!(
+        matches!(err, LedgerError::NoJudge(ref id) if id == "C99"),
+        "{err}"
+    );
+}
+
+/// The ledger's text with one number of one claim's table replaced.
+fn ledger_with(id: &str, line: &str, replacement: &str) -> Vec<restitution::claims::ledger::Claim> {
+    let start = CLAIMS_TOML
+        .find(&format!("id = \"{id}\""))
+        .expect("the claim");
+    let at = start + CLAIMS_TOML[start..].find(line).expect("the number");
+    let text = format!(
+        "{}{}{}",
+        &CLAIMS_TOML[..at],
+        replacement,
+        &CLAIMS_TOML[at + line.len()..]
+    );
+    parse(&text).expect("still a ledger")
+}
+
+#[test]
+fn a_tolerance_changed_in_the_ledger_changes_the_verdict() {
+    // e(0) = 0.842 ± 0.004 against 0.95: a miss of 0.108, outside 0.05, inside 0.15.
+    let mut rows = paper_like();
+    rows[0].e_mean = 0.842;
+    rows[0].e_sd = 0.04;
+    let inputs = ClaimInputs {
+        main: Some(rows),
+        speed: 0.1,
+        ..ClaimInputs::default()
+    };
+    assert_eq!(
+        verdict_of(&judge(&inputs).unwrap(), "C16"),
+        Verdict::NotReproduced
+    );
+    let wider = ledger_with("C16", "tolerance = 0.05", "tolerance = 0.15");
+    let judged = judge_with(&wider, &inputs).unwrap();
+    let c16 = judged.iter().find(|r| r.id == "C16").unwrap();
+    assert_eq!(c16.verdict, Verdict::Reproduced, "{}", c16.reason);
+    assert!(c16.reason.contains("tolerance 0.150"), "{}", c16.reason);
+    // The same for a window: C4's peak at 6 leaves a window moved to [7, 9].
+    let moved = ledger_with("C4", "window = [5.0, 7.0]", "window = [7.5, 9.0]");
+    assert_eq!(
+        verdict_of(&judge_with(&moved, &inputs).unwrap(), "C4"),
+        Verdict::NotReproduced
+    );
+    // And for C14 on the quick validation: its nearest-segment error (2.3e-4) passes 1e-3 and
+    // fails a bound of 1e-4.
+    let x = ClaimInputs {
+        validation: Some(Box::new(quick_validation())),
+        main: Some(paper_like()),
+        speed: 0.1,
+        ..ClaimInputs::default()
+    };
+    assert_eq!(verdict_of(&judge(&x).unwrap(), "C14"), Verdict::Reproduced);
+    let strict = ledger_with(
+        "C14",
+        "paper_contact_energy_error_max = 1e-3",
+        "paper_contact_energy_error_max = 1e-4",
+    );
+    assert_eq!(
+        verdict_of(&judge_with(&strict, &x).unwrap(), "C14"),
+        Verdict::Inconclusive
+    );
+}
+
+#[test]
+fn a_missing_or_ill_typed_number_is_an_error_naming_claim_and_field() {
+    let dropped = ledger_with("C16", "tolerance = 0.05\n", "");
+    let err = judge_with(&dropped, &ClaimInputs::default()).unwrap_err();
+    let text = err.to_string();
+    assert!(
+        matches!(err, LedgerError::Numbers { ref id, .. } if id == "C16"),
+        "{text}"
+    );
+    assert!(text.contains("tolerance"), "{text}");
+    let typo = ledger_with("C4", "window = [5.0, 7.0]", "window = \"5 to 7\"");
+    let err = judge_with(&typo, &ClaimInputs::default()).unwrap_err();
+    assert!(err.to_string().contains("C4"), "{err}");
+    let unknown = ledger_with("C12", "ratio_max = 0.1", "ratio_maximum = 0.1");
+    assert!(judge_with(&unknown, &ClaimInputs::default()).is_err());
+}
+
+#[test]
+fn numbers_shown_beside_the_validation_are_the_ledgers() {
+    let c = claims();
+    let value = |id: &str| {
+        c.iter()
+            .find(|x| x.id == id)
+            .unwrap()
+            .paper_number()
+            .unwrap()
+    };
+    assert_eq!(value("C1"), PAPER_NU);
+    assert_eq!(value("C2"), PAPER_E);
+    // C14's bound on the paper's contact is the simulator's energy bound, as its reason says.
+    let c14 = c.iter().find(|x| x.id == "C14").unwrap();
+    assert_eq!(
+        c14.numbers["paper_contact_energy_error_max"].as_float(),
+        Some(restitution::model::params::ModelParams::default().energy_bound)
+    );
+    // VALIDATION.md shows exactly the claims the validation suite measures.
+    let measured: Vec<&str> = c
+        .iter()
+        .filter(|x| x.command.starts_with("restitution validate"))
+        .map(|x| x.id.as_str())
+        .collect();
+    assert_eq!(measured, VALIDATION_CLAIMS);
+}
+
+/// The table rows of a Markdown report whose first cell is one of `ids`.
+fn rows_of(markdown: &str, ids: &[&str]) -> Vec<String> {
+    markdown
+        .lines()
+        .filter(|l| ids.iter().any(|id| l.starts_with(&format!("| {id} |"))))
+        .map(str::to_string)
+        .collect()
+}
+
+/// The committed reports of one configuration rule alike on C1, C2 and C14, and as the judge
+/// rules today on the committed inputs (the validation report and the main sweep).
+fn reports_agree(dir: &str, main: &str) {
+    let validation = read_validation(&Path::new(dir).join("validation.json")).unwrap();
+    let (_, rows, _) = angle_stats(Path::new(main)).unwrap();
+    let inputs = ClaimInputs {
+        validation: Some(Box::new(validation)),
+        main: Some(rows),
+        speed: 0.1,
+        ..ClaimInputs::default()
+    };
+    let judged: Vec<ClaimResult> = judge(&inputs)
+        .unwrap()
+        .into_iter()
+        .filter(|r| VALIDATION_CLAIMS.contains(&r.id.as_str()))
+        .collect();
+    let expected = rows_of(&markdown_table(&judged), &VALIDATION_CLAIMS);
+    assert_eq!(expected.len(), 3);
+    assert_eq!(
+        rows_of(&validation_verdicts_md(&judged), &VALIDATION_CLAIMS),
+        expected
+    );
+    for report in ["REPRODUCTION.md", "VALIDATION.md"] {
+        let text = std::fs::read_to_string(Path::new(dir).join(report)).unwrap();
+        assert_eq!(
+            rows_of(&text, &VALIDATION_CLAIMS),
+            expected,
+            "{dir}/{report} is not what the judge rules on the committed inputs; run `restitution reproduce`"
+        );
+    }
+}
+
+#[test]
+fn the_quick_reports_cannot_disagree() {
+    reports_agree("paper/quick", "paper/quick/runs/quick");
+}
+
+#[test]
+fn the_paper_size_reports_cannot_disagree() {
+    reports_agree("paper", "paper/results/main");
 }
 
 /// e(Ψ1) with a Gaussian peak of height 0.4 at `at` over a base of 0.9.
@@ -138,8 +362,13 @@ fn the_variant_claims_follow_their_rules() {
             })
             .collect()
     };
-    let judged =
-        |inputs: ClaimInputs, id: &str| judge(&inputs).into_iter().find(|r| r.id == id).unwrap();
+    let judged = |inputs: ClaimInputs, id: &str| {
+        judge(&inputs)
+            .unwrap()
+            .into_iter()
+            .find(|r| r.id == id)
+            .unwrap()
+    };
     let with = |f: fn(&mut ClaimInputs, Vec<AngleStats>), v: Vec<AngleStats>| {
         let mut x = ClaimInputs {
             main: Some(peaked_at(6.0)),

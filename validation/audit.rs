@@ -2,6 +2,9 @@
 //! lattice against the continuum value, the τc formula, a tiny audit whose table and choice are
 //! computed, and a smoke run of the whole report.
 
+use restitution::claims::judge::judge;
+use restitution::claims::ledger::{ClaimInputs, Verdict};
+use restitution::claims::suite::validation_verdicts_md;
 use restitution::model::params::{ContactForm, ModelParams, UnitsReading};
 use restitution::validation::audit::{
     pulse_sound_speed, run_audit, sound_speed, tau_c_formula, AuditSpec, Variant,
@@ -119,17 +122,24 @@ fn smoke_report_has_the_summary_keys_and_is_written_atomically() {
         "poisson_ratio",
         "order_fourth",
         "order_verlet",
-        "verdicts",
     ] {
         assert!(j.get(key).is_some(), "missing {key}");
     }
-    for claim in ["C1", "C2", "C14"] {
-        let v = j["verdicts"][claim]["verdict"].as_str().expect("verdict");
-        assert!(["reproduced", "not reproduced", "inconclusive"].contains(&v));
-    }
     assert!(j["youngs_modulus"]["n"].as_u64() == Some(2));
+    // The verdicts are the claims judge's, on this report; C14 waits for the main sweep.
+    let inputs = ClaimInputs {
+        validation: Some(Box::new(r.clone())),
+        ..ClaimInputs::default()
+    };
+    let judged = judge(&inputs).expect("the ledger's numbers are valid");
+    let c14 = judged.iter().find(|v| v.id == "C14").expect("C14");
+    assert_eq!(c14.verdict, Verdict::Inconclusive, "{}", c14.reason);
+    // The report reads back from its JSON as the typed struct.
+    let back: restitution::validation::validate::ValidationReport =
+        serde_json::from_value(serde_json::to_value(&r).expect("serialisable")).expect("typed");
+    assert_eq!(back.moduli.cases.len(), r.moduli.cases.len());
     let dir = tempfile::tempdir().expect("tempdir");
-    write_report(&r, dir.path()).expect("written");
+    write_report(&r, dir.path(), &validation_verdicts_md(&judged)).expect("written");
     let md = std::fs::read_to_string(dir.path().join("VALIDATION.md")).expect("md");
     assert!(md.contains("## Verdicts"));
     let names: Vec<String> = std::fs::read_dir(dir.path())

@@ -184,6 +184,8 @@ fn part(name: &str, dir: &Path) -> Result<Option<SweepPart>, ReproduceError> {
         return Ok(None);
     }
     let (spec, rows, failed) = angle_stats(dir)?;
+    // The run directory's own summary files follow its impacts (tests/artifacts.rs).
+    summary::summarize_dir(dir, false)?;
     Ok(Some(SweepPart {
         preset: name.to_string(),
         dir: dir.display().to_string(),

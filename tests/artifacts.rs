@@ -1,0 +1,71 @@
+//! Committed artifacts cannot go stale: every committed run directory's `summary.csv` and
+//! `summary.json` are what the project's summary code makes of its `impacts.jsonl` today (byte
+//! for byte: values to the last bit as written, counts exactly), and the README's claims table is
+//! the one in `paper/REPRODUCTION.md`. A failure names the file and the command that rewrites it.
+
+use restitution::ensemble::summary::{load, summary_csv, summary_json, SUMMARY_CSV, SUMMARY_JSON};
+use std::path::{Path, PathBuf};
+
+/// Every committed run directory: `paper/results/*` and `paper/quick/runs/*`.
+fn run_dirs() -> Vec<PathBuf> {
+    let mut dirs = Vec::new();
+    for parent in ["paper/results", "paper/quick/runs"] {
+        let mut found: Vec<PathBuf> = std::fs::read_dir(parent)
+            .unwrap_or_else(|e| panic!("{parent}: {e}"))
+            .map(|e| e.expect("entry").path())
+            .filter(|p| p.join("impacts.jsonl").is_file())
+            .collect();
+        found.sort();
+        dirs.extend(found);
+    }
+    dirs
+}
+
+#[test]
+fn committed_summaries_are_recomputed_from_their_impacts() {
+    let dirs = run_dirs();
+    assert!(dirs.len() >= 7, "too few run directories found: {dirs:?}");
+    let mut stale = Vec::new();
+    for dir in &dirs {
+        let summary = load(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+        let csv = summary_csv(&summary.rows);
+        let json = serde_json::to_string_pretty(&summary_json(&summary.rows)).unwrap() + "\n";
+        let committed = |name: &str| std::fs::read(dir.join(name)).unwrap_or_default();
+        if committed(SUMMARY_CSV) != csv {
+            stale.push(dir.join(SUMMARY_CSV));
+        }
+        if committed(SUMMARY_JSON) != json.as_bytes() {
+            stale.push(dir.join(SUMMARY_JSON));
+        }
+    }
+    assert!(
+        stale.is_empty(),
+        "stale summaries (rewrite with `restitution summarize DIR`): {stale:?}"
+    );
+}
+
+/// The claims table of a Markdown text: the lines from its header to the first non-table line.
+fn claims_table(text: &str) -> Vec<&str> {
+    text.lines()
+        .skip_while(|l| !l.starts_with("| claim |"))
+        .take_while(|l| l.starts_with('|'))
+        .collect()
+}
+
+#[test]
+fn the_readme_shows_the_reports_claims_table() {
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    let block = readme
+        .split("<!-- BEGIN CLAIMS -->")
+        .nth(1)
+        .and_then(|b| b.split("<!-- END CLAIMS -->").next())
+        .expect("the README's claims block");
+    let report = std::fs::read_to_string(Path::new("paper/REPRODUCTION.md")).unwrap();
+    let table = claims_table(&report);
+    assert!(table.len() > 2, "no claims table in paper/REPRODUCTION.md");
+    assert_eq!(
+        claims_table(block),
+        table,
+        "the README's claims block is not paper/REPRODUCTION.md's table; copy it over"
+    );
+}
