@@ -187,7 +187,7 @@ struct PeakNumbers {
 impl PeakNumbers {
     fn read(c: &Claim) -> Result<Self, LedgerError> {
         let p: Self = c.numbers()?;
-        if p.window[0] > p.window[1] || p.running_mean_points % 2 == 0 {
+        if p.window[0] > p.window[1] || p.running_mean_points.is_multiple_of(2) {
             return Err(LedgerError::Numbers {
                 id: c.id.clone(),
                 message: "window must be [low, high] and running_mean_points odd".into(),
