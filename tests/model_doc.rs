@@ -97,10 +97,7 @@ fn sections_after(after: &str, next: Option<&str>) -> Vec<String> {
         }
     }
     let mut sections = Vec::new();
-    loop {
-        let Some(body) = rest.strip_prefix('§') else {
-            break;
-        };
+    while let Some(body) = rest.strip_prefix('§') {
         let Some((number, tail)) = section_number(body) else {
             break;
         };
@@ -179,10 +176,8 @@ fn headings(doc: &str) -> (BTreeSet<String>, Vec<String>) {
         let title = line.trim_start_matches('#').trim_start();
         if let Some(body) = title.strip_prefix('§') {
             if let Some((number, tail)) = section_number(body) {
-                if tail.is_empty() || tail.starts_with(' ') {
-                    if !sections.insert(number.clone()) {
-                        duplicates.push(number);
-                    }
+                if (tail.is_empty() || tail.starts_with(' ')) && !sections.insert(number.clone()) {
+                    duplicates.push(number);
                 }
             }
         }
