@@ -5,6 +5,7 @@
 use clap::{Parser, Subcommand};
 use restitution::ensemble::{self, summary};
 use restitution::model::impact::{run_impact_with, ImpactError, RunOptions};
+use restitution::model::overrides::parse_overrides;
 use restitution::model::params::{ModelParams, UnitsReading};
 use restitution::plot;
 use std::path::PathBuf;
@@ -36,6 +37,10 @@ struct ModelArgs {
     /// Units reading: literal, lattice-sound, wall-sound or scale:<s> (see README).
     #[arg(long)]
     reading: Option<String>,
+    /// Set any model parameter, KEY=VALUE (repeatable; e.g. --set roughness=0.01 --set
+    /// contact_form=gradient), checked as in a config file and applied last.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
 }
 
 impl ModelArgs {
@@ -47,7 +52,8 @@ impl ModelArgs {
         if let Some(r) = &self.reading {
             p.reading = r.parse::<UnitsReading>().map_err(|e| e.to_string())?;
         }
-        p.validate().map_err(|e| e.to_string())?;
+        let set = parse_overrides(&self.set).map_err(|e| e.to_string())?;
+        let p = p.with_overrides(&set).map_err(|e| e.to_string())?;
         Ok(p)
     }
 }
@@ -225,7 +231,7 @@ fn run_fit(args: FitArgs) -> Result<(), Failure> {
         .map_err(|e| Failure::Input(e.to_string()))?;
     let rows = refit::curves(&points, &fitted).map_err(|e| Failure::Run(e.to_string()))?;
     let out = args.out.unwrap_or(default_out);
-    refit::write(&out, &fitted, &rows).map_err(|e| Failure::Input(e.to_string()))?;
+    refit::write(&out, &fitted, &rows).map_err(|e| Failure::Run(e.to_string()))?;
     if args.json {
         println!(
             "{}",

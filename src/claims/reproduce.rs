@@ -47,6 +47,11 @@ pub enum ReproduceError {
         path: String,
         source: std::io::Error,
     },
+    #[error("cannot read {path}: {source}")]
+    Read {
+        path: String,
+        source: std::io::Error,
+    },
 }
 
 /// How much to run.
@@ -374,7 +379,7 @@ pub fn validation_for(
     use crate::validation::validate;
     let stored = PathBuf::from("paper/validation.json");
     let value = if opts.full && stored.exists() {
-        let text = std::fs::read_to_string(&stored).map_err(|source| ReproduceError::Write {
+        let text = std::fs::read_to_string(&stored).map_err(|source| ReproduceError::Read {
             path: stored.display().to_string(),
             source,
         })?;

@@ -36,6 +36,10 @@ pub struct SweepArgs {
     /// preset.
     #[arg(long)]
     pub reading: Option<String>,
+    /// Set any model parameter, KEY=VALUE (repeatable; e.g. --set roughness=0.01 --set
+    /// contact_form=gradient), checked as in a config file and applied last; recorded in run.toml.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -53,6 +57,7 @@ impl SweepArgs {
             seed: self.seed,
             config: self.config.clone(),
             reading: self.reading.clone(),
+            set: self.set.clone(),
         }
     }
 }

@@ -1,7 +1,7 @@
 //! Merging run directories of one sweep (shards, or partial copies) into one ([`merge`]).
 
 use crate::ensemble::records::{read_records, results_table, ImpactRecord};
-use crate::ensemble::run::open_run_dir;
+use crate::ensemble::run::{lock_run_dir, open_run_dir};
 use crate::ensemble::spec::RunSpec;
 use crate::ensemble::{EnsembleError, RECORDS_FILE, RESULTS_FILE, SPEC_JSON};
 use crate::files::write_atomic;
@@ -73,6 +73,8 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, EnsembleErro
         }
         sources.push((dir.clone(), spec));
     }
+    // The lock before reading `out`: a sweep still appending there would be read half-done.
+    let _lock = lock_run_dir(out)?;
     if out.join(SPEC_JSON).exists() {
         let spec = RunSpec::load(out)?;
         let diff = base.differences(&spec);

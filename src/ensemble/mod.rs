@@ -23,9 +23,10 @@
 //!   (one code path for fresh and resumed runs) and holds no timings, so it is identical, byte for
 //!   byte, whatever the thread count or the number of interruptions.
 //!
-//! Two sweeps must not write into one directory at the same time (there is no lock file: a
-//! stale lock after a kill would stand in the way of the resume); run shards into separate
-//! directories and merge them instead.
+//! - `.lock`: one writer per run directory ([`lock`]): a sweep or a merge holds an exclusive
+//!   advisory lock on it while it writes; a second writer is refused at once with a message
+//!   naming the directory. The operating system drops the lock with the process, so a killed
+//!   run never blocks its resume. Run shards into separate directories and merge them.
 //!
 //! # Shards and clusters
 //! `--shard i/n` runs the pairs with p mod n = i (every shard gets a share of every angle, so
@@ -39,6 +40,7 @@
 //! [`records`] (`impacts.jsonl` and `results.csv`), [`merge`], [`summary`] (per-angle
 //! statistics, `summary.csv`) and [`presets`] (the paper's sweeps).
 
+pub mod lock;
 pub mod merge;
 pub mod presets;
 pub mod records;
@@ -120,6 +122,8 @@ pub enum EnsembleError {
     },
     #[error("cannot start {threads} worker threads: {message}")]
     Pool { threads: usize, message: String },
+    #[error("{dir} is being written by another sweep or merge (it holds the lock {dir}/.lock); wait for it to finish, or write into another --out")]
+    Locked { dir: String },
 }
 
 impl EnsembleError {
@@ -132,7 +136,10 @@ impl EnsembleError {
     }
 }
 
-fn io(action: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> EnsembleError {
+pub(crate) fn io(
+    action: &'static str,
+    path: &Path,
+) -> impl FnOnce(std::io::Error) -> EnsembleError {
     let path = path.display().to_string();
     move |source| EnsembleError::Io {
         action,

@@ -1,6 +1,7 @@
 //! Running a sweep ([`sweep`]): every pair of the share that `impacts.jsonl` lacks, on a rayon
 //! pool ([`pool`]), one writer thread appending the records, a progress bar; then `results.csv`.
 
+use crate::ensemble::lock::{RunLock, LOCK_FILE};
 use crate::ensemble::records::{read_records, results_table, run_pair, ImpactRecord};
 use crate::ensemble::spec::RunSpec;
 use crate::ensemble::{io, EnsembleError, RECORDS_FILE, RESULTS_FILE, SPEC_JSON};
@@ -92,7 +93,9 @@ pub(super) fn open_run_dir(dir: &Path, spec: &RunSpec) -> Result<(), EnsembleErr
             }
             return Ok(());
         }
-        let mut entries = fs::read_dir(dir).map_err(|e| bad(e.to_string()))?;
+        let mut entries = fs::read_dir(dir)
+            .map_err(|e| bad(e.to_string()))?
+            .filter(|e| e.as_ref().map_or(true, |e| e.file_name() != LOCK_FILE));
         if entries.next().is_some() {
             return Err(bad("it is not empty and holds no run.json".into()));
         }
@@ -119,16 +122,55 @@ pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, EnsembleError> 
         })
 }
 
+/// Creates `dir` if it is missing and takes its writer's lock ([`RunLock`]).
+pub(super) fn lock_run_dir(dir: &Path) -> Result<RunLock, EnsembleError> {
+    if !dir.exists() {
+        fs::create_dir_all(dir).map_err(|e| EnsembleError::BadOut {
+            path: dir.display().to_string(),
+            reason: e.to_string(),
+        })?;
+    }
+    if !dir.is_dir() {
+        return Err(EnsembleError::BadOut {
+            path: dir.display().to_string(),
+            reason: "it exists and is not a directory".into(),
+        });
+    }
+    RunLock::acquire(dir)
+}
+
 /// Runs (or resumes) the sweep `spec` in `dir`: every pair of its share that `impacts.jsonl`
-/// lacks, in parallel, then writes `results.csv`.
+/// lacks, in parallel, then writes `results.csv`. A second sweep into the same directory while
+/// this one runs is refused ([`EnsembleError::Locked`]).
 pub fn sweep(
     spec: &RunSpec,
     dir: &Path,
     options: &SweepOptions,
 ) -> Result<SweepReport, EnsembleError> {
+    run_sweep(spec, dir, options, None)
+}
+
+/// [`sweep`], advancing `bar` (by the pairs already done, then by each impact) instead of a bar
+/// of its own: for a scan that shows one bar over many sweeps.
+pub fn sweep_with_progress(
+    spec: &RunSpec,
+    dir: &Path,
+    options: &SweepOptions,
+    bar: &ProgressBar,
+) -> Result<SweepReport, EnsembleError> {
+    run_sweep(spec, dir, options, Some(bar))
+}
+
+fn run_sweep(
+    spec: &RunSpec,
+    dir: &Path,
+    options: &SweepOptions,
+    external: Option<&ProgressBar>,
+) -> Result<SweepReport, EnsembleError> {
     spec.check()?;
     let started = Instant::now();
     let pool = pool(options.threads)?;
+    let _lock = lock_run_dir(dir)?;
     open_run_dir(dir, spec)?;
     let records_path = dir.join(RECORDS_FILE);
     let existing = read_records(dir, spec)?;
@@ -164,7 +206,13 @@ pub fn sweep(
             .map_err(io("cannot truncate", &records_path))?;
     }
 
-    let bar = progress_bar(pending.len(), existing.records.len(), options.quiet);
+    let bar = match external {
+        Some(bar) => {
+            bar.inc(existing.records.len() as u64);
+            bar.clone()
+        }
+        None => progress_bar(pending.len(), existing.records.len(), options.quiet),
+    };
     let abort = AtomicBool::new(false);
     let (tx, rx) = mpsc::channel::<ImpactRecord>();
     let written: Result<(), EnsembleError> = std::thread::scope(|scope| {
@@ -202,7 +250,9 @@ pub fn sweep(
         });
         writer.join().expect("the writer thread does not panic")
     });
-    bar.finish_and_clear();
+    if external.is_none() {
+        bar.finish_and_clear();
+    }
     written?;
     drop(file);
 

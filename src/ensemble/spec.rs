@@ -5,6 +5,7 @@
 use crate::ensemble::presets;
 use crate::ensemble::{io, EnsembleError, SPEC_JSON, SPEC_TOML};
 use crate::files::write_atomic;
+use crate::model::overrides::{parse_overrides, recorded};
 use crate::model::params::{validate_psi1, ModelParams, UnitsReading};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -136,6 +137,11 @@ pub struct RunSpec {
     /// The share this directory runs; `None` for a whole sweep (or a merge).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<Shard>,
+    /// The `--set key=value` overrides the parameters were made with, in order (already applied
+    /// to `params`; recorded because they are part of what the run was asked to be: a resume
+    /// with other overrides is refused like one with other parameters).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub overrides: Vec<String>,
     pub params: ModelParams,
 }
 
@@ -169,6 +175,7 @@ impl RunSpec {
             disks,
             seed_base,
             shard,
+            overrides: Vec::new(),
             params,
         };
         spec.check()?;
@@ -349,6 +356,8 @@ pub struct SweepRequest {
     pub config: Option<PathBuf>,
     /// Units reading text; overrides config and preset.
     pub reading: Option<String>,
+    /// `--set key=value` texts, applied last (over config, preset and reading), in order.
+    pub set: Vec<String>,
 }
 
 impl SweepRequest {
@@ -365,6 +374,8 @@ impl SweepRequest {
         if let Some(r) = &self.reading {
             params.reading = r.parse::<UnitsReading>()?;
         }
+        let overrides = parse_overrides(&self.set)?;
+        let params = params.with_overrides(&overrides)?;
         let angles = match (&self.psi, &preset) {
             (Some(text), _) => parse_angles(text)?,
             (None, Some(p)) => p.angles.clone(),
@@ -382,13 +393,15 @@ impl SweepRequest {
         if self.threads == Some(0) {
             return Err(EnsembleError::BadThreads);
         }
-        RunSpec::new(
+        let mut spec = RunSpec::new(
             params,
             angles,
             disks,
             self.seed,
             preset.map(|p| p.name.to_string()),
             shard,
-        )
+        )?;
+        spec.overrides = recorded(&overrides);
+        Ok(spec)
     }
 }

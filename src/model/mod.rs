@@ -8,5 +8,6 @@ pub mod forces;
 pub mod impact;
 pub mod integrator;
 pub mod lattice;
+pub mod overrides;
 pub mod params;
 pub mod system;

@@ -36,6 +36,9 @@ pub enum ParamsError {
     Malformed { path: String, message: String },
     #[error("unknown units reading `{0}`: expected literal, lattice-sound, wall-sound or scale:<s> with s > 0")]
     UnknownReading(String),
+    /// A `--set key=value` that cannot be read (the message is the one a config file would get).
+    #[error("bad --set `{text}`: {message}")]
+    BadOverride { text: String, message: String },
 }
 
 /// How the paper's "k_a^(d) = 1.0 m c²/R²" is read (MODEL.md §6).

@@ -56,6 +56,8 @@ pub enum PlotError {
     Theory { path: String, message: String },
     #[error("cannot draw {path}: {message}")]
     Draw { path: String, message: String },
+    #[error("cannot write {path}: {message}")]
+    Write { path: String, message: String },
     #[error("the run has no successful impact to plot")]
     NoData,
     #[error("the impact recorded no state at maximum compression")]
@@ -69,7 +71,7 @@ impl PlotError {
             Self::Ensemble(e) => e.is_input(),
             Self::Impact(ImpactError::Params(_) | ImpactError::Lattice(_)) => true,
             Self::Theory { .. } | Self::NoData => true,
-            Self::Impact(_) | Self::Draw { .. } | Self::NoSnapshot => false,
+            Self::Impact(_) | Self::Draw { .. } | Self::Write { .. } | Self::NoSnapshot => false,
         }
     }
 }
@@ -91,6 +93,24 @@ fn draw_err(path: &Path) -> impl Fn(String) -> PlotError + '_ {
         path: path.display().to_string(),
         message,
     }
+}
+
+fn write_err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
+    move |e| PlotError::Write {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// Draws with `draw` on `root`, then writes the file: a failure of the drawing is
+/// [`PlotError::Draw`], one of the writing (the backend writes on `present`) [`PlotError::Write`].
+pub(crate) fn draw_then_write<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    path: &Path,
+    draw: impl FnOnce(DrawingArea<DB, Shift>) -> Result<(), String>,
+) -> Result<(), PlotError> {
+    draw(root.clone()).map_err(draw_err(path))?;
+    root.present().map_err(write_err(path))
 }
 
 /// One point of a theory curve.
@@ -285,20 +305,23 @@ fn draw_figure<DB: DrawingBackend>(
         .border_style(BLACK.mix(0.3))
         .draw()
         .map_err(e)?;
-    root.present().map_err(e)
+    Ok(())
 }
 
 fn write_figure(fig: &Figure, base: &Path) -> Result<Vec<PathBuf>, PlotError> {
     register_fonts();
     let svg = base.with_extension("svg");
     let png = base.with_extension("png");
-    draw_figure(SVGBackend::new(&svg, FIGURE_SIZE).into_drawing_area(), fig)
-        .map_err(draw_err(&svg))?;
-    draw_figure(
+    draw_then_write(
+        SVGBackend::new(&svg, FIGURE_SIZE).into_drawing_area(),
+        &svg,
+        |root| draw_figure(root, fig),
+    )?;
+    draw_then_write(
         BitMapBackend::new(&png, FIGURE_SIZE).into_drawing_area(),
-        fig,
-    )
-    .map_err(draw_err(&png))?;
+        &png,
+        |root| draw_figure(root, fig),
+    )?;
     Ok(vec![svg, png])
 }
 
@@ -326,10 +349,7 @@ pub fn figures(
         return Err(PlotError::NoData);
     }
     let out = out.unwrap_or(dir);
-    std::fs::create_dir_all(out).map_err(|e| PlotError::Draw {
-        path: out.display().to_string(),
-        message: e.to_string(),
-    })?;
+    std::fs::create_dir_all(out).map_err(write_err(out))?;
     let failed: usize = s.rows.iter().map(|r| r.n_failed).sum();
     let (lo, hi) = s
         .rows
@@ -483,11 +503,18 @@ pub fn collision_picture(
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
     if is_svg {
-        draw_picture(SVGBackend::new(path, size).into_drawing_area(), &picture)
+        draw_then_write(
+            SVGBackend::new(path, size).into_drawing_area(),
+            path,
+            |root| draw_picture(root, &picture),
+        )
     } else {
-        draw_picture(BitMapBackend::new(path, size).into_drawing_area(), &picture)
+        draw_then_write(
+            BitMapBackend::new(path, size).into_drawing_area(),
+            path,
+            |root| draw_picture(root, &picture),
+        )
     }
-    .map_err(draw_err(path))
 }
 
 struct Picture<'a> {
@@ -583,5 +610,5 @@ fn draw_picture<DB: DrawingBackend>(
         )
     }))
     .map_err(e)?;
-    root.present().map_err(e)
+    Ok(())
 }

@@ -202,7 +202,7 @@ pub fn curves(points: &[AnglePoint], r: &Refit) -> Result<Vec<CurvesRow>, FitErr
 
 /// Writes `fit.json` and `curves.csv` into `dir` (each atomically).
 pub fn write(dir: &Path, r: &Refit, rows: &[CurvesRow]) -> Result<(), FitError> {
-    let io = |path: &Path, source: std::io::Error| FitError::Io {
+    let io = |path: &Path, source: std::io::Error| FitError::Write {
         path: path.to_path_buf(),
         source,
     };

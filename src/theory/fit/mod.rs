@@ -67,6 +67,12 @@ pub enum FitError {
         path: PathBuf,
         source: std::io::Error,
     },
+    /// An output file (or its folder) could not be written.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     /// The CSV reader failed outside a specific data row (e.g. the header).
     #[error("{path}: CSV error: {source}")]
     Csv { path: PathBuf, source: csv::Error },

@@ -111,13 +111,18 @@ pub fn read_points_csv(path: impl AsRef<Path>) -> Result<Vec<AnglePoint>, FitErr
 /// Writes theory curve rows ([`CurveRow`]) as CSV with a header of the field names.
 pub fn write_curves_csv(path: impl AsRef<Path>, rows: &[CurveRow]) -> Result<(), FitError> {
     let path = path.as_ref();
-    let mut writer = csv::Writer::from_path(path).map_err(|e| io_or_csv(path, e, None))?;
+    let as_write = |e: FitError| match e {
+        FitError::Io { path, source } => FitError::Write { path, source },
+        other => other,
+    };
+    let mut writer =
+        csv::Writer::from_path(path).map_err(|e| as_write(io_or_csv(path, e, None)))?;
     for (i, row) in rows.iter().enumerate() {
         writer
             .serialize(row)
-            .map_err(|e| io_or_csv(path, e, Some(i + 1)))?;
+            .map_err(|e| as_write(io_or_csv(path, e, Some(i + 1))))?;
     }
-    writer.flush().map_err(|source| FitError::Io {
+    writer.flush().map_err(|source| FitError::Write {
         path: path.to_path_buf(),
         source,
     })
@@ -127,7 +132,7 @@ pub fn write_curves_csv(path: impl AsRef<Path>, rows: &[CurveRow]) -> Result<(),
 pub fn write_json(path: impl AsRef<Path>, value: &impl Serialize) -> Result<(), FitError> {
     let path = path.as_ref();
     let text = serde_json::to_string_pretty(value)?;
-    std::fs::write(path, text).map_err(|source| FitError::Io {
+    std::fs::write(path, text).map_err(|source| FitError::Write {
         path: path.to_path_buf(),
         source,
     })
