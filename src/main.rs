@@ -89,6 +89,10 @@ enum Command {
     /// Refit eq. (11) (η0ρR, β) and eqs. (4)-(9) (e_α) to a sweep or to your own CSV, and write
     /// the theory curves for Figs. 2 and 4.
     Fit(FitArgs),
+    /// Run a grid of sweeps over model parameters (paper/scan.toml): the sensitivity scan.
+    Scan(cli::scan::ScanArgs),
+    /// Judge every cell of a scan and write SENSITIVITY.md, sensitivity.json and the figures.
+    Sensitivity(cli::scan::SensitivityArgs),
     /// Run the validation suite (elastic constants, energy conservation and integrator order, the
     /// audit of the units reading) and write paper/VALIDATION.md and paper/validation.json.
     Validate {
@@ -276,6 +280,19 @@ fn run_fit(args: FitArgs) -> Result<(), Failure> {
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Fit(args) => run_fit(args),
+        Command::Scan(args) => cli::scan::run(&args).map_err(|e| {
+            if e.is_input() {
+                Failure::Input(e.to_string())
+            } else {
+                Failure::Run(e.to_string())
+            }
+        }),
+        Command::Sensitivity(args) => {
+            let rep = restitution::claims::sensitivity::write_report(&args.scan_dir, &args.out)
+                .map_err(|e| Failure::Run(e.to_string()))?;
+            println!("{}", rep.summary);
+            Ok(())
+        }
         Command::Validate { full, json, out } => {
             cli::validate::run(&cli::validate::ValidateOptions {
                 full,

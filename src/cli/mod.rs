@@ -4,4 +4,5 @@
 
 pub mod ensemble;
 pub mod plot;
+pub mod scan;
 pub mod validate;

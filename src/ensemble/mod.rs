@@ -38,13 +38,15 @@
 //! # Files
 //! [`spec`] (the spec, the angle grid, shards), [`run`] (the pool, the progress bar, the sweep),
 //! [`records`] (`impacts.jsonl` and `results.csv`), [`merge`], [`summary`] (per-angle
-//! statistics, `summary.csv`) and [`presets`] (the paper's sweeps).
+//! statistics, `summary.csv`), [`presets`] (the paper's sweeps), [`lock`] (one writer per run
+//! directory) and [`scan`] (a grid of sweeps over model parameters).
 
 pub mod lock;
 pub mod merge;
 pub mod presets;
 pub mod records;
 pub mod run;
+pub mod scan;
 pub mod spec;
 pub mod summary;
 

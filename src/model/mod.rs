@@ -10,4 +10,5 @@ pub mod integrator;
 pub mod lattice;
 pub mod overrides;
 pub mod params;
+pub mod stability;
 pub mod system;

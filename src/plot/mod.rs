@@ -14,6 +14,10 @@
 //!
 //! The PNG backend rasterises text with ab_glyph from a bundled font (DejaVu Sans, Bitstream Vera
 //! licence in `src/plot/DejaVuSans-LICENSE.txt`), so no system font is needed.
+//!
+//! [`scan`] draws the small multiples of a sensitivity scan (one panel per cell).
+
+pub mod scan;
 
 use crate::ensemble::summary::{self, AngleSummary};
 use crate::ensemble::EnsembleError;
@@ -29,7 +33,7 @@ use std::sync::Once;
 /// The bundled font (DejaVu Sans 2.37, Bitstream Vera licence).
 static FONT: &[u8] = include_bytes!("DejaVuSans.ttf");
 /// Font family every text style here asks for.
-const FAMILY: &str = "sans-serif";
+pub(crate) const FAMILY: &str = "sans-serif";
 
 /// Figure size in pixels (PNG) and SVG units.
 pub const FIGURE_SIZE: (u32, u32) = (900, 640);

@@ -1,0 +1,121 @@
+//! Small multiples of a sensitivity scan: one panel per cell, the cell's per-angle mean ± SE of
+//! e (or μ) against Ψ1 = tan γ, and the paper's theory curve (eqs. (4)–(9) with e_α = 0.95, or
+//! eq. (11) with η0ρR = 0.18, β = 0.21) overlaid, all panels on one y range so they compare.
+
+use crate::plot::{draw_then_write, register_fonts, PlotError, FAMILY};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// Pixels of one panel.
+pub const PANEL_SIZE: (u32, u32) = (300, 220);
+
+/// One cell's panel.
+#[derive(Clone, Debug)]
+pub struct Panel {
+    pub title: String,
+    /// (Ψ1, mean, standard error; 0 where undefined).
+    pub points: Vec<(f64, f64, f64)>,
+    /// The paper's theory at the same angles (finite values only).
+    pub theory: Vec<(f64, f64)>,
+}
+
+fn draw_panels<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    panels: &[Panel],
+    cols: usize,
+    y_label: &str,
+    unit_line: bool,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let rows = panels.len().div_ceil(cols);
+    let areas = root.split_evenly((rows, cols));
+    let ys = panels.iter().flat_map(|p| {
+        p.points
+            .iter()
+            .flat_map(|q| [q.1 - q.2, q.1 + q.2])
+            .chain(p.theory.iter().map(|t| t.1))
+    });
+    let (y0, y1) = ys.filter(|y| y.is_finite()).fold(
+        (0.0f64, if unit_line { 1.0f64 } else { 0.0 }),
+        |(a, b), y| (a.min(y), b.max(y)),
+    );
+    let y1 = if y1 > y0 { y1 * 1.05 } else { y0 + 1.0 };
+    let x1 = panels
+        .iter()
+        .flat_map(|p| p.points.iter().map(|q| q.0))
+        .fold(1.0f64, f64::max);
+    for (area, p) in areas.iter().zip(panels) {
+        let mut chart = ChartBuilder::on(area)
+            .caption(&p.title, (FAMILY, 13))
+            .margin(6)
+            .x_label_area_size(22)
+            .y_label_area_size(36)
+            .build_cartesian_2d(-0.3..x1 + 0.3, y0..y1)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_labels(6)
+            .y_labels(5)
+            .y_desc(y_label)
+            .label_style((FAMILY, 11))
+            .axis_desc_style((FAMILY, 11))
+            .draw()
+            .map_err(e)?;
+        if unit_line {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(-0.3, 1.0), (x1 + 0.3, 1.0)],
+                    6,
+                    4,
+                    BLACK.mix(0.5).stroke_width(1),
+                ))
+                .map_err(e)?;
+        }
+        chart
+            .draw_series(LineSeries::new(
+                p.theory.iter().copied(),
+                RGBColor(0, 140, 60).stroke_width(2),
+            ))
+            .map_err(e)?;
+        chart
+            .draw_series(
+                p.points.iter().map(|&(x, m, s)| {
+                    PathElement::new([(x, m - s), (x, m + s)], RED.stroke_width(1))
+                }),
+            )
+            .map_err(e)?;
+        chart
+            .draw_series(
+                p.points
+                    .iter()
+                    .map(|&(x, m, _)| Circle::new((x, m), 3, RED.filled())),
+            )
+            .map_err(e)?;
+    }
+    Ok(())
+}
+
+/// Draws `panels` as an SVG grid into `path`: simulation (red, mean ± SE) and the paper's
+/// theory (green line) of each cell.
+pub fn small_multiples(
+    panels: &[Panel],
+    path: &Path,
+    y_label: &str,
+    unit_line: bool,
+) -> Result<(), PlotError> {
+    if panels.is_empty() {
+        return Err(PlotError::NoData);
+    }
+    register_fonts();
+    let cols = (panels.len() as f64).sqrt().ceil() as usize;
+    let rows = panels.len().div_ceil(cols);
+    let size = (PANEL_SIZE.0 * cols as u32, PANEL_SIZE.1 * rows as u32);
+    draw_then_write(
+        SVGBackend::new(path, size).into_drawing_area(),
+        path,
+        |root| draw_panels(root, panels, cols, y_label, unit_line),
+    )
+}
