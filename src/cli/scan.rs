@@ -48,12 +48,7 @@ pub struct SensitivityArgs {
 pub fn run(args: &ScanArgs) -> Result<(), ScanError> {
     let grid = ScanGrid::load(&args.grid)?;
     let set = parse_overrides(&args.set)?;
-    let shard = args
-        .shard
-        .as_deref()
-        .map(str::parse::<Shard>)
-        .transpose()
-        .map_err(restitution::ensemble::EnsembleError::from)?;
+    let shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
     let cells = scan::cells(&grid, &set, shard)?;
     if args.dry_run {
         let threads = args

@@ -57,9 +57,8 @@ pub const PAPER_TIME_STEP: f64 = 1e-3;
 pub const OMEGA_SEEDS: usize = 3;
 /// A cell's per-cell file beside the sweep's.
 pub const CELL_FILE: &str = "cell.json";
-/// Force evaluations timed for the cost estimate of `--dry-run`, in batches (the fastest
-/// batch counts).
-pub const TIMED_EVALUATIONS: usize = 20;
+/// Steps timed for the cost estimate of `--dry-run`, in batches (the fastest batch counts).
+pub const TIMED_STEPS: usize = 10;
 pub const TIMED_BATCHES: usize = 5;
 /// Simulated time of one impact, for the cost estimate (R/c): a + b Ψ1, the mean steps × Δτ of
 /// the paper-size `wall-sound` main sweep (paper/results/main: 12.0 R/c at Ψ1 = 0, 29.6 at 10).
@@ -432,13 +431,15 @@ pub struct CostEstimate {
     pub impacts: usize,
     /// Force evaluations of those impacts ([`SIM_TIME_PER_IMPACT`] / Δτ steps each).
     pub force_evaluations: f64,
-    /// Seconds of one force evaluation of the cell's system on this machine, one thread.
+    /// Seconds per force evaluation of the cell's system on this machine, one thread (a whole
+    /// step of the scheme divided by its evaluations).
     pub seconds_per_evaluation: f64,
     /// `force_evaluations × seconds_per_evaluation`: core-seconds.
     pub core_seconds: f64,
 }
 
-/// Estimates a cell's cost by timing [`TIMED_EVALUATIONS`] force evaluations of its system.
+/// Estimates a cell's cost by timing [`TIMED_STEPS`] steps of its system, [`TIMED_BATCHES`]
+/// times.
 pub fn estimate_cost(cell: &Cell) -> Result<CostEstimate, ScanError> {
     let spec = &cell.spec;
     let (_, mut sys) = prepare(&spec.params, spec.angles[0], spec.seed(0)).map_err(|source| {
@@ -447,17 +448,21 @@ pub fn estimate_cost(cell: &Cell) -> Result<CostEstimate, ScanError> {
             source,
         }
     })?;
-    // The fastest of a few batches: other work on the machine only ever slows a batch down.
+    // Whole steps of the cell's scheme (forces, kicks and drifts), the disk in free flight;
+    // the fastest of a few batches, since other work on the machine only slows a batch down.
+    let scheme = Scheme::new(spec.params.integrator);
+    let per_step_evals = scheme.evaluations_per_step() as f64;
+    sys.compute_forces();
     let per_eval = (0..TIMED_BATCHES)
         .map(|_| {
             let started = Instant::now();
-            for _ in 0..TIMED_EVALUATIONS {
-                sys.compute_forces();
+            for _ in 0..TIMED_STEPS {
+                scheme.step(&mut sys, spec.params.time_step);
             }
-            started.elapsed().as_secs_f64() / TIMED_EVALUATIONS as f64
+            started.elapsed().as_secs_f64() / (TIMED_STEPS as f64 * per_step_evals)
         })
         .fold(f64::INFINITY, f64::min);
-    let per_step = Scheme::new(spec.params.integrator).evaluations_per_step() as f64;
+    let per_step = per_step_evals;
     let share = spec.share();
     let evals: f64 = share
         .iter()
