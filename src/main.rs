@@ -5,6 +5,7 @@
 use clap::{Parser, Subcommand};
 use restitution::ensemble::{self, summary};
 use restitution::model::impact::RunOptions;
+use restitution::model::overrides::parse_overrides;
 use restitution::model::params::{ModelParams, UnitsReading};
 use restitution::plot;
 use restitution::record::{run_recorded, Recording};
@@ -37,6 +38,10 @@ struct ModelArgs {
     /// Units reading: literal, lattice-sound, wall-sound or scale:<s> (see README).
     #[arg(long)]
     reading: Option<String>,
+    /// Set any model parameter, KEY=VALUE (repeatable; e.g. --set roughness=0.01 --set
+    /// contact_form=gradient), checked as in a config file and applied last.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
 }
 
 impl ModelArgs {
@@ -48,7 +53,8 @@ impl ModelArgs {
         if let Some(r) = &self.reading {
             p.reading = r.parse::<UnitsReading>().map_err(|e| e.to_string())?;
         }
-        p.validate().map_err(|e| e.to_string())?;
+        let set = parse_overrides(&self.set).map_err(|e| e.to_string())?;
+        let p = p.with_overrides(&set).map_err(|e| e.to_string())?;
         Ok(p)
     }
 }
@@ -99,6 +105,10 @@ enum Command {
     /// Refit eq. (11) (η0ρR, β) and eqs. (4)-(9) (e_α) to a sweep or to your own CSV, and write
     /// the theory curves for Figs. 2 and 4.
     Fit(FitArgs),
+    /// Run a grid of sweeps over model parameters (paper/scan.toml): the sensitivity scan.
+    Scan(cli::scan::ScanArgs),
+    /// Judge every cell of a scan and write SENSITIVITY.md, sensitivity.json and the figures.
+    Sensitivity(cli::scan::SensitivityArgs),
     /// Run the validation suite (elastic constants, energy conservation and integrator order, the
     /// audit of the units reading) and write paper/VALIDATION.md and paper/validation.json.
     Validate {
@@ -241,7 +251,7 @@ fn run_fit(args: FitArgs) -> Result<(), Failure> {
         .map_err(|e| Failure::Input(e.to_string()))?;
     let rows = refit::curves(&points, &fitted).map_err(|e| Failure::Run(e.to_string()))?;
     let out = args.out.unwrap_or(default_out);
-    refit::write(&out, &fitted, &rows).map_err(|e| Failure::Input(e.to_string()))?;
+    refit::write(&out, &fitted, &rows).map_err(|e| Failure::Run(e.to_string()))?;
     if args.json {
         println!(
             "{}",
@@ -286,6 +296,19 @@ fn run_fit(args: FitArgs) -> Result<(), Failure> {
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Fit(args) => run_fit(args),
+        Command::Scan(args) => cli::scan::run(&args).map_err(|e| {
+            if e.is_input() {
+                Failure::Input(e.to_string())
+            } else {
+                Failure::Run(e.to_string())
+            }
+        }),
+        Command::Sensitivity(args) => {
+            let rep = restitution::claims::sensitivity::write_report(&args.scan_dir, &args.out)
+                .map_err(|e| Failure::Run(e.to_string()))?;
+            println!("{}", rep.summary);
+            Ok(())
+        }
         Command::Validate { full, json, out } => {
             cli::validate::run(&cli::validate::ValidateOptions {
                 full,

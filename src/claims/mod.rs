@@ -3,11 +3,13 @@
 //! registers one rule function per claim and judges the other stages' products with them
 //! ([`suite`]: the validation suite's claims C1, C2, C14; [`sweeps`]: the sweeps' claims),
 //! [`report`] writes the verdict table, and [`reproduce`] runs (or reuses) every stage a claim
-//! needs and writes `REPRODUCTION.md` and `VALIDATION.md` from the same rulings.
+//! needs and writes `REPRODUCTION.md` and `VALIDATION.md` from the same rulings; [`sensitivity`] judges every
+//! cell of a parameter scan and writes `SENSITIVITY.md`.
 
 pub mod judge;
 pub mod ledger;
 pub mod report;
 pub mod reproduce;
+pub mod sensitivity;
 pub mod suite;
 pub mod sweeps;

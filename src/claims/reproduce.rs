@@ -58,6 +58,11 @@ pub enum ReproduceError {
         path: String,
         source: std::io::Error,
     },
+    #[error("cannot read {path}: {source}")]
+    Read {
+        path: String,
+        source: std::io::Error,
+    },
 }
 
 /// How much to run.
@@ -367,7 +372,7 @@ pub const STORED_VALIDATION: &str = "paper/validation.json";
 
 /// Reads a `validation.json` back into the typed report.
 pub fn read_validation(path: &Path) -> Result<ValidationReport, ReproduceError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ReproduceError::Write {
+    let text = std::fs::read_to_string(path).map_err(|source| ReproduceError::Read {
         path: path.display().to_string(),
         source,
     })?;

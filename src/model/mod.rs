@@ -9,5 +9,7 @@ pub mod impact;
 pub mod integrator;
 pub mod lattice;
 pub mod observe;
+pub mod overrides;
 pub mod params;
+pub mod stability;
 pub mod system;
