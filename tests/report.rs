@@ -1,4 +1,4 @@
-//! The claims report judges by the ledger's rules: every claim C1–C16 has an entry and a rule,
+//! The claims report judges by the ledger's rules: every claim C1–C17 has an entry and a rule,
 //! missing evidence is inconclusive, and synthetic sweeps get the verdicts the rules imply.
 
 use restitution::claims::judge::judge;
@@ -32,10 +32,10 @@ fn paper_like() -> Vec<AngleStats> {
 }
 
 #[test]
-fn the_ledger_lists_c1_to_c16_each_with_a_rule() {
+fn the_ledger_lists_c1_to_c17_each_with_a_rule() {
     let c = claims();
     let ids: Vec<String> = c.iter().map(|c| c.id.clone()).collect();
-    let expected: Vec<String> = (1..=16).map(|k| format!("C{k}")).collect();
+    let expected: Vec<String> = (1..=17).map(|k| format!("C{k}")).collect();
     assert_eq!(ids, expected);
     for r in judge(&ClaimInputs::default()) {
         assert_eq!(

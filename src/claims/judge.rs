@@ -584,6 +584,7 @@ fn judge_one(c: &Claim, x: &ClaimInputs) -> ClaimResult {
                 ),
             )
         }
+        "C17" => crate::claims::mechanism::without_run(c),
         other => result(
             c,
             paper_text(c),

@@ -11,6 +11,7 @@
 
 use crate::claims::judge::judge;
 use crate::claims::ledger::{AngleStats, ClaimInputs, ClaimResult, Measured};
+use crate::claims::mechanism;
 use crate::claims::report;
 use crate::ensemble::presets;
 use crate::ensemble::records::{read_records, Observables};
@@ -87,6 +88,8 @@ pub struct Reproduction {
     /// ν, E (default reading) and integrator orders used by the verdicts.
     pub validation_inputs: ValidationInputs,
     pub params: serde_json::Value,
+    /// C17: the measured tilt of the wall against eq. (5), when the main run exists.
+    pub mechanism: Option<mechanism::Mechanism>,
 }
 
 /// A run's spec, its per-angle statistics and its failures counted by status.
@@ -275,7 +278,9 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
             .map(|p| p.params().speed)
             .unwrap_or(0.1),
     };
-    let claims = judge(&inputs);
+    let mechanism =
+        mechanism::evaluate(&main_dir, v.poisson_ratio.map(|m| m.mean), &opts.out)?.map(|(m, _)| m);
+    let claims = mechanism::place(judge(&inputs), mechanism.as_ref());
     let params = presets::preset(&main_name)
         .map(|p| serde_json::to_value(p.params()).expect("serialisable"))
         .unwrap_or(serde_json::Value::Null);
@@ -294,6 +299,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         })),
         validation_inputs,
         params,
+        mechanism,
     };
     write_atomic(
         &opts.out.join("reproduction.json"),
@@ -490,6 +496,9 @@ pub fn markdown(r: &Reproduction) -> String {
             f.nu
         );
         let _ = writeln!(s, "![Fig. 2](fig2_e.svg)\n\n![Fig. 4](fig4_mu.svg)\n");
+    }
+    if let Some(m) = &r.mechanism {
+        s.push_str(&mechanism::markdown(m));
     }
     let v = &r.validation_inputs;
     let m = |x: &Option<Measured>, d: usize| {

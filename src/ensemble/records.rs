@@ -5,6 +5,7 @@
 use crate::ensemble::spec::{Pair, RunSpec};
 use crate::ensemble::{io, EnsembleError, RECORDS_FILE};
 use crate::model::impact::{run_impact, ImpactOutcome};
+use crate::model::tilt::ContactEnd;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fs;
@@ -97,6 +98,23 @@ pub struct Observables {
     pub disk_ka: f64,
     #[serde(with = "nullable")]
     pub wall_ka: f64,
+    /// Signed x_c − x_a at maximum compression (R). Absent (None) in records written before
+    /// it was measured, as are the fields below.
+    #[serde(default)]
+    pub xc_minus_xa: Option<f64>,
+    /// Which end A (at x_a) is along the sliding direction: trailing or leading; none at
+    /// normal incidence.
+    #[serde(default)]
+    pub a_end: Option<ContactEnd>,
+    /// Measured tan α along t at maximum compression: chord of the wall surface over [x_a, x_b]
+    /// and least-squares slope of its points there ([`crate::model::tilt`]).
+    #[serde(default)]
+    pub tan_alpha_chord: Option<f64>,
+    #[serde(default)]
+    pub tan_alpha_fit: Option<f64>,
+    /// Wall surface points in [x_a, x_b] behind `tan_alpha_fit`.
+    #[serde(default)]
+    pub fit_points: Option<usize>,
 }
 
 impl From<&ImpactOutcome> for Observables {
@@ -133,6 +151,11 @@ impl From<&ImpactOutcome> for Observables {
             wall_mean_rest: o.wall_mean_rest,
             disk_ka: o.disk_ka,
             wall_ka: o.wall_ka,
+            xc_minus_xa: mc.map(|m| m.xc_minus_xa).filter(|v| v.is_finite()),
+            a_end: mc.and_then(|m| m.a_end),
+            tan_alpha_chord: mc.and_then(|m| m.tan_alpha_chord).filter(|v| v.is_finite()),
+            tan_alpha_fit: mc.and_then(|m| m.tan_alpha_fit).filter(|v| v.is_finite()),
+            fit_points: mc.map(|m| m.fit_points),
         }
     }
 }
@@ -344,7 +367,7 @@ fn check_record(spec: &RunSpec, r: &ImpactRecord) -> Result<(), String> {
 }
 
 /// Header of `results.csv`.
-pub const RESULTS_HEADER: [&str; 36] = [
+pub const RESULTS_HEADER: [&str; 41] = [
     "psi1",
     "disk",
     "seed",
@@ -379,6 +402,11 @@ pub const RESULTS_HEADER: [&str; 36] = [
     "wall_mean_rest",
     "disk_ka",
     "wall_ka",
+    "xc_minus_xa",
+    "a_end",
+    "tan_alpha_chord",
+    "tan_alpha_fit",
+    "fit_points",
     "failure_step",
     "failure_message",
 ];
@@ -390,6 +418,11 @@ fn num(v: f64) -> String {
     } else {
         String::new()
     }
+}
+
+/// An absent measurement is an empty cell.
+fn opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), num)
 }
 
 /// The table `results.csv`: one row per record, in the order given (sorted by pair), no timings.
@@ -437,9 +470,14 @@ pub fn results_table(records: &[ImpactRecord]) -> Vec<u8> {
                     num(o.wall_mean_rest),
                     num(o.disk_ka),
                     num(o.wall_ka),
+                    opt(o.xc_minus_xa),
+                    o.a_end.map_or(String::new(), |a| a.as_str().to_string()),
+                    opt(o.tan_alpha_chord),
+                    opt(o.tan_alpha_fit),
+                    o.fit_points.map_or(String::new(), |n| n.to_string()),
                 ]);
             }
-            None => row.extend((0..30).map(|_| String::new())),
+            None => row.extend((0..RESULTS_HEADER.len() - 6).map(|_| String::new())),
         }
         let f = r.failure.as_ref();
         row.push(

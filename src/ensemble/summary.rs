@@ -1,7 +1,8 @@
 //! Ensemble statistics per angle: the points and error bars of the paper's Figs. 2 and 4.
 //!
 //! For each Ψ1 = tan γ and each observable X ∈ {e (eq. 1), μ = |J·t|/|J·n|, ω (c/R), τc (R/c),
-//! slide length (R), relative energy error}, over the n successful impacts at that angle:
+//! slide length (R), relative energy error, the measured tan α (chord, fit) and x_c − x_a at
+//! maximum compression (C17)}, over the n successful impacts at that angle:
 //! mean X̄ = Σ X_k / n, sample standard deviation s = √(Σ (X_k − X̄)² / (n − 1)) (none for n < 2),
 //! and standard error s/√n ([`crate::stats::Stat`]; an undefined value is an empty CSV cell
 //! and a JSON `null`). The paper's error bars are s over 100
@@ -53,13 +54,28 @@ pub struct AngleSummary {
     pub tau_c: Stat,
     pub slide_length: Stat,
     pub energy_error: Stat,
+    /// Measured tan α at maximum compression (chord and fit, [`crate::model::tilt`]) and the
+    /// signed x_c − x_a (R); n = 0 for records made before these were measured.
+    pub tan_alpha_chord: Stat,
+    pub tan_alpha_fit: Stat,
+    pub xc_minus_xa: Stat,
 }
 
 /// Names of the summarised observables, in column order.
-pub const OBSERVABLES: [&str; 6] = ["e", "mu", "omega", "tau_c", "slide_length", "energy_error"];
+pub const OBSERVABLES: [&str; 9] = [
+    "e",
+    "mu",
+    "omega",
+    "tau_c",
+    "slide_length",
+    "energy_error",
+    "tan_alpha_chord",
+    "tan_alpha_fit",
+    "xc_minus_xa",
+];
 
 impl AngleSummary {
-    fn stats(&self) -> [(&'static str, &Stat); 6] {
+    fn stats(&self) -> [(&'static str, &Stat); 9] {
         [
             ("e", &self.e),
             ("mu", &self.mu),
@@ -67,6 +83,9 @@ impl AngleSummary {
             ("tau_c", &self.tau_c),
             ("slide_length", &self.slide_length),
             ("energy_error", &self.energy_error),
+            ("tan_alpha_chord", &self.tan_alpha_chord),
+            ("tan_alpha_fit", &self.tan_alpha_fit),
+            ("xc_minus_xa", &self.xc_minus_xa),
         ]
     }
 
@@ -187,6 +206,9 @@ pub fn summarize_records(spec: &RunSpec, records: &[ImpactRecord]) -> EnsembleSu
                 tau_c: stat(|o| o.tau_c),
                 slide_length: stat(|o| o.slide_length),
                 energy_error: stat(|o| o.energy_error),
+                tan_alpha_chord: stat(|o| o.tan_alpha_chord.unwrap_or(f64::NAN)),
+                tan_alpha_fit: stat(|o| o.tan_alpha_fit.unwrap_or(f64::NAN)),
+                xc_minus_xa: stat(|o| o.xc_minus_xa.unwrap_or(f64::NAN)),
             }
         })
         .collect();

@@ -22,6 +22,7 @@ use crate::model::integrator::Scheme;
 use crate::model::lattice::{Lattice, LatticeError};
 use crate::model::params::{validate_psi1, ModelParams, ParamsError};
 use crate::model::system::{DiskMotion, System};
+use crate::model::tilt::{surface_tilt, ContactEnd};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -111,6 +112,17 @@ pub struct MaxCompression {
     pub x_c: f64,
     /// Points in contact.
     pub points: usize,
+    /// Signed x_c − x_a (R); |x_c − x_a| is what eq. (5) uses.
+    pub xc_minus_xa: f64,
+    /// Which end A (at x_a) is along the sliding direction t; none at normal incidence.
+    pub a_end: Option<ContactEnd>,
+    /// Measured tan α along t: the chord of the deformed wall surface between x_a and x_b
+    /// ([`crate::model::tilt`]); none when the contact has no extent.
+    pub tan_alpha_chord: Option<f64>,
+    /// Measured tan α along t: least-squares slope of the wall surface points in [x_a, x_b].
+    pub tan_alpha_fit: Option<f64>,
+    /// Wall surface points in [x_a, x_b] that entered the fit.
+    pub fit_points: usize,
 }
 
 /// Everything measured in one impact.
@@ -218,7 +230,32 @@ pub fn run_impact_with(
     options: RunOptions,
 ) -> Result<(ImpactOutcome, Option<Snapshot>), ImpactError> {
     let started = Instant::now();
-    let (lattice, mut sys) = prepare(params, psi1, seed)?;
+    let (lattice, sys) = prepare(params, psi1, seed)?;
+    run_prepared(params, psi1, seed, &lattice, sys, options, started)
+}
+
+/// Runs an impact from a system already placed (by [`prepare`], or a transformed copy of it, as
+/// the mirror test builds); `psi1` and `seed` only label the outcome.
+pub fn run_system(
+    params: &ModelParams,
+    psi1: f64,
+    seed: u64,
+    lattice: &Lattice,
+    sys: System,
+    options: RunOptions,
+) -> Result<(ImpactOutcome, Option<Snapshot>), ImpactError> {
+    run_prepared(params, psi1, seed, lattice, sys, options, Instant::now())
+}
+
+fn run_prepared(
+    params: &ModelParams,
+    psi1: f64,
+    seed: u64,
+    lattice: &Lattice,
+    mut sys: System,
+    options: RunOptions,
+    started: Instant,
+) -> Result<(ImpactOutcome, Option<Snapshot>), ImpactError> {
     let scheme = Scheme::new(params.integrator);
     let dt = params.time_step;
     let cutoff = sys.contact.cutoff;
@@ -252,7 +289,7 @@ pub fn run_impact_with(
         if first_contact.is_some() && max_compression.is_none() {
             let vy = sys.vy[..sys.n_disk].iter().sum::<f64>() / nd;
             if vy >= 0.0 {
-                max_compression = Some(compression_state(&mut sys, time));
+                max_compression = Some(compression_state(&mut sys, time, initial.vx));
                 if options.keep_snapshot {
                     snapshot = Some(Snapshot {
                         x: sys.x.clone(),
@@ -298,7 +335,7 @@ pub fn run_impact_with(
             let outcome = measure(
                 psi1,
                 seed,
-                &lattice,
+                lattice,
                 &mut sys,
                 &initial,
                 &motion,
@@ -325,19 +362,34 @@ pub fn run_impact_with(
     }
 }
 
-fn compression_state(sys: &mut System, time: f64) -> MaxCompression {
+fn compression_state(sys: &mut System, time: f64, vt: f64) -> MaxCompression {
     let points = sys.contact.points_within_cutoff(&sys.x, &sys.y);
     let xs: Vec<f64> = points.iter().map(|&k| sys.x[k as usize]).collect();
     let lowest = points
         .iter()
         .copied()
         .min_by(|&a, &b| sys.y[a as usize].total_cmp(&sys.y[b as usize]));
+    let x_a = xs.iter().cloned().fold(f64::INFINITY, f64::min);
+    let x_b = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let x_c = lowest.map_or(f64::NAN, |k| sys.x[k as usize]);
+    let (wx, wy): (Vec<f64>, Vec<f64>) = sys
+        .contact
+        .wall_surface
+        .iter()
+        .map(|&k| (sys.x[k as usize], sys.y[k as usize]))
+        .unzip();
+    let tilt = surface_tilt(&wx, &wy, x_a, x_b, vt);
     MaxCompression {
         time,
-        x_a: xs.iter().cloned().fold(f64::INFINITY, f64::min),
-        x_b: xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
-        x_c: lowest.map_or(f64::NAN, |k| sys.x[k as usize]),
+        x_a,
+        x_b,
+        x_c,
         points: points.len(),
+        xc_minus_xa: x_c - x_a,
+        a_end: ContactEnd::of_a(vt),
+        tan_alpha_chord: tilt.map(|t| t.chord),
+        tan_alpha_fit: tilt.and_then(|t| t.fit),
+        fit_points: tilt.map_or(0, |t| t.fit_points),
     }
 }
 

@@ -119,6 +119,28 @@ impl Lattice {
             disk_contact,
         })
     }
+
+    /// The mirror image x → −x of both bodies (disk about its own origin, wall about x = 0):
+    /// the same springs and rest lengths, the surfaces re-ordered (the wall's left to right,
+    /// the disk's counter-clockwise from angle π), the triangles re-oriented counter-clockwise. A law of the model must hold for both images.
+    pub fn mirrored(&self) -> Lattice {
+        let flip = |b: &Body| Body {
+            x: b.x.iter().map(|v| -v).collect(),
+            triangles: b.triangles.iter().map(|&[i, j, k]| [i, k, j]).collect(),
+            ..b.clone()
+        };
+        let mut wall = flip(&self.wall);
+        wall.surface.reverse();
+        let mut disk = flip(&self.disk);
+        disk.surface.reverse();
+        let mut disk_contact = self.disk_contact.clone();
+        disk_contact.reverse();
+        Lattice {
+            disk,
+            wall,
+            disk_contact,
+        }
+    }
 }
 
 impl Body {

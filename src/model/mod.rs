@@ -2,7 +2,8 @@
 //! choice) → [`lattice`] (the random Delaunay lattices of disk and wall) → [`system`] (positions,
 //! velocities, springs, contact) → [`forces`] (eq. 2: springs and the surface repulsion) →
 //! [`integrator`] (symplectic schemes, Δτ = 10⁻³ R/c) → [`impact`] (one oblique impact and its
-//! observables: e of eq. 1, μ, ω, τc).
+//! observables: e of eq. 1, μ, ω, τc) and [`tilt`] (the wall's tilt under the contact, the
+//! measured tan α of eq. 5).
 
 pub mod forces;
 pub mod impact;
@@ -10,3 +11,4 @@ pub mod integrator;
 pub mod lattice;
 pub mod params;
 pub mod system;
+pub mod tilt;

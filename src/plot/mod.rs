@@ -15,6 +15,8 @@
 //! The PNG backend rasterises text with ab_glyph from a bundled font (DejaVu Sans, Bitstream Vera
 //! licence in `src/plot/DejaVuSans-LICENSE.txt`), so no system font is needed.
 
+pub mod alpha;
+
 use crate::ensemble::summary::{self, AngleSummary};
 use crate::ensemble::EnsembleError;
 use crate::model::impact::{prepare, ImpactError, ImpactOutcome, Snapshot};

@@ -266,6 +266,32 @@ pub fn theory_restitution(
     .e
 }
 
+/// Eqs. (6)–(9) at a given tan α (a measured one, say, instead of eq. (5)'s): e as a function of
+/// Ψ1, the measured μ, e_α and tan α along the sliding direction.
+///
+/// ```
+/// use restitution::theory::*;
+/// // α = 0: the normal is not rotated and e = e_α.
+/// let e = restitution_at_tan_alpha(4.0, 0.3, 0.85, 0.0, MuAlphaForm::AsPrinted);
+/// assert!((e - 0.85).abs() < 1e-15);
+/// // A ramp (tan α > 0) raises e at oblique incidence.
+/// assert!(restitution_at_tan_alpha(4.0, 0.3, 0.85, 0.05, MuAlphaForm::AsPrinted) > 0.85);
+/// ```
+pub fn restitution_at_tan_alpha(
+    psi1: f64,
+    mu: f64,
+    e_alpha: f64,
+    tan_alpha: f64,
+    mu_form: MuAlphaForm,
+) -> f64 {
+    let p1a = psi1_alpha(psi1, tan_alpha);
+    let mua = match mu_form {
+        MuAlphaForm::AsPrinted => mu_alpha(mu, tan_alpha),
+        MuAlphaForm::FromVectors => mu_alpha_from_vectors(mu, tan_alpha),
+    };
+    restitution_from_alpha(e_alpha, p1a, psi2_alpha(p1a, e_alpha, mua), tan_alpha)
+}
+
 /// e of eqs. (4)–(9) under both readings of the sign of eq. (5).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SignPair {

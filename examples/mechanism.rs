@@ -1,0 +1,33 @@
+//! C17 on any run directory: `cargo run --release --example mechanism -- <run dir> <out dir> [ν]`
+//! judges the measured tilt of the wall against eq. (5), prints the REPRODUCTION.md section and
+//! draws `fig_alpha.{svg,png}` into the output directory (ν defaults to the ledger's).
+
+use restitution::claims::mechanism::{evaluate, markdown};
+use std::path::PathBuf;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let (Some(dir), Some(out)) = (args.first(), args.get(1)) else {
+        eprintln!("usage: mechanism <run dir> <out dir> [nu]");
+        std::process::exit(2);
+    };
+    let nu = args
+        .get(2)
+        .map(|s| s.parse::<f64>().expect("ν is a number"));
+    match evaluate(&PathBuf::from(dir), nu, &PathBuf::from(out)) {
+        Ok(Some((m, files))) => {
+            print!("{}", markdown(&m));
+            for f in files {
+                eprintln!("wrote {}", f.display());
+            }
+        }
+        Ok(None) => {
+            eprintln!("{dir} holds no run");
+            std::process::exit(1);
+        }
+        Err(e) => {
+            eprintln!("{e}");
+            std::process::exit(1);
+        }
+    }
+}
