@@ -22,20 +22,62 @@ fn same(a: &ImpactOutcome, b: &ImpactOutcome) -> bool {
     *a == b
 }
 
+/// The `quick` preset's committed summary at Ψ1 = 0 (`snapshots/quick__quick_summary.snap`,
+/// 200/1000 points, seeds 1–3): e = 0.863 ± 0.036 (sd), μ = 0.052 ± 0.032 (sd).
+const QUICK_E0: (f64, f64) = (0.863, 0.036);
+const QUICK_MU0: (f64, f64) = (0.052, 0.032);
+/// Seed 1's contact time at Ψ1 = 0 at 200/1000 points (R/c), committed with this test. τc moves
+/// by about one contact-point spacing per disk, a few percent; 5% flags a change of the contact.
+const TAU_C_SEED1: f64 = 11.676;
+const TAU_C_TOLERANCE: f64 = 0.05;
+/// Disk-to-disk standard deviations a single disk may lie from its ensemble mean.
+const DISK_SPREAD: f64 = 3.0;
+
 #[test]
-fn a_normal_impact_is_inelastic_and_conserves_energy() {
+fn a_normal_impact_matches_the_committed_ensemble_and_its_energy_budget() {
     let params = reduced(UnitsReading::WallSound, ContactForm::SegmentSum);
     let o = run_impact(&params, 0.0, 1).unwrap();
-    assert!(o.e > 0.0 && o.e < 1.0, "e = {}", o.e);
-    assert!(o.energy_error < 1e-4, "energy error {}", o.energy_error);
-    // Normal incidence: almost no tangential impulse, almost no spin.
-    assert!(o.mu < 0.1, "mu = {}", o.mu);
-    // The translational energy lost is found in the vibrations of disk and wall.
+    // e and μ of one disk lie within 3 disk-to-disk sd of the committed quick-preset mean.
+    assert!(
+        (o.e - QUICK_E0.0).abs() < DISK_SPREAD * QUICK_E0.1,
+        "e = {}",
+        o.e
+    );
+    assert!(
+        (o.mu - QUICK_MU0.0).abs() < DISK_SPREAD * QUICK_MU0.1,
+        "μ = {}",
+        o.mu
+    );
+    assert!(
+        (o.tau_c / TAU_C_SEED1 - 1.0).abs() < TAU_C_TOLERANCE,
+        "τc = {}",
+        o.tau_c
+    );
+    // The budget against an independent computation: the disk's translational energies from
+    // its centre-of-mass velocities (M = number of disk points × m).
     let b = o.budget;
+    let mass = params.disk_points as f64;
+    let ke = |v: [f64; 2]| 0.5 * mass * (v[0] * v[0] + v[1] * v[1]);
+    assert!((b.initial / ke(o.v_initial) - 1.0).abs() < 1e-12, "{b:?}");
+    assert!(
+        (b.disk_translation / ke(o.v_final) - 1.0).abs() < 1e-12,
+        "{b:?}"
+    );
+    // At normal incidence the translational energy left is e² of the initial, up to the small
+    // tangential part.
+    let tangential = 0.5 * mass * o.v_final[0] * o.v_final[0];
+    assert!(
+        ((b.disk_translation - tangential) / b.initial - o.e * o.e).abs() < 1e-12,
+        "{b:?}"
+    );
+    // The parts sum to the initial energy within the run's own recorded energy error.
     let total = b.disk_translation + b.disk_rotation + b.disk_vibration + b.wall + b.contact;
-    assert!((total - b.initial).abs() < 1e-3 * b.initial, "{b:?}");
-    assert!(b.disk_translation < b.initial);
-    assert!(o.tau_c > 1.0 && o.tau_c < 100.0, "tau_c = {}", o.tau_c);
+    assert!(
+        (total - b.initial).abs() <= 1.01 * o.energy_error * b.initial + 1e-15,
+        "{b:?}, error {}",
+        o.energy_error
+    );
+    assert!(o.energy_error < 1e-4, "energy error {}", o.energy_error);
 }
 
 #[test]

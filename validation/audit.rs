@@ -67,7 +67,9 @@ fn tiny_audit_computes_its_table_and_prefers_a_reading_whose_impacts_complete() 
         psi: vec![0.0],
         variants: vec![base(UnitsReading::Literal), base(UnitsReading::WallSound)],
         max_time: 40.0,
-        literal_max_time: 4.0,
+        // The literal reading gets the same time as the others: about seven times the contact
+        // time of the formula, so its failure to release is the reading's, not the cap's.
+        literal_max_time: 40.0,
     };
     let a = run_audit(&spec, false).expect("audit");
     assert_eq!(a.rows.len(), 2);
@@ -75,7 +77,7 @@ fn tiny_audit_computes_its_table_and_prefers_a_reading_whose_impacts_complete() 
     let literal = &a.lines[0];
     assert_eq!(
         literal.released, 0,
-        "the literal impact cannot end in 4 R/c"
+        "the literal impact does not end within 40 R/c"
     );
     let wall = &a.lines[1];
     assert_eq!(wall.released, 1);

@@ -102,6 +102,21 @@ pub enum TheoryError {
 /// Eq. (5) as printed, (2θ−1)/(2−2θ)·|x_c−x_a|/R ≤ 0, is the same chord with A at the trailing
 /// end (x_a < x_b along the motion): a contact zone lagging behind the lowest point, a normal
 /// tilted forwards, Ψ1^α > Ψ1, and e falling with Ψ1.
+///
+/// **What the argument for `Derived` does not show** (issue 13). With the paper's definition
+/// tan α ≡ (f(x_b) − f(x_a))/l and x_a < x_b, eq. (4)'s (x_c − x_a)/l = 1 − θ ≥ 1/2 puts the
+/// lowest point ahead of the contact's centre, so A is the *trailing* end and the printed sign
+/// follows; "A is the leading end" is an assumption, not a consequence. `Derived` is kept as the
+/// default because only it lets eqs. (6)–(9) give e > 1, which is what the paper's Fig. 2 shows.
+///
+/// **What the simulation says** (claim C17, [`crate::claims::mechanism`]): the measured tilt of
+/// the deformed wall under the contact at maximum compression ([`crate::model::tilt`]). On a
+/// paper-size sample of 4 disks × Ψ1 = 0, 1, …, 10, pooled over Ψ1 ≥ 2 (36 impacts), the
+/// least-squares slope along the motion is tan α = −0.009 ± 0.015 and the chord −0.004 ± 0.012
+/// (mean ± SE; the same lattices at every angle, so the SE is optimistic), against
+/// eq. (5)'s ≈ ∓0.08 for either sign with the lattice's ν = 0.287: the sign is not decided by
+/// these data, and the tilt is several times smaller than eq. (5) for either sign. The main
+/// sweep's C17 verdict in `paper/REPRODUCTION.md` settles it at 100 disks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum TanAlphaSign {
     /// tan α = (2θ−1)/(2−2θ)·|x_c−x_a|/R ≤ 0, eq. (5) exactly as printed.

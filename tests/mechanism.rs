@@ -1,0 +1,149 @@
+//! Claim C17 (the measured tilt of the wall against eq. (5)): the tilt measurement recovers a
+//! known slope, records written before the tilt was measured still read (the fields are absent,
+//! the judge says so), and the judge's verdicts follow the ledger's numbers on synthetic rows.
+
+use restitution::claims::ledger::Verdict;
+use restitution::claims::mechanism::{
+    alpha_rows, judge_c17, ledger_claim, sign_finding, C17Rule, SignFinding,
+};
+use restitution::ensemble::records::{ImpactRecord, Observables};
+use restitution::ensemble::spec::RunSpec;
+use restitution::ensemble::summary::summarize_records;
+use restitution::model::params::ModelParams;
+use restitution::model::tilt::{fit_slope, height_at, surface_tilt};
+use restitution::theory::{tan_alpha, theta, TanAlphaSign};
+
+/// Slopes of exact lines agree to a few ulps.
+const SLOPE_TOLERANCE: f64 = 1e-12;
+
+#[test]
+fn tilt_of_a_known_surface_is_recovered() {
+    let xs: Vec<f64> = (0..21).map(|k| -1.0 + 0.1 * k as f64).collect();
+    let ys: Vec<f64> = xs.iter().map(|x| 0.3 - 0.07 * x).collect();
+    let t = surface_tilt(&xs, &ys, -0.33, 0.41, 0.5).unwrap();
+    assert!((t.chord + 0.07).abs() < SLOPE_TOLERANCE);
+    assert!((t.fit.unwrap() + 0.07).abs() < SLOPE_TOLERANCE);
+    assert_eq!(t.fit_points, 8);
+    assert!((height_at(&xs, &ys, 0.05).unwrap() - (0.3 - 0.0035)).abs() < SLOPE_TOLERANCE);
+    assert_eq!(height_at(&xs, &ys, 1.5), None);
+    assert_eq!(fit_slope(&[0.1], &[0.2]), None);
+    // No extent, no tilt; a contact between two surface points has a chord but no fit.
+    assert!(surface_tilt(&xs, &ys, 0.2, 0.2, 1.0).is_none());
+    let narrow = surface_tilt(&xs, &ys, 0.01, 0.09, 1.0).unwrap();
+    assert_eq!((narrow.fit, narrow.fit_points), (None, 0));
+}
+
+fn spec(disks: usize) -> RunSpec {
+    let angles: Vec<f64> = (0..=10).map(|k| k as f64).collect();
+    RunSpec::new(ModelParams::default(), angles, disks, 1, None, None).unwrap()
+}
+
+/// Records with e, μ = 0.3, x_c − x_a = 0.3 and a tilt per disk `tilt(ψ, disk)` (None: a record
+/// written before the tilt was measured).
+fn records(spec: &RunSpec, tilt: impl Fn(f64, usize) -> Option<f64>) -> Vec<ImpactRecord> {
+    (0..spec.pairs())
+        .map(|p| {
+            let pair = spec.pair(p);
+            let t = tilt(pair.psi1, pair.disk);
+            ImpactRecord {
+                pair: pair.index,
+                psi_index: pair.psi_index,
+                psi1: pair.psi1,
+                disk: pair.disk,
+                seed: pair.seed,
+                status: "ok".into(),
+                failure: None,
+                observables: Some(Observables {
+                    e: 0.85 + 0.02 * pair.psi1 + 0.01 * pair.disk as f64,
+                    mu: 0.3 + 0.001 * pair.disk as f64,
+                    xc_minus_xa: t.map(|_| 0.3),
+                    tan_alpha_chord: t,
+                    tan_alpha_fit: t,
+                    fit_points: t.map(|_| 8),
+                    ..Observables::default()
+                }),
+                wall_seconds: 0.0,
+            }
+        })
+        .collect()
+}
+
+fn verdict(spec: &RunSpec, rule: &C17Rule, tilt: impl Fn(f64, usize) -> Option<f64>) -> Verdict {
+    let s = summarize_records(spec, &records(spec, tilt));
+    let rows = alpha_rows(&s.rows, rule.nu_lattice, rule);
+    judge_c17(&rows, &ledger_claim().unwrap(), rule).verdict
+}
+
+#[test]
+fn c17_follows_the_ledgers_numbers() {
+    let rule = C17Rule::from_ledger().unwrap();
+    let s = spec(8);
+    let eq5 = tan_alpha(theta(rule.nu_lattice, 0.3), 0.3, TanAlphaSign::AsPrinted);
+    assert!(eq5 < 0.0);
+    let noise = |d: usize| 0.002 * (d as f64 - 3.5);
+    // The printed tilt, with a little disk-to-disk noise: reproduced.
+    assert_eq!(
+        verdict(&s, &rule, |_, d| Some(eq5 + noise(d))),
+        Verdict::Reproduced
+    );
+    // The opposite sign: not reproduced.
+    assert_eq!(
+        verdict(&s, &rule, |_, d| Some(-eq5 + noise(d))),
+        Verdict::NotReproduced
+    );
+    // The printed sign but a fifth of the size: not reproduced under a factor 2 ...
+    let small = |_: f64, d: usize| Some(0.2 * eq5 + 0.1 * noise(d));
+    assert_eq!(verdict(&s, &rule, small), Verdict::NotReproduced);
+    // ... and reproduced when the ledger allows a factor 10: the verdict reads the ledger.
+    let loose = C17Rule {
+        magnitude_factor: 10.0,
+        ..rule.clone()
+    };
+    assert_eq!(verdict(&s, &loose, small), Verdict::Reproduced);
+    // Pure noise around zero: neither sign, inconclusive.
+    let zero = |_: f64, d: usize| Some(10.0 * noise(d));
+    assert_eq!(verdict(&s, &rule, zero), Verdict::Inconclusive);
+    let rows = alpha_rows(
+        &summarize_records(&s, &records(&s, |_, d| Some(-eq5 + noise(d)))).rows,
+        rule.nu_lattice,
+        &rule,
+    );
+    assert_eq!(sign_finding(&rows, &rule), SignFinding::Ramp);
+    // Records without the tilt fields: inconclusive, saying why.
+    let old = summarize_records(&s, &records(&s, |_, _| None));
+    let rows = alpha_rows(&old.rows, rule.nu_lattice, &rule);
+    let r = judge_c17(&rows, &ledger_claim().unwrap(), &rule);
+    assert_eq!(r.verdict, Verdict::Inconclusive);
+    assert!(r.reason.contains("no α columns"), "{}", r.reason);
+}
+
+#[test]
+fn records_written_before_the_tilt_was_measured_still_read() {
+    let s = spec(1);
+    let mut line = serde_json::to_value(&records(&s, |_, _| Some(0.01))[3]).unwrap();
+    let o = line["observables"].as_object_mut().unwrap();
+    for k in [
+        "xc_minus_xa",
+        "a_end",
+        "tan_alpha_chord",
+        "tan_alpha_fit",
+        "fit_points",
+    ] {
+        assert!(o.remove(k).is_some(), "{k}");
+    }
+    let back: ImpactRecord = serde_json::from_value(line).unwrap();
+    let o = back.observables.unwrap();
+    assert_eq!(
+        (o.tan_alpha_fit, o.tan_alpha_chord, o.a_end),
+        (None, None, None)
+    );
+    // And a missing value is written as null and an empty cell, never NaN.
+    let r = &records(&s, |_, _| None)[0];
+    let text = serde_json::to_string(r).unwrap();
+    assert!(text.contains("\"tan_alpha_fit\":null"), "{text}");
+    let csv = String::from_utf8(restitution::ensemble::records::results_table(
+        std::slice::from_ref(r),
+    ))
+    .unwrap();
+    assert!(!csv.contains("NaN"), "{csv}");
+}
