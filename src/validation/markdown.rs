@@ -34,6 +34,9 @@ pub fn markdown(r: &ValidationReport) -> String {
     drift_md(&mut m, r);
     impacts_md(&mut m, r);
     contact_orders_md(&mut m, r);
+    if let Some(referee) = &r.referee {
+        m.push_str(&crate::validation::referee::markdown(referee));
+    }
     audit_md(&mut m, r);
     m
 }

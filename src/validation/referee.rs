@@ -150,3 +150,118 @@ pub fn paired_contact_laws(
         })
         .collect()
 }
+
+/// The paper-size referee checks of `validate --full`.
+#[derive(Clone, Debug, Serialize)]
+pub struct RefereePlan {
+    /// Δτ convergence: Ψ1 and seeds, for the default model and the hard-wall variant.
+    pub dt_psi: Vec<f64>,
+    pub dt_seeds: Vec<u64>,
+    /// Paired contact laws: Ψ1, seeds, and the nearest-segment law's Δτ.
+    pub paired_psi: Vec<f64>,
+    pub paired_seeds: Vec<u64>,
+    pub gradient_time_step: f64,
+}
+
+impl RefereePlan {
+    /// Paper size: Ψ1 ∈ {0, 4, 8} × 2 disks for Δτ; ≥ 10 disks × Ψ1 ∈ {0, 2, 4, 6, 8} for the
+    /// paired laws, the nearest-segment law at Δτ = 2.5·10⁻⁴ (energy error below 1e-4 at
+    /// 200/1000 points, where its kinks are coarser).
+    pub fn full() -> Self {
+        Self {
+            dt_psi: vec![0.0, 4.0, 8.0],
+            dt_seeds: vec![1, 2],
+            paired_psi: vec![0.0, 2.0, 4.0, 6.0, 8.0],
+            paired_seeds: (1..=10).collect(),
+            gradient_time_step: 2.5e-4,
+        }
+    }
+}
+
+/// What the referee checks found.
+#[derive(Clone, Debug, Serialize)]
+pub struct RefereeSection {
+    /// (variant, pairs) for the default model (`main`) and `hard-wall`.
+    pub dt: Vec<(String, Vec<DtPair>)>,
+    pub paired: Vec<PairedLaws>,
+}
+
+/// Runs the referee checks at the size of `params` (the paper's, in `validate --full`).
+pub fn run_referee(
+    params: &ModelParams,
+    plan: &RefereePlan,
+) -> Result<RefereeSection, ImpactError> {
+    let mut dt = Vec::new();
+    for name in ["main", "hard-wall"] {
+        let variant = match crate::ensemble::presets::preset(name) {
+            Ok(p) => ModelParams {
+                disk_points: params.disk_points,
+                wall_points: params.wall_points,
+                reading: params.reading,
+                ..p.params()
+            },
+            Err(_) => continue,
+        };
+        dt.push((
+            name.to_string(),
+            dt_convergence(&variant, &plan.dt_psi, &plan.dt_seeds)?,
+        ));
+    }
+    let paired = paired_contact_laws(
+        params,
+        &plan.paired_psi,
+        &plan.paired_seeds,
+        plan.gradient_time_step,
+    );
+    Ok(RefereeSection { dt, paired })
+}
+
+/// The section of `VALIDATION.md`.
+pub fn markdown(r: &RefereeSection) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "## Referee's checks of the observables (paper size)\n\n\
+         **Δτ convergence**: e and μ of one impact at Δτ = 10⁻³ and Δτ/2; converged when both \
+         differ by less than {DT_TOLERANCE:.0e}.\n\n| variant | Ψ1 | seed | \\|Δe\\| | \\|Δμ\\| | converged |\n|---|---|---|---|---|---|"
+    );
+    for (name, pairs) in &r.dt {
+        for p in pairs {
+            let (de, dm) = p.differences();
+            let _ = writeln!(
+                s,
+                "| {name} | {} | {} | {de:.1e} | {dm:.1e} | {} |",
+                p.psi1,
+                p.seed,
+                if p.converged() { "yes" } else { "**no**" }
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\n**Paired contact laws**: default (segment sum) − nearest segment (`gradient`, Δτ = {:.1e}) \
+         on the same lattices; mean ± SE over disks.\n\n| Ψ1 | disks | e difference | μ difference | largest energy error, nearest segment | failed |\n|---|---|---|---|---|---|",
+        r.paired.first().map_or(f64::NAN, |p| p.gradient_time_step)
+    );
+    for p in &r.paired {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:+.4} ± {:.4} | {:+.4} ± {:.4} | {:.1e} | {} |",
+            p.psi1,
+            p.seeds.len(),
+            p.de.mean,
+            p.de.sem(),
+            p.dmu.mean,
+            p.dmu.sem(),
+            p.gradient_energy_error,
+            if p.failed.is_empty() {
+                "none".to_string()
+            } else {
+                format!("{:?}", p.failed)
+            }
+        );
+    }
+    s.push('\n');
+    s
+}

@@ -83,6 +83,8 @@ pub struct Plan {
     pub contact_psi: Vec<f64>,
     pub contact_time_steps: Vec<f64>,
     pub audit: AuditSpec,
+    /// The referee's checks of e and μ (Δτ convergence, paired contact laws): full runs only.
+    pub referee: Option<crate::validation::referee::RefereePlan>,
 }
 
 impl Plan {
@@ -119,6 +121,7 @@ impl Plan {
             contact_psi: vec![0.0],
             contact_time_steps: vec![1e-3, 5e-4],
             audit: AuditSpec::standard(400, 2000, 1),
+            referee: None,
         }
     }
 
@@ -135,6 +138,7 @@ impl Plan {
         p.contact_psi = vec![0.0, 3.0];
         p.contact_time_steps = vec![1e-3, 5e-4, 2.5e-4];
         p.audit = AuditSpec::standard(400, 2000, 3);
+        p.referee = Some(crate::validation::referee::RefereePlan::full());
         p
     }
 }
@@ -213,6 +217,8 @@ pub struct ValidationReport {
     pub conservation: ConservationSection,
     pub audit: AuditResult,
     pub verdicts: BTreeMap<String, Verdict>,
+    /// The referee's checks, when the plan has them.
+    pub referee: Option<crate::validation::referee::RefereeSection>,
     pub seconds: f64,
 }
 
@@ -432,6 +438,16 @@ pub fn run_validation(plan: &Plan, progress: bool) -> Result<ValidationReport, V
     log(progress, format!("audit: {} impacts", plan.audit.impacts()));
     let audit = run_audit(&plan.audit, progress)?;
     let verdicts = verdicts(&moduli, &conservation, &audit);
+    let referee = match &plan.referee {
+        Some(r) => {
+            log(progress, "referee: Δτ convergence and paired contact laws");
+            Some(crate::validation::referee::run_referee(
+                &ModelParams::default(),
+                r,
+            )?)
+        }
+        None => None,
+    };
     Ok(ValidationReport {
         mode: if plan.full { "full" } else { "default" }.into(),
         version: env!("CARGO_PKG_VERSION").into(),
@@ -440,6 +456,7 @@ pub fn run_validation(plan: &Plan, progress: bool) -> Result<ValidationReport, V
         conservation,
         audit,
         verdicts,
+        referee,
         seconds: t.elapsed().as_secs_f64(),
     })
 }
