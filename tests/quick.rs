@@ -85,8 +85,16 @@ fn quick_preset_summary_and_figures() {
         speed: spec.params.speed,
         ..Default::default()
     });
+    // C17 is judged on the run directory's tilt columns (tests/mechanism.rs), not by the
+    // general judge, which leaves it inconclusive; the snapshot holds the general judge's table.
+    let c17 = verdicts.iter().find(|v| v.id == "C17").unwrap();
+    assert_eq!(
+        c17.verdict,
+        restitution::claims::ledger::Verdict::Inconclusive
+    );
     let table: Vec<String> = verdicts
         .iter()
+        .filter(|v| v.id != "C17")
         .map(|v| format!("{}: {}", v.id, v.verdict))
         .collect();
     let fitted = serde_json::json!({
