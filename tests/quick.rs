@@ -86,8 +86,16 @@ fn quick_preset_summary_and_figures() {
         ..Default::default()
     })
     .expect("the ledger's numbers are valid");
+    // C17 is judged on the run directory's tilt columns (tests/mechanism.rs); these inputs have
+    // none, so it is inconclusive, and the snapshot holds the table of C1–C16.
+    let c17 = verdicts.iter().find(|v| v.id == "C17").unwrap();
+    assert_eq!(
+        c17.verdict,
+        restitution::claims::ledger::Verdict::Inconclusive
+    );
     let table: Vec<String> = verdicts
         .iter()
+        .filter(|v| v.id != "C17")
         .map(|v| format!("{}: {}", v.id, v.verdict))
         .collect();
     let fitted = serde_json::json!({

@@ -8,7 +8,7 @@
 //! its function, its ledger entry and one line of [`JUDGES`].
 
 use crate::claims::ledger::{claims, Claim, ClaimInputs, ClaimResult, LedgerError, Verdict};
-use crate::claims::{suite, sweeps};
+use crate::claims::{mechanism, suite, sweeps};
 
 /// One claim's rule: its ledger entry (statement, paper value, numbers) and the evidence in,
 /// the judged claim out; an error only when the ledger entry cannot be applied as written.
@@ -33,6 +33,7 @@ pub const JUDGES: &[(&str, Rule)] = &[
     ("C14", suite::energy_conservation),
     ("C15", sweeps::contact_time),
     ("C16", sweeps::normal_restitution),
+    ("C17", mechanism::rotated_normal),
 ];
 
 /// The judge registered for `id`.

@@ -170,4 +170,6 @@ pub struct ClaimInputs {
     pub mu_fit_small: Option<[(f64, f64); 2]>,
     /// |v(0)|/c of the main run (eq. 11).
     pub speed: f64,
+    /// The main run's measured tilt of the wall against eq. (5), per Ψ1 (C17).
+    pub alpha: Option<Vec<crate::claims::mechanism::AlphaRow>>,
 }

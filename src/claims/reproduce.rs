@@ -15,6 +15,7 @@
 
 use crate::claims::judge::judge;
 use crate::claims::ledger::{AngleStats, ClaimInputs, ClaimResult, LedgerError, Measured};
+use crate::claims::mechanism;
 use crate::claims::report;
 use crate::claims::suite::validation_verdicts_md;
 use crate::ensemble::presets;
@@ -103,6 +104,8 @@ pub struct Reproduction {
     /// ν, E (default reading) and integrator orders used by the verdicts.
     pub validation_inputs: ValidationInputs,
     pub params: serde_json::Value,
+    /// C17: the measured tilt of the wall against eq. (5), when the main run exists.
+    pub mechanism: Option<mechanism::Mechanism>,
 }
 
 /// Which validation run the report used.
@@ -301,6 +304,14 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         speed: presets::preset(&main_name)
             .map(|p| p.params().speed)
             .unwrap_or(0.1),
+        alpha: None,
+    };
+    // C17's rows: the main run's measured tilt against eq. (5) with the validation's ν.
+    let mechanism =
+        mechanism::evaluate(&main_dir, v.poisson_ratio.map(|m| m.mean), &opts.out)?.map(|(m, _)| m);
+    let inputs = ClaimInputs {
+        alpha: mechanism.as_ref().map(|m| m.rows.clone()),
+        ..inputs
     };
     let claims = judge(&inputs)?;
     // The validation report, headed by the same rulings as REPRODUCTION.md.
@@ -322,6 +333,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         validation: Some(summary),
         validation_inputs,
         params,
+        mechanism,
     };
     write_atomic(
         &opts.out.join("reproduction.json"),
@@ -491,6 +503,10 @@ pub fn markdown(r: &Reproduction) -> String {
             f.nu
         );
         let _ = writeln!(s, "![Fig. 2](fig2_e.svg)\n\n![Fig. 4](fig4_mu.svg)\n");
+    }
+    let c17 = r.claims.iter().find(|c| c.id == "C17");
+    if let (Some(m), Some(c17)) = (&r.mechanism, c17) {
+        s.push_str(&mechanism::markdown(m, c17));
     }
     let v = &r.validation_inputs;
     let m = |x: &Option<Measured>, d: usize| {

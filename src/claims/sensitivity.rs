@@ -13,6 +13,7 @@
 
 use crate::claims::judge::judge;
 use crate::claims::ledger::{claims, AngleStats, ClaimInputs, ClaimResult, LedgerError, Verdict};
+use crate::claims::mechanism::{alpha_rows, AlphaRow, C17Rule};
 use crate::claims::reproduce::angle_stats;
 use crate::ensemble::summary;
 use crate::ensemble::EnsembleError;
@@ -81,10 +82,16 @@ impl From<crate::files::WriteError> for SensitivityError {
 /// The one adapter to the judge: every ledger claim on one sweep's per-angle statistics (the
 /// sweep standing as the main run), at impact speed `speed` (c). Claims that need another stage
 /// come out inconclusive; the caller keeps the ones a single sweep decides.
-pub fn judge_sweep(rows: &[AngleStats], speed: f64) -> Result<Vec<ClaimResult>, LedgerError> {
+/// `alpha` is the sweep's measured tilt (C17), where its records have one.
+pub fn judge_sweep(
+    rows: &[AngleStats],
+    speed: f64,
+    alpha: Option<Vec<AlphaRow>>,
+) -> Result<Vec<ClaimResult>, LedgerError> {
     let inputs = ClaimInputs {
         main: Some(rows.to_vec()),
         speed,
+        alpha,
         ..ClaimInputs::default()
     };
     judge(&inputs)
@@ -235,7 +242,11 @@ fn judge_cell(dir: &Path, ids: &[String]) -> Result<CellResult, SensitivityError
     let speed = spec.params.speed;
     let mut verdicts = BTreeMap::new();
     let mut ours = BTreeMap::new();
-    for r in judge_sweep(&rows, speed)? {
+    // C17 with the ledger's ν of the lattice (a cell has no validation run of its own).
+    let alpha = C17Rule::from_ledger()
+        .ok()
+        .map(|rule| alpha_rows(&s.rows, rule.nu_lattice, &rule));
+    for r in judge_sweep(&rows, speed, alpha)? {
         if ids.contains(&r.id) {
             verdicts.insert(r.id.clone(), r.verdict.to_string());
             ours.insert(r.id, r.ours);

@@ -20,6 +20,8 @@
 
 pub mod scan;
 
+pub mod alpha;
+
 use crate::ensemble::summary::{self, AngleSummary};
 use crate::ensemble::EnsembleError;
 use crate::model::impact::{prepare, ImpactError, ImpactOutcome, Snapshot};

@@ -1,0 +1,46 @@
+//! C17 on any run directory: `cargo run --release --example mechanism -- <run dir> <out dir> [ν]`
+//! judges the measured tilt of the wall against eq. (5), prints the REPRODUCTION.md section and
+//! draws `fig_alpha.{svg,png}` into the output directory (ν defaults to the ledger's).
+
+use restitution::claims::ledger::ClaimInputs;
+use restitution::claims::mechanism::{evaluate, ledger_claim, markdown, rotated_normal};
+use std::path::PathBuf;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let (Some(dir), Some(out)) = (args.first(), args.get(1)) else {
+        eprintln!("usage: mechanism <run dir> <out dir> [nu]");
+        std::process::exit(2);
+    };
+    let nu = args.get(2).map(|s| {
+        s.parse::<f64>().unwrap_or_else(|_| {
+            eprintln!("ν must be a number, not {s}");
+            std::process::exit(2);
+        })
+    });
+    match evaluate(&PathBuf::from(dir), nu, &PathBuf::from(out)) {
+        Ok(Some((m, files))) => {
+            let claim = ledger_claim().expect("the ledger has C17");
+            let inputs = ClaimInputs {
+                alpha: Some(m.rows.clone()),
+                ..ClaimInputs::default()
+            };
+            let c17 = rotated_normal(&claim, &inputs).unwrap_or_else(|e| {
+                eprintln!("{e}");
+                std::process::exit(1);
+            });
+            print!("{}", markdown(&m, &c17));
+            for f in files {
+                eprintln!("wrote {}", f.display());
+            }
+        }
+        Ok(None) => {
+            eprintln!("{dir} holds no run");
+            std::process::exit(1);
+        }
+        Err(e) => {
+            eprintln!("{e}");
+            std::process::exit(1);
+        }
+    }
+}
