@@ -155,6 +155,8 @@ impl Movie {
                 colour_steps: Some(MOVIE_COLOUR_STEPS),
             };
             draw_picture(root.clone(), &picture).map_err(err)?;
+            // The GIF backend writes one frame at each present.
+            root.present().map_err(|e| err(e.to_string()))?;
         }
         Ok(self.kept.len())
     }
