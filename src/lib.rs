@@ -11,8 +11,12 @@
 //! collision picture; [`files`] writes output files atomically; [`stats`] holds the one mean/sd rule.
 //! [`record`] runs one impact with its recordings: the extended-XYZ trajectory and the GIF movie,
 //! fed by an [`model::observe::Observer`] that watches the run without changing it.
+//! [`bench`] times the spring network alone and holds its LAMMPS counterpart ([`bench::lammps`]:
+//! the export for LAMMPS, LAMMPS's run read back), for the cross-engine test and the side-by-side
+//! speed comparison (`benches/lammps.sh`).
 //! The command line lives in the binary (`src/main.rs`); the library holds no argument parsing.
 
+pub mod bench;
 pub mod claims;
 pub mod ensemble;
 pub mod files;

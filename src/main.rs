@@ -144,6 +144,12 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Write the spring network of one impact for LAMMPS: DIR/network.data and DIR/in.verlet
+    /// (run it as `cd DIR && lmp -in in.verlet -var nsteps 20000`).
+    ExportLammps(cli::bench::ExportLammpsArgs),
+    /// Time the spring network that export-lammps writes (springs only, no contact): whole
+    /// steps and bare force evaluations, one thread.
+    Bench(cli::bench::BenchArgs),
 }
 
 /// Arguments of `restitution fit`.
@@ -295,6 +301,8 @@ fn run_fit(args: FitArgs) -> Result<(), Failure> {
 
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
+        Command::ExportLammps(args) => cli::bench::run_export_lammps(args),
+        Command::Bench(args) => cli::bench::run_bench(args),
         Command::Fit(args) => run_fit(args),
         Command::Scan(args) => cli::scan::run(&args).map_err(|e| {
             if e.is_input() {

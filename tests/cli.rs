@@ -107,3 +107,61 @@ fn help_explains_the_units() {
     let out = restitution(&["impact", "--help"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("tan γ"));
 }
+
+#[test]
+fn bench_prints_json_with_the_promised_keys() {
+    let out = restitution(&[
+        "bench",
+        "--steps",
+        "20",
+        "--integrator",
+        "forest-ruth",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "steps_per_second",
+        "springs",
+        "points",
+        "integrator",
+        "seconds",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["integrator"], "forest-ruth");
+    assert_eq!(v["points"], 4800);
+    assert_refused(
+        &["bench", "--steps", "5", "--integrator", "euler"],
+        "integrator",
+    );
+}
+
+#[test]
+fn export_lammps_writes_the_network_and_the_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("net");
+    let out = restitution(&[
+        "export-lammps",
+        "--seed",
+        "2",
+        "--psi",
+        "1",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let data = std::fs::read_to_string(out_dir.join("network.data")).unwrap();
+    assert!(data.contains("4800 atoms") && data.contains("Bond Coeffs # class2"));
+    let input = std::fs::read_to_string(out_dir.join("in.verlet")).unwrap();
+    assert!(input.contains("fix             integrate mobile nve"));
+    assert!(input.contains("read_data       network.data"));
+}

@@ -2,6 +2,7 @@
 //! the command line (clap), and their conversion into the library's plain requests. The library
 //! holds no argument parsing.
 
+pub mod bench;
 pub mod ensemble;
 pub mod plot;
 pub mod scan;

@@ -83,6 +83,11 @@ impl SpringSet {
         self.rest.is_empty()
     }
 
+    /// Every spring as (i, j, rest length).
+    pub fn springs(&self) -> impl Iterator<Item = (u32, u32, f64)> + '_ {
+        (0..self.len()).map(|s| (self.i[s], self.j[s], self.rest[s]))
+    }
+
     /// Potential energy Σ k_a x²/2 + k_b x⁴/4 (m c²).
     pub fn energy(&self, x: &[f64], y: &[f64]) -> f64 {
         let mut e = 0.0;
@@ -179,6 +184,20 @@ impl SpringSet {
             }
         }
     }
+}
+
+/// Which copy of the spring kernel [`SpringSet::add_forces`] runs on this processor: "avx512",
+/// "avx2" or "portable" (all give the same bits).
+pub fn kernel_name() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::is_x86_feature_detected!("avx512f") {
+            return "avx512";
+        } else if std::is_x86_feature_detected!("avx2") {
+            return "avx2";
+        }
+    }
+    "portable"
 }
 
 /// Foot of the perpendicular from point p onto segment (a, b): its position s ∈ [0, 1] along the
