@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Side-by-side speed of this project and LAMMPS on the same spring network (issue 10).
+#
+# Exports the network of `restitution export-lammps --seed $SEED`, then runs LAMMPS
+# (`lmp -in in.verlet`, velocity Verlet, one process, one thread) and `restitution bench`
+# (velocity Verlet, springs only, one thread) $RUNS times each, alternating, $STEPS steps a run.
+# Prints the medians of steps per second and of the time per force evaluation (LAMMPS: its Bond
+# section over the steps), both ratios, and the CPU model. Both engines share the machine with
+# whatever else runs; alternating keeps drifts in that load from favouring one side.
+#
+# Usage: benches/lammps.sh            (STEPS=20000 SEED=1 RUNS=3 by default)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+STEPS=${STEPS:-20000}
+SEED=${SEED:-1}
+RUNS=${RUNS:-3}
+LMP=$(command -v lmp || command -v lmp_serial || true)
+if [ -z "$LMP" ]; then
+  echo "benches/lammps.sh: no LAMMPS on PATH (neither lmp nor lmp_serial); install Debian's lammps to compare"
+  exit 0
+fi
+export OMP_NUM_THREADS=1
+cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')
+cargo build --release --quiet
+BIN=target/release/restitution
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+"$BIN" export-lammps --seed "$SEED" --out "$dir" >/dev/null
+
+median() { sort -g | awk '{v[NR] = $1} END {print v[int((NR + 1) / 2)]}'; }
+field() { grep -o "\"$1\":[-0-9.eE+]*" | cut -d: -f2; }
+
+: >"$dir/lmp_sps"; : >"$dir/lmp_eval"; : >"$dir/our_sps"; : >"$dir/our_eval"
+for k in $(seq 1 "$RUNS"); do
+  (cd "$dir" && "$LMP" -in in.verlet -var nsteps "$STEPS" -log "log.$k" -screen none)
+  loop=$(awk '/^Loop time of/ {print $4}' "$dir/log.$k")
+  bond=$(awk '$1 == "Bond" && $2 == "|" {print $5}' "$dir/log.$k")
+  awk -v n="$STEPS" -v t="$loop" 'BEGIN {print n / t}' >>"$dir/lmp_sps"
+  awk -v n="$STEPS" -v t="$bond" 'BEGIN {print 1e6 * t / n}' >>"$dir/lmp_eval"
+  json=$("$BIN" bench --steps "$STEPS" --seed "$SEED" --integrator verlet --json)
+  echo "$json" | field steps_per_second >>"$dir/our_sps"
+  echo "$json" | field evaluations_per_second | awk '{print 1e6 / $1}' >>"$dir/our_eval"
+  awk -v a="$(tail -1 "$dir/lmp_sps")" -v b="$(tail -1 "$dir/lmp_eval")" \
+    -v c="$(tail -1 "$dir/our_sps")" -v d="$(tail -1 "$dir/our_eval")" -v k="$k" \
+    'BEGIN {printf "run %d: LAMMPS %.0f steps/s (Bond %.1f µs a step), restitution %.0f steps/s (%.1f µs an evaluation)\n", k, a, b, c, d}'
+done
+
+lmp_sps=$(median <"$dir/lmp_sps")
+our_sps=$(median <"$dir/our_sps")
+lmp_eval=$(median <"$dir/lmp_eval")
+our_eval=$(median <"$dir/our_eval")
+echo "CPU: $cpu"
+echo "LAMMPS: $LMP, $(grep -m1 -o 'LAMMPS ([^)]*)' "$dir/log.1" || echo 'version unknown')"
+echo "network: seed $SEED, $(echo "$json" | field points) points, $(echo "$json" | field springs) springs, $STEPS velocity-Verlet steps, $RUNS runs each, alternating"
+awk -v a="$our_sps" -v b="$lmp_sps" 'BEGIN {printf "Verlet step:      restitution %.0f steps/s (%.1f µs), LAMMPS %.0f steps/s (%.1f µs): ratio %.2f\n", a, 1e6 / a, b, 1e6 / b, a / b}'
+awk -v a="$our_eval" -v b="$lmp_eval" 'BEGIN {printf "force evaluation: restitution %.1f µs, LAMMPS Bond %.1f µs: ratio %.2f\n", a, b, b / a}'
