@@ -304,8 +304,14 @@ pub fn run_lammps(lmp: &Path, dir: &Path, nsteps: u64) -> Result<LammpsRun, Lamm
     Ok(run)
 }
 
+/// One thermo row of `in.verlet`: step, pe, ke, etotal.
+pub type ThermoRow = (u64, f64, f64, f64);
+
+/// What [`parse_log`] reads: the thermo rows, the loop time (s) and the Bond time (s) if printed.
+pub type ParsedLog = (Vec<ThermoRow>, f64, Option<f64>);
+
 /// Thermo rows, loop time and Bond time from a LAMMPS log of `in.verlet`.
-pub fn parse_log(log: &str) -> Option<(Vec<(u64, f64, f64, f64)>, f64, Option<f64>)> {
+pub fn parse_log(log: &str) -> Option<ParsedLog> {
     let mut thermo = Vec::new();
     let mut in_table = false;
     let mut loop_seconds = None;

@@ -91,7 +91,6 @@ pub fn run_bench(args: BenchArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-
 /// Parses `verlet`, `forest-ruth` or `pefrl`.
 fn parse_integrator(s: &str) -> Result<IntegratorKind, String> {
     match s {
