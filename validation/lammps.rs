@@ -10,8 +10,8 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
-use restitution::model::integrator::Scheme;
 use restitution::bench::lammps::{export, find_lmp, network, run_lammps};
+use restitution::model::integrator::Scheme;
 use restitution::model::params::{IntegratorKind, ModelParams};
 
 /// Positions after 1,000 steps, in R. Rounding differences of ~10⁻¹⁶ per step grow at most
