@@ -133,13 +133,20 @@ fn roughness_moves_only_the_surface_and_sets_rest_lengths() {
         (0.015..0.05).contains(&sd),
         "radial roughness sd {sd}, expected about 0.03"
     );
-    // Springs start at rest: rest length equals the distance after roughening.
+    // Springs start at rest: rest length equals the distance after roughening, as the spring
+    // kernel computes it (exactly), and the correctly rounded distance to a few ulps.
     for (s, &[i, j]) in rough.wall.springs.iter().enumerate() {
         let (i, j) = (i as usize, j as usize);
-        let d = ((rough.wall.x[j] - rough.wall.x[i]).powi(2)
-            + (rough.wall.y[j] - rough.wall.y[i]).powi(2))
-        .sqrt();
-        assert_eq!(d, rough.wall.rest[s]);
+        let (dx, dy) = (
+            rough.wall.x[j] - rough.wall.x[i],
+            rough.wall.y[j] - rough.wall.y[i],
+        );
+        assert_eq!(
+            restitution::model::forces::spring_length(dx, dy),
+            rough.wall.rest[s]
+        );
+        let d = (dx.powi(2) + dy.powi(2)).sqrt();
+        assert!((d - rough.wall.rest[s]).abs() <= 4.0 * f64::EPSILON * d);
     }
 }
 

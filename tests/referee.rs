@@ -6,14 +6,19 @@
 //!   default model and the hard-wall variant;
 //! - the energy error with the disk in contact falls with Δτ at the integrator's order, for the
 //!   default (segment-sum) contact law;
-//! - the paired difference of e and μ between the default and the nearest-segment contact law.
+//! - the paired difference of e and μ between the default and the nearest-segment contact law;
+//! - multiple time stepping (`respa-forest-ruth`, the disk's inner step equal to the default Δτ)
+//!   gives the default integrator's e and μ on the same lattices.
 
 use restitution::ensemble::presets::preset;
 use restitution::model::impact::{prepare, run_system, RunOptions};
 use restitution::model::params::{ContactForm, ModelParams};
 use restitution::model::system::System;
 use restitution::validation::conservation::contact_order;
-use restitution::validation::referee::{dt_convergence, paired_contact_laws, DT_TOLERANCE};
+use restitution::validation::referee::{
+    dt_convergence, paired_contact_laws, paired_runs, respa_params, DT_TOLERANCE,
+    RESPA_MAX_ENERGY_ERROR,
+};
 
 /// Relative agreement of a mirrored impact: only the order of floating-point sums differs
 /// between the two images, so anything larger is a physics asymmetry.
@@ -140,7 +145,7 @@ fn default_and_nearest_segment_contact_laws_paired() {
     let r = paired_contact_laws(&params, &[0.0, 4.0], &[1, 2, 3], 2.5e-4);
     for p in &r {
         assert!(p.failed.is_empty(), "{:?}", p.failed);
-        assert!(p.gradient_energy_error < GRADIENT_ENERGY_BOUND, "{p:?}");
+        assert!(p.other_energy_error < GRADIENT_ENERGY_BOUND, "{p:?}");
         assert!(
             p.de.mean.abs() < PAIRED_E_TOLERANCE + 3.0 * p.de.sem(),
             "{p:?}"
@@ -156,8 +161,35 @@ fn default_and_nearest_segment_contact_laws_paired() {
             p.de.sem(),
             p.dmu.mean,
             p.dmu.sem(),
-            p.gradient_energy_error,
+            p.other_energy_error,
             p.failed
+        );
+    }
+}
+
+/// Largest |Δe| + sd and |Δμ| + sd between the default integrator and multiple time stepping
+/// on the same lattices: a hundredth of [`DT_TOLERANCE`]; at 200/1000 points the two differ by
+/// ~10⁻⁸, the floor the contact's cutoff jumps set for any two schemes.
+const RESPA_TOLERANCE: f64 = 1e-5;
+
+#[test]
+fn multiple_time_stepping_gives_the_reference_impact() {
+    let params = reduced(ModelParams::default());
+    let respa = respa_params(&params, 4);
+    for c in paired_runs(&params, &respa, &[0.0, 4.0], &[1, 2, 3]) {
+        assert!(c.failed.is_empty(), "{c:?}");
+        assert!(c.other_energy_error < RESPA_MAX_ENERGY_ERROR, "{c:?}");
+        assert!(c.de.mean.abs() + c.de.sd < RESPA_TOLERANCE, "{c:?}");
+        assert!(c.dmu.mean.abs() + c.dmu.sd < RESPA_TOLERANCE, "{c:?}");
+        eprintln!(
+            "Ψ1 {}: Δe {:.1e} ± {:.1e}, Δμ {:.1e} ± {:.1e}, energy error {:.1e}, time ratio {:.2}",
+            c.psi1,
+            c.de.mean,
+            c.de.sd,
+            c.dmu.mean,
+            c.dmu.sd,
+            c.other_energy_error,
+            c.seconds[0] / c.seconds[1]
         );
     }
 }

@@ -518,7 +518,7 @@ pub fn markdown(m: &Mechanism, c17: &ClaimResult) -> String {
         SignFinding::Ramp => "the surface rises ahead of the disk (tan α > 0): the opposite of eq. (5) as printed, the `Derived` sign of `TanAlphaSign`",
         SignFinding::AsPrinted => "the surface falls ahead of the disk (tan α < 0), as eq. (5) is printed (`TanAlphaSign::AsPrinted`)",
         SignFinding::Open => "neither sign holds at the rule's share of the oblique angles: the sign stays open",
-        SignFinding::NoData => "no tilt was measured in this run",
+        SignFinding::NoData => "no angle has enough impacts with a fitted tilt to decide it",
     };
     let shares: Vec<f64> = m
         .rows

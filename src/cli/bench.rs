@@ -91,14 +91,15 @@ pub fn run_bench(args: BenchArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Parses `verlet`, `forest-ruth` or `pefrl`.
+/// Parses `verlet`, `forest-ruth`, `pefrl` or `respa-forest-ruth`.
 fn parse_integrator(s: &str) -> Result<IntegratorKind, String> {
     match s {
         "verlet" => Ok(IntegratorKind::Verlet),
         "forest-ruth" => Ok(IntegratorKind::ForestRuth),
         "pefrl" => Ok(IntegratorKind::Pefrl),
+        "respa-forest-ruth" => Ok(IntegratorKind::RespaForestRuth),
         other => Err(format!(
-            "unknown integrator {other:?}: use verlet, forest-ruth or pefrl"
+            "unknown integrator {other:?}: use verlet, forest-ruth, pefrl or respa-forest-ruth"
         )),
     }
 }

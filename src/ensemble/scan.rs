@@ -450,7 +450,7 @@ pub fn estimate_cost(cell: &Cell) -> Result<CostEstimate, ScanError> {
     })?;
     // Whole steps of the cell's scheme (forces, kicks and drifts), the disk in free flight;
     // the fastest of a few batches, since other work on the machine only slows a batch down.
-    let scheme = Scheme::new(spec.params.integrator);
+    let scheme = Scheme::for_params(&spec.params);
     let per_step_evals = scheme.evaluations_per_step() as f64;
     sys.compute_forces();
     let per_eval = (0..TIMED_BATCHES)

@@ -22,20 +22,70 @@
 
 use crate::model::params::ContactForm;
 
-/// Number of interleaved runs of the spring list (see [`SpringSet::new`]).
-const INTERLEAVE: usize = 4;
+/// Bit-level first guess of 1/√x for doubles (C. Lomont, "Fast inverse square root", 2003):
+/// shifting the bits halves the exponent, the constant sets the mantissa; relative error ≤ 3.5%.
+const INV_SQRT_MAGIC: u64 = 0x5FE6_EB50_C7B5_37A9;
+
+/// 1/√x for positive normal x, in IEEE operations only (multiplications, fused multiply-adds, an
+/// integer shift), so that every copy of the kernel, vector or scalar, gives the same bits.
+///
+/// From the bit-level guess (error ≤ 3.5%), three Newton steps y ← y (3/2 − x y²/2) square the
+/// error each time (to ≈ 3×10⁻¹¹) and a fourth, written y ← y + y (1/2 − x y²/2) so that the
+/// correction is small, lands within a few ulps of the true value (within 2 ulps of the correctly
+/// rounded one in the tests). Replaces a square root and a division per spring, which share one
+/// slow divider unit. For x = 0 the result is large and finite, not infinite.
+///
+/// ```
+/// let y = restitution::model::forces::inv_sqrt(0.25);
+/// assert!((y - 2.0).abs() <= 4.0 * f64::EPSILON);
+/// ```
+#[inline(always)]
+pub fn inv_sqrt(x: f64) -> f64 {
+    let h = 0.5 * x;
+    let mut y = f64::from_bits(INV_SQRT_MAGIC.wrapping_sub(x.to_bits() >> 1));
+    for _ in 0..3 {
+        y *= (-h * y).mul_add(y, 1.5);
+    }
+    y.mul_add((-h * y).mul_add(y, 0.5), y)
+}
+
+/// Length of the vector (dx, dy) as the spring kernel computes it: r² = dx² + dy² (one fused
+/// multiply-add), r = r² · [`inv_sqrt`]\(r²). The lattice's rest lengths use it too, so a spring
+/// at its rest length feels exactly zero force.
+#[inline(always)]
+pub fn spring_length(dx: f64, dy: f64) -> f64 {
+    let r2 = dx.mul_add(dx, dy * dy);
+    r2 * inv_sqrt(r2)
+}
+
+/// Incoming slots summed per point in the point pass; a point with more gets the rest summed
+/// beforehand into one overflow value (in a Delaunay network ≈ 5% of the points have more).
+const INCOMING: usize = 4;
 
 /// All springs of one body with one pair of constants (k_a, k_b).
 ///
-/// Forces are computed in two passes: a gather pass that computes every spring's force vector
-/// into a scratch array (independent per spring, so the compiler vectorises the square roots and
-/// divisions; an AVX-512 or AVX2 copy is chosen at run time), then a scatter pass that adds them
-/// to the points in spring order. Both copies do the same IEEE operations in the same order, so
-/// the results are bitwise identical whichever copy runs.
+/// Layout. Every spring is given a direction (which end is its "first" point) such that no
+/// point is first in more than K springs, K as small as possible: for a planar network such as
+/// a Delaunay triangulation an orientation with K ≤ 3 exists, and the average m/n ≈ 2.9 is close,
+/// so few slots are empty. Slot k of point p sits at k·N + (p − lo), N the points lo..hi the set
+/// touches; an empty slot is a spring of rest length 0 from p to itself, whose force is exactly
+/// zero.
+///
+/// Forces are computed in two passes, both over consecutive points and vectorised by the
+/// compiler (an AVX-512 or AVX2 copy is chosen at run time). The spring pass computes the force
+/// of each of a point's K slots on it, (k_a d + k_b d³)(r_j − r_i)/|r_j − r_i| with
+/// 1/|r_j − r_i| from [`inv_sqrt`], and their sum: the point's own coordinates are contiguous
+/// loads, only the second points' are gathered. The point pass subtracts from that sum the
+/// [`INCOMING`] slots whose second point it is (padded with a zero slot; beyond four, their sum
+/// is formed first), and hands the total to a visitor at once, which the integrator uses to fuse
+/// the kick: no scatter, no pass that only adds. Every copy does the same IEEE operations in the
+/// same order, so the results are bitwise identical whichever runs.
 #[derive(Clone, Debug)]
 pub struct SpringSet {
+    /// First and second point of each spring, in the order given to [`SpringSet::new`].
     pub i: Vec<u32>,
     pub j: Vec<u32>,
+    /// Rest length of each spring (R).
     pub rest: Vec<f64>,
     /// Linear constant k_a (m c²/R²).
     pub ka: f64,
@@ -43,8 +93,109 @@ pub struct SpringSet {
     pub kb: f64,
     /// Number of points the indices refer to.
     n_points: usize,
+    /// The springs touch points lo..hi only (lo = hi without springs).
+    lo: usize,
+    hi: usize,
+    /// Slots per point, K.
+    slots: usize,
+    /// Second point and rest length of every slot (K·N of each).
+    slot_j: Vec<u32>,
+    slot_rest: Vec<f64>,
+    /// Force of every slot on its first point (K·N), then a zero, then the overflow sums.
     gx: Vec<f64>,
     gy: Vec<f64>,
+    /// Sum of each point's own slots (N).
+    own_x: Vec<f64>,
+    own_y: Vec<f64>,
+    /// Incoming slot t of point q at t·N + q (into gx, gy; the zero slot where there is none).
+    incoming: Vec<u32>,
+    /// Overflow sums: for each, the position it is written to and its incoming slots.
+    overflow_at: Vec<u32>,
+    overflow_start: Vec<u32>,
+    overflow_slots: Vec<u32>,
+}
+
+/// Directions of the springs `pairs` among points lo..hi: true where a spring's second point is
+/// to be its first. Minimises K, the largest number of springs that a point is first in.
+///
+/// Greedy start (each spring from the end that is first in fewer so far), then, for the target
+/// T = ⌈m/n⌉ (no orientation does better), every point first in more than T springs hands one
+/// on along a directed path to a point first in fewer than T. Where no such path exists, the
+/// points reachable from there hold more than T springs each on average, so no orientation
+/// reaches T (Hakimi, 1965): T grows by one. A planar network ends at T ≤ 3.
+fn orient(pairs: &[[u32; 2]], lo: usize, hi: usize) -> Vec<bool> {
+    let n = hi - lo;
+    let mut flip = vec![false; pairs.len()];
+    if n == 0 {
+        return flip;
+    }
+    let mut touching: Vec<Vec<u32>> = vec![Vec::new(); n];
+    let mut out = vec![0usize; n];
+    for (s, &[a, b]) in pairs.iter().enumerate() {
+        let (a, b) = (a as usize - lo, b as usize - lo);
+        touching[a].push(s as u32);
+        touching[b].push(s as u32);
+        flip[s] = out[b] < out[a];
+        out[if flip[s] { b } else { a }] += 1;
+    }
+    let first = |s: usize, flip: &[bool]| {
+        let [a, b] = pairs[s];
+        let (a, b) = (a as usize - lo, b as usize - lo);
+        if flip[s] {
+            (b, a)
+        } else {
+            (a, b)
+        }
+    };
+    let mut target = pairs.len().div_ceil(n);
+    let mut parent: Vec<u32> = vec![u32::MAX; n];
+    let mut seen: Vec<usize> = vec![0; n];
+    let mut queue = Vec::with_capacity(n);
+    let mut round = 0;
+    let mut v = 0;
+    while v < n {
+        if out[v] <= target {
+            v += 1;
+            continue;
+        }
+        // Breadth-first search along springs directed away from v for a point below target.
+        round += 1;
+        queue.clear();
+        queue.push(v);
+        seen[v] = round;
+        let mut found = None;
+        let mut head = 0;
+        'search: while head < queue.len() {
+            let u = queue[head];
+            head += 1;
+            for &s in &touching[u] {
+                let (a, b) = first(s as usize, &flip);
+                if a != u || seen[b] == round {
+                    continue;
+                }
+                seen[b] = round;
+                parent[b] = s;
+                if out[b] < target {
+                    found = Some(b);
+                    break 'search;
+                }
+                queue.push(b);
+            }
+        }
+        match found {
+            Some(mut w) => {
+                out[w] += 1;
+                out[v] -= 1;
+                while w != v {
+                    let s = parent[w] as usize;
+                    w = first(s, &flip).0;
+                    flip[s] = !flip[s];
+                }
+            }
+            None => target += 1,
+        }
+    }
+    flip
 }
 
 impl SpringSet {
@@ -55,23 +206,73 @@ impl SpringSet {
         assert!(pairs
             .iter()
             .all(|p| (p[0] as usize) < n_points && (p[1] as usize) < n_points));
-        // Interleave four quarters of the (sorted) list so that consecutive springs rarely share
-        // a point: the scatter pass then has no chain of dependent read-modify-writes.
-        let m = pairs.len();
-        let q = m.div_ceil(INTERLEAVE);
-        let order: Vec<usize> = (0..q)
-            .flat_map(|k| (0..INTERLEAVE).map(move |w| w * q + k))
-            .filter(|&s| s < m)
-            .collect();
+        let lo = pairs.iter().flatten().min().map_or(0, |&p| p as usize);
+        let hi = pairs.iter().flatten().max().map_or(0, |&p| p as usize + 1);
+        let n = hi - lo;
+        let flip = orient(pairs, lo, hi);
+        // Out-lists (springs whose first point it is, by spring index) and in-lists.
+        let mut outs: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for (s, &[a, b]) in pairs.iter().enumerate() {
+            let first = if flip[s] { b } else { a };
+            outs[first as usize - lo].push(s);
+        }
+        let slots = outs.iter().map(Vec::len).max().unwrap_or(0);
+        assert!((slots + 2) * n < u32::MAX as usize);
+        let mut slot_j: Vec<u32> = (0..slots).flat_map(|_| lo as u32..hi as u32).collect();
+        let mut slot_rest = vec![0.0; slots * n];
+        let mut ins: Vec<Vec<u32>> = vec![Vec::new(); n];
+        for (q, list) in outs.iter().enumerate() {
+            for (k, &s) in list.iter().enumerate() {
+                let [a, b] = pairs[s];
+                let second = if flip[s] { a } else { b };
+                let at = k * n + q;
+                slot_j[at] = second;
+                slot_rest[at] = rest[s];
+                ins[second as usize - lo].push(at as u32);
+            }
+        }
+        let zero = (slots * n) as u32;
+        let mut incoming = vec![zero; INCOMING * n];
+        let (mut overflow_at, mut overflow_start, mut overflow_slots) =
+            (Vec::new(), vec![0], Vec::new());
+        for (q, l) in ins.iter_mut().enumerate() {
+            l.sort_unstable();
+            if l.len() <= INCOMING {
+                for (t, &at) in l.iter().enumerate() {
+                    incoming[t * n + q] = at;
+                }
+            } else {
+                for (t, &at) in l[..INCOMING - 1].iter().enumerate() {
+                    incoming[t * n + q] = at;
+                }
+                let at = zero + 1 + overflow_at.len() as u32;
+                incoming[(INCOMING - 1) * n + q] = at;
+                overflow_at.push(at);
+                overflow_slots.extend_from_slice(&l[INCOMING - 1..]);
+                overflow_start.push(overflow_slots.len() as u32);
+            }
+        }
+        let g_len = slots * n + 1 + overflow_at.len();
         Self {
-            i: order.iter().map(|&s| pairs[s][0]).collect(),
-            j: order.iter().map(|&s| pairs[s][1]).collect(),
-            rest: order.iter().map(|&s| rest[s]).collect(),
+            i: pairs.iter().map(|p| p[0]).collect(),
+            j: pairs.iter().map(|p| p[1]).collect(),
+            rest: rest.to_vec(),
             ka,
             kb,
             n_points,
-            gx: vec![0.0; pairs.len()],
-            gy: vec![0.0; pairs.len()],
+            lo,
+            hi,
+            slots,
+            slot_j,
+            slot_rest,
+            gx: vec![0.0; g_len],
+            gy: vec![0.0; g_len],
+            own_x: vec![0.0; n],
+            own_y: vec![0.0; n],
+            incoming,
+            overflow_at,
+            overflow_start,
+            overflow_slots,
         }
     }
 
@@ -83,9 +284,25 @@ impl SpringSet {
         self.rest.is_empty()
     }
 
-    /// Every spring as (i, j, rest length).
+    /// Every spring as (i, j, rest length), in the order given to [`SpringSet::new`].
     pub fn springs(&self) -> impl Iterator<Item = (u32, u32, f64)> + '_ {
         (0..self.len()).map(|s| (self.i[s], self.j[s], self.rest[s]))
+    }
+
+    /// The points lo..hi that the springs touch (every point there is visited by
+    /// [`SpringSet::for_each_point`], with a zero sum if it has no spring).
+    pub fn point_range(&self) -> std::ops::Range<usize> {
+        self.lo..self.hi
+    }
+
+    /// Slots per point: the largest number of springs any point is first in.
+    pub fn slots(&self) -> usize {
+        self.slots
+    }
+
+    /// Points with more than [`INCOMING`] incoming springs.
+    pub fn overflow_points(&self) -> usize {
+        self.overflow_at.len()
     }
 
     /// Potential energy Σ k_a x²/2 + k_b x⁴/4 (m c²).
@@ -103,101 +320,276 @@ impl SpringSet {
 
     /// Adds the spring forces to (fx, fy).
     pub fn add_forces(&mut self, x: &[f64], y: &[f64], fx: &mut [f64], fy: &mut [f64]) {
-        let n = self.n_points;
-        assert!(x.len() == n && y.len() == n && fx.len() == n && fy.len() == n);
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::is_x86_feature_detected!("avx512f") {
-                // SAFETY: the CPU has AVX-512F (checked just above).
-                unsafe { self.gather_avx512(x, y) };
-            } else if std::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU has AVX2 (checked just above).
-                unsafe { self.gather_avx2(x, y) };
-            } else {
-                self.gather(x, y);
-            }
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        self.gather(x, y);
-        self.scatter(fx, fy);
+        let r = self.point_range();
+        let (fx, fy) = (&mut fx[r.clone()], &mut fy[r.clone()]);
+        self.evaluate(x, y);
+        self.for_each_point(|p, gx, gy| {
+            fx[p - r.start] += gx;
+            fy[p - r.start] += gy;
+        });
     }
 
     /// [`SpringSet::add_forces`] without the vector copies: the portable reference, which must
     /// give the same bits.
     pub fn add_forces_portable(&mut self, x: &[f64], y: &[f64], fx: &mut [f64], fy: &mut [f64]) {
-        let n = self.n_points;
-        assert!(x.len() == n && y.len() == n && fx.len() == n && fy.len() == n);
-        self.gather(x, y);
-        self.scatter(fx, fy);
+        let r = self.point_range();
+        let (fx, fy) = (&mut fx[r.clone()], &mut fy[r.clone()]);
+        self.check_positions(x, y);
+        self.spring_pass(x, y);
+        self.point_pass(&mut |p, gx, gy| {
+            fx[p - r.start] += gx;
+            fy[p - r.start] += gy;
+        });
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f")]
-    unsafe fn gather_avx512(&mut self, x: &[f64], y: &[f64]) {
-        self.gather(x, y)
+    fn check_positions(&self, x: &[f64], y: &[f64]) {
+        assert!(x.len() == self.n_points && y.len() == self.n_points);
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn gather_avx2(&mut self, x: &[f64], y: &[f64]) {
-        self.gather(x, y)
-    }
-
-    /// Force on point i of every spring, (k_a d + k_b d³)(r_j - r_i)/|r_j - r_i|, into (gx, gy).
-    #[inline(always)]
-    fn gather(&mut self, x: &[f64], y: &[f64]) {
-        let (ka, kb) = (self.ka, self.kb);
-        let m = self.i.len();
-        let (si, sj, rest) = (&self.i[..m], &self.j[..m], &self.rest[..m]);
-        let (gx, gy) = (&mut self.gx[..m], &mut self.gy[..m]);
-        for s in 0..m {
-            let (i, j) = (si[s] as usize, sj[s] as usize);
-            // SAFETY: every index is below `n_points` (checked in `new`) and the position arrays
-            // have that length (asserted in `add_forces`).
-            let (dx, dy) = unsafe {
-                (
-                    *x.get_unchecked(j) - *x.get_unchecked(i),
-                    *y.get_unchecked(j) - *y.get_unchecked(i),
-                )
-            };
-            let r = (dx * dx + dy * dy).sqrt();
-            let d = r - rest[s];
-            let f = (ka + kb * d * d) * d / r;
-            gx[s] = f * dx;
-            gy[s] = f * dy;
+    /// The spring pass at positions (x, y): every slot's force, for
+    /// [`SpringSet::for_each_point`].
+    pub fn evaluate(&mut self, x: &[f64], y: &[f64]) {
+        self.check_positions(x, y);
+        match kernel() {
+            // SAFETY: `kernel` found the CPU features these copies are compiled for.
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512 => unsafe { self.spring_pass_avx512(x, y) },
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2 => unsafe { self.spring_pass_avx2(x, y) },
+            _ => self.spring_pass(x, y),
         }
     }
 
-    /// Adds each spring's force to its two end points, in spring order.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,fma")]
+    unsafe fn spring_pass_avx512(&mut self, x: &[f64], y: &[f64]) {
+        self.spring_pass(x, y)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn spring_pass_avx2(&mut self, x: &[f64], y: &[f64]) {
+        self.spring_pass(x, y)
+    }
+
     #[inline(always)]
-    fn scatter(&self, fx: &mut [f64], fy: &mut [f64]) {
-        let m = self.i.len();
-        let (si, sj, gx, gy) = (&self.i[..m], &self.j[..m], &self.gx[..m], &self.gy[..m]);
-        for s in 0..m {
-            let (i, j) = (si[s] as usize, sj[s] as usize);
-            // SAFETY: as in `gather`; the force arrays have length `n_points` too.
-            unsafe {
-                *fx.get_unchecked_mut(i) += gx[s];
-                *fy.get_unchecked_mut(i) += gy[s];
-                *fx.get_unchecked_mut(j) -= gx[s];
-                *fy.get_unchecked_mut(j) -= gy[s];
+    fn spring_pass(&mut self, x: &[f64], y: &[f64]) {
+        match self.slots {
+            3 => self.spring_pass_k::<3>(x, y),
+            _ => self.spring_pass_any(x, y),
+        }
+        // The overflow sums, in incoming order.
+        let (gx, gy) = (&mut self.gx[..], &mut self.gy[..]);
+        for (o, &at) in self.overflow_at.iter().enumerate() {
+            let list = &self.overflow_slots
+                [self.overflow_start[o] as usize..self.overflow_start[o + 1] as usize];
+            let (mut sx, mut sy) = (gx[list[0] as usize], gy[list[0] as usize]);
+            for &t in &list[1..] {
+                sx += gx[t as usize];
+                sy += gy[t as usize];
             }
+            gx[at as usize] = sx;
+            gy[at as usize] = sy;
+        }
+    }
+
+    /// Force of one spring on its first point, (k_a d + k_b d³)(dx, dy)/r with d = r − l and r
+    /// as [`spring_length`] computes it, so that d is exactly 0 at rest.
+    #[inline(always)]
+    fn spring_force(ka: f64, kb: f64, dx: f64, dy: f64, rest: f64) -> (f64, f64) {
+        let r2 = dx.mul_add(dx, dy * dy);
+        let inv_r = inv_sqrt(r2);
+        let d = r2 * inv_r - rest;
+        let f = kb.mul_add(d * d, ka) * d * inv_r;
+        (f * dx, f * dy)
+    }
+
+    /// The spring pass for K slots: all of a point's slots and their sum in one sweep.
+    #[inline(always)]
+    fn spring_pass_k<const K: usize>(&mut self, x: &[f64], y: &[f64]) {
+        let (ka, kb) = (self.ka, self.kb);
+        let (lo, n) = (self.lo, self.hi - self.lo);
+        let (xi, yi) = (&x[lo..lo + n], &y[lo..lo + n]);
+        let sj: [&[u32]; K] = std::array::from_fn(|k| &self.slot_j[k * n..(k + 1) * n]);
+        let rest: [&[f64]; K] = std::array::from_fn(|k| &self.slot_rest[k * n..(k + 1) * n]);
+        let (gx, gy) = (&mut self.gx[..K * n], &mut self.gy[..K * n]);
+        let (own_x, own_y) = (&mut self.own_x[..n], &mut self.own_y[..n]);
+        for q in 0..n {
+            let (mut sx, mut sy) = (0.0, 0.0);
+            for k in 0..K {
+                let j = sj[k][q] as usize;
+                // SAFETY: every second point is below `n_points` (checked in `new`) and the
+                // position arrays have that length (checked by the callers).
+                let (dx, dy) =
+                    unsafe { (*x.get_unchecked(j) - xi[q], *y.get_unchecked(j) - yi[q]) };
+                let (fx, fy) = Self::spring_force(ka, kb, dx, dy, rest[k][q]);
+                // SAFETY: k·N + q < K·N.
+                unsafe {
+                    *gx.get_unchecked_mut(k * n + q) = fx;
+                    *gy.get_unchecked_mut(k * n + q) = fy;
+                }
+                if k == 0 {
+                    (sx, sy) = (fx, fy);
+                } else {
+                    sx += fx;
+                    sy += fy;
+                }
+            }
+            own_x[q] = sx;
+            own_y[q] = sy;
+        }
+    }
+
+    /// The spring pass for any K, slot by slot, with the same operations in the same order.
+    #[inline(always)]
+    fn spring_pass_any(&mut self, x: &[f64], y: &[f64]) {
+        let (ka, kb) = (self.ka, self.kb);
+        let (lo, n) = (self.lo, self.hi - self.lo);
+        let (xi, yi) = (&x[lo..lo + n], &y[lo..lo + n]);
+        for k in 0..self.slots {
+            for q in 0..n {
+                let at = k * n + q;
+                let j = self.slot_j[at] as usize;
+                let (dx, dy) = (x[j] - xi[q], y[j] - yi[q]);
+                let (fx, fy) = Self::spring_force(ka, kb, dx, dy, self.slot_rest[at]);
+                self.gx[at] = fx;
+                self.gy[at] = fy;
+                if k == 0 {
+                    (self.own_x[q], self.own_y[q]) = (fx, fy);
+                } else {
+                    self.own_x[q] += fx;
+                    self.own_y[q] += fy;
+                }
+            }
+        }
+        if self.slots == 0 {
+            self.own_x.iter_mut().for_each(|v| *v = 0.0);
+            self.own_y.iter_mut().for_each(|v| *v = 0.0);
+        }
+    }
+
+    /// The point pass: calls `visit(p, fx, fy)` once for every point p in
+    /// [`SpringSet::point_range`], in order, with the sum of its springs' forces from the last
+    /// [`SpringSet::evaluate`]: its own slots' sum minus its incoming slots, in a fixed order.
+    /// The visitor is compiled into the vector copy of the pass, so a simple one (a kick, a
+    /// drift) vectorises with it.
+    #[inline(always)]
+    pub fn for_each_point(&self, mut visit: impl FnMut(usize, f64, f64)) {
+        match kernel() {
+            // SAFETY: `kernel` found the CPU features these copies are compiled for.
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512 => unsafe { self.point_pass_avx512(&mut visit) },
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2 => unsafe { self.point_pass_avx2(&mut visit) },
+            _ => self.point_pass(&mut visit),
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,fma")]
+    unsafe fn point_pass_avx512(&self, visit: &mut impl FnMut(usize, f64, f64)) {
+        self.point_pass(visit)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn point_pass_avx2(&self, visit: &mut impl FnMut(usize, f64, f64)) {
+        self.point_pass(visit)
+    }
+
+    #[inline(always)]
+    fn point_pass(&self, visit: &mut impl FnMut(usize, f64, f64)) {
+        let (lo, n) = (self.lo, self.hi - self.lo);
+        let (gx, gy) = (&self.gx[..], &self.gy[..]);
+        let (own_x, own_y) = (&self.own_x[..n], &self.own_y[..n]);
+        let inc: [&[u32]; INCOMING] = std::array::from_fn(|t| &self.incoming[t * n..(t + 1) * n]);
+        for q in 0..n {
+            let (mut sx, mut sy) = (own_x[q], own_y[q]);
+            for list in &inc {
+                let at = list[q] as usize;
+                // SAFETY: every incoming position is below the length of gx and gy (built in
+                // `new`).
+                unsafe {
+                    sx -= *gx.get_unchecked(at);
+                    sy -= *gy.get_unchecked(at);
+                }
+            }
+            visit(lo + q, sx, sy);
         }
     }
 }
 
-/// Which copy of the spring kernel [`SpringSet::add_forces`] runs on this processor: "avx512",
-/// "avx2" or "portable" (all give the same bits).
-pub fn kernel_name() -> &'static str {
+/// The copies of the kernel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kernel {
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+    Portable,
+}
+
+/// A copy chosen by [`use_kernel`]: 0 none (the fastest), 1 portable, 2 AVX2, 3 AVX-512.
+static KERNEL_CHOICE: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(0);
+
+/// Makes every later force evaluation of this process run one copy of the kernel: "portable",
+/// "avx2" or "avx512", or `None` for the fastest this CPU runs (the default). Returns false,
+/// changing nothing, for a copy this CPU cannot run or an unknown name. For the tests that check
+/// that every copy gives the same bits; it never changes a result.
+pub fn use_kernel(name: Option<&str>) -> bool {
+    let (code, runs) = match name {
+        None => (0, true),
+        Some("portable") => (1, true),
+        #[cfg(target_arch = "x86_64")]
+        Some("avx2") => (
+            2,
+            std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma"),
+        ),
+        #[cfg(target_arch = "x86_64")]
+        Some("avx512") => (
+            3,
+            std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("fma"),
+        ),
+        Some(_) => (0, false),
+    };
+    if runs {
+        KERNEL_CHOICE.store(code, std::sync::atomic::Ordering::Relaxed);
+    }
+    runs
+}
+
+/// The copy [`use_kernel`] chose, else the fastest this CPU runs.
+#[inline]
+fn kernel() -> Kernel {
+    match KERNEL_CHOICE.load(std::sync::atomic::Ordering::Relaxed) {
+        1 => return Kernel::Portable,
+        #[cfg(target_arch = "x86_64")]
+        2 => return Kernel::Avx2,
+        #[cfg(target_arch = "x86_64")]
+        3 => return Kernel::Avx512,
+        _ => {}
+    }
     #[cfg(target_arch = "x86_64")]
     {
-        if std::is_x86_feature_detected!("avx512f") {
-            return "avx512";
-        } else if std::is_x86_feature_detected!("avx2") {
-            return "avx2";
+        if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("fma") {
+            return Kernel::Avx512;
+        } else if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            return Kernel::Avx2;
         }
     }
-    "portable"
+    Kernel::Portable
+}
+
+/// Which copy of the spring kernel runs on this processor: "avx512", "avx2" or "portable"
+/// (all give the same bits).
+pub fn kernel_name() -> &'static str {
+    match kernel() {
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx512 => "avx512",
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx2 => "avx2",
+        Kernel::Portable => "portable",
+    }
 }
 
 /// Foot of the perpendicular from point p onto segment (a, b): its position s ∈ [0, 1] along the
@@ -252,6 +644,12 @@ pub struct Contact {
     bin_start: Vec<u32>,
     bin_items: Vec<u32>,
     bin_count: Vec<u32>,
+    /// Contact forces of the last [`Contact::evaluate`], one per point of the system: zero but at
+    /// the disk's contact points and the wall's surface points.
+    force_x: Vec<f64>,
+    force_y: Vec<f64>,
+    /// Whether the force buffers may hold non-zero values.
+    force_dirty: bool,
 }
 
 /// What one contact evaluation found.
@@ -302,6 +700,9 @@ impl Contact {
             bin_start: vec![0; n_bins + 1],
             bin_items: Vec::with_capacity(4 * segments + 16),
             bin_count: vec![0; n_bins],
+            force_x: Vec::new(),
+            force_y: Vec::new(),
+            force_dirty: false,
         }
     }
 
@@ -311,6 +712,37 @@ impl Contact {
     pub fn contact_law(&self, l: f64) -> (f64, f64) {
         let u = self.strength * (-self.decay * l).exp();
         (u, -self.decay * u)
+    }
+
+    /// Evaluates the contact forces at (x, y) into the contact's own buffers, read with
+    /// [`Contact::forces`]: the same forces that [`Contact::add_forces`] adds, summed onto zero.
+    pub fn evaluate(&mut self, x: &[f64], y: &[f64]) -> ContactStats {
+        let n = x.len();
+        if self.force_x.len() != n {
+            self.force_x = vec![0.0; n];
+            self.force_y = vec![0.0; n];
+            self.force_dirty = false;
+        }
+        if self.force_dirty {
+            for &k in self.disk_points.iter().chain(&self.wall_surface) {
+                self.force_x[k as usize] = 0.0;
+                self.force_y[k as usize] = 0.0;
+            }
+        }
+        let (mut fx, mut fy) = (
+            std::mem::take(&mut self.force_x),
+            std::mem::take(&mut self.force_y),
+        );
+        let stats = self.add_forces(x, y, &mut fx, &mut fy);
+        (self.force_x, self.force_y) = (fx, fy);
+        self.force_dirty = stats.points_in_contact > 0;
+        stats
+    }
+
+    /// The contact forces of the last [`Contact::evaluate`] on every point (empty before the
+    /// first).
+    pub fn forces(&self) -> (&[f64], &[f64]) {
+        (&self.force_x, &self.force_y)
     }
 
     fn bin_of(&self, x: f64) -> usize {

@@ -310,7 +310,7 @@ fn run_prepared<O: Observer + ?Sized>(
     started: Instant,
     observer: &mut O,
 ) -> Result<(ImpactOutcome, Option<Snapshot>), ImpactError> {
-    let scheme = Scheme::new(params.integrator);
+    let scheme = Scheme::for_params(params);
     let dt = params.time_step;
     let cutoff = sys.contact.cutoff;
     let half_width = params.wall_width / 2.0;

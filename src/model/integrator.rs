@@ -6,10 +6,12 @@
 //! and ending with a kick,
 //! so the last force evaluation of a step is reused by the next ("first same as last"); PEFRL
 //! keeps its published position form. Forest–Ruth costs 3 evaluations a step, PEFRL 4 and
-//! velocity Verlet 1.
+//! velocity Verlet 1. `respa-forest-ruth` is the Forest–Ruth sequence with the wall's springs
+//! in its kicks and, in place of each drift, M velocity-Verlet steps of the disk's springs and
+//! the contact (multiple time stepping; [`IntegratorKind::RespaForestRuth`]).
 //! Fixed points (inverse mass 0, velocity 0) never move.
 
-use crate::model::params::IntegratorKind;
+use crate::model::params::{IntegratorKind, ModelParams, DEFAULT_RESPA_SUBSTEPS};
 use crate::model::system::System;
 
 /// One substep of a splitting scheme.
@@ -26,6 +28,8 @@ pub enum Op {
 pub struct Scheme {
     pub kind: IntegratorKind,
     pub ops: Vec<Op>,
+    /// Inner steps per drift of `respa-forest-ruth` (1 for the other schemes).
+    pub substeps: usize,
 }
 
 /// θ = 1/(2 - 2^{1/3}) of the triple jump.
@@ -34,11 +38,23 @@ pub fn triple_jump_theta() -> f64 {
 }
 
 impl Scheme {
+    /// The scheme of `kind`; `respa-forest-ruth` with [`DEFAULT_RESPA_SUBSTEPS`] inner steps.
     pub fn new(kind: IntegratorKind) -> Self {
+        Self::with_substeps(kind, DEFAULT_RESPA_SUBSTEPS)
+    }
+
+    /// The scheme that `params` names, with its `respa_substeps`.
+    pub fn for_params(params: &ModelParams) -> Self {
+        Self::with_substeps(params.integrator, params.respa_substeps)
+    }
+
+    /// The scheme of `kind`, `substeps` inner steps per drift for `respa-forest-ruth` (ignored
+    /// by the others).
+    pub fn with_substeps(kind: IntegratorKind, substeps: usize) -> Self {
         use Op::{Drift as D, Kick as K};
         let ops = match kind {
             IntegratorKind::Verlet => vec![K(0.5), D(1.0), K(0.5)],
-            IntegratorKind::ForestRuth => {
+            IntegratorKind::ForestRuth | IntegratorKind::RespaForestRuth => {
                 let t = triple_jump_theta();
                 vec![
                     K(t / 2.0),
@@ -69,36 +85,71 @@ impl Scheme {
                 ]
             }
         };
-        Self { kind, ops }
+        let substeps = match kind {
+            IntegratorKind::RespaForestRuth => substeps.max(1),
+            _ => 1,
+        };
+        Self {
+            kind,
+            ops,
+            substeps,
+        }
     }
 
-    /// Force evaluations per step once the first-same-as-last force is reused.
+    /// Force evaluations per step once the first-same-as-last force is reused (for
+    /// `respa-forest-ruth`: evaluations of the fast part, 3M; the wall's springs are evaluated
+    /// [`Scheme::slow_evaluations_per_step`] times).
     pub fn evaluations_per_step(&self) -> usize {
+        match self.kind {
+            IntegratorKind::RespaForestRuth => self.drifts() * self.substeps,
+            _ => self.slow_evaluations_per_step(),
+        }
+    }
+
+    /// Evaluations of the wall's springs per step: every evaluation for the single-step
+    /// schemes, one per drift for `respa-forest-ruth`.
+    pub fn slow_evaluations_per_step(&self) -> usize {
         let kicks = self.ops.iter().filter(|o| matches!(o, Op::Kick(_))).count();
         let reused = matches!(self.ops.first(), Some(Op::Kick(_)))
             && matches!(self.ops.last(), Some(Op::Kick(_)));
         kicks - usize::from(reused)
     }
 
+    fn drifts(&self) -> usize {
+        self.ops
+            .iter()
+            .filter(|o| matches!(o, Op::Drift(_)))
+            .count()
+    }
+
     /// Advances `sys` by one step Δτ.
     pub fn step(&self, sys: &mut System, dt: f64) {
+        if self.kind == IntegratorKind::RespaForestRuth {
+            return self.respa_step(sys, dt);
+        }
+        if sys.split_forces {
+            sys.forces_current = false;
+        }
         let mut k = 0;
         while k < self.ops.len() {
             match (self.ops[k], self.ops.get(k + 1)) {
-                // A kick followed by a drift is done in one pass over the points: the same
-                // arithmetic, one sweep of memory fewer.
+                // A kick followed by a drift is done in one pass over the points, and when the
+                // forces are stale, in the same pass as the force sums: the same arithmetic, two
+                // sweeps of memory fewer.
                 (Op::Kick(c), Some(&Op::Drift(d))) => {
-                    if !sys.forces_current {
-                        sys.compute_forces();
+                    if sys.forces_current {
+                        kick_drift(sys, c * dt, d * dt);
+                    } else {
+                        sys.compute_forces_and_kick(c * dt, Some(d * dt));
                     }
-                    kick_drift(sys, c * dt, d * dt);
                     k += 2;
                 }
                 (Op::Kick(c), _) => {
-                    if !sys.forces_current {
-                        sys.compute_forces();
+                    if sys.forces_current {
+                        kick(sys, c * dt);
+                    } else {
+                        sys.compute_forces_and_kick(c * dt, None);
                     }
-                    kick(sys, c * dt);
                     k += 1;
                 }
                 (Op::Drift(d), _) => {
@@ -107,6 +158,50 @@ impl Scheme {
                 }
             }
         }
+    }
+}
+
+impl Scheme {
+    /// One outer step of `respa-forest-ruth`: each kick of the sequence applies the wall's
+    /// springs (v += c Δτ F_slow/m), each drift d Δτ is M velocity-Verlet steps of d Δτ/M under
+    /// the fast forces. The fast forces of the last inner step and the slow ones of the last
+    /// kick are reused by the next step.
+    fn respa_step(&self, sys: &mut System, dt: f64) {
+        let mut slow_current = sys.forces_current && sys.split_forces;
+        if !slow_current {
+            sys.fast_forces_and_kick(0.0);
+        }
+        let m = self.substeps;
+        for &op in &self.ops {
+            match op {
+                Op::Kick(c) => {
+                    if !slow_current {
+                        sys.slow_forces();
+                        slow_current = true;
+                    }
+                    slow_kick(sys, c * dt);
+                }
+                Op::Drift(d) => {
+                    let h = d * dt / m as f64;
+                    for _ in 0..m {
+                        kick_drift(sys, 0.5 * h, h);
+                        sys.fast_forces_and_kick(0.5 * h);
+                    }
+                    slow_current = false;
+                }
+            }
+        }
+    }
+}
+
+/// v += h F_slow/m with the wall springs' forces of the last [`System::slow_forces`].
+fn slow_kick(sys: &mut System, h: f64) {
+    let n = sys.x.len();
+    let (w, fx, fy) = (&sys.inv_mass[..n], &sys.slow_fx[..n], &sys.slow_fy[..n]);
+    let (vx, vy) = (&mut sys.vx[..n], &mut sys.vy[..n]);
+    for k in 0..n {
+        vx[k] += h * fx[k] * w[k];
+        vy[k] += h * fy[k] * w[k];
     }
 }
 

@@ -512,14 +512,16 @@ fn assemble(
     })
 }
 
-/// Rest lengths from the (roughened) positions, and the count of flipped triangles.
+/// Rest lengths from the (roughened) positions, in the spring kernel's own arithmetic
+/// ([`crate::model::forces::spring_length`]) so that a spring at rest feels exactly no force, and
+/// the count of flipped triangles.
 fn finish(body: &mut Body) {
     body.rest = body
         .springs
         .iter()
         .map(|&[i, j]| {
             let (i, j) = (i as usize, j as usize);
-            ((body.x[j] - body.x[i]).powi(2) + (body.y[j] - body.y[i]).powi(2)).sqrt()
+            crate::model::forces::spring_length(body.x[j] - body.x[i], body.y[j] - body.y[i])
         })
         .collect();
     body.inverted_triangles = body

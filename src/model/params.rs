@@ -178,11 +178,24 @@ pub enum IntegratorKind {
     Pefrl,
     /// Velocity Verlet, second order, 1 evaluation a step.
     Verlet,
+    /// Multiple time stepping (r-RESPA; Tuckerman, Berne & Martyna, J. Chem. Phys. 97, 1990
+    /// (1992)) inside the triple jump: the wall's springs, the slow part (their stiffest mode is
+    /// ≈ 1/10 of the disk's under the default reading), kick on the outer step Δτ with the
+    /// Forest–Ruth coefficients; every Forest–Ruth drift is replaced by
+    /// [`ModelParams::respa_substeps`] velocity-Verlet steps of the fast part (the disk's
+    /// springs and the contact). Each stage is symmetric, so the triple jump keeps it fourth
+    /// order in Δτ; a step costs 3 evaluations of the wall and 3M of disk and contact.
+    RespaForestRuth,
 }
 
 impl IntegratorKind {
     /// Every integrator, in the order the validation tables list them.
-    pub const ALL: [IntegratorKind; 3] = [Self::ForestRuth, Self::Pefrl, Self::Verlet];
+    pub const ALL: [IntegratorKind; 4] = [
+        Self::ForestRuth,
+        Self::Pefrl,
+        Self::Verlet,
+        Self::RespaForestRuth,
+    ];
 
     /// The order p of the scheme: its energy error scales as Δτ^p.
     ///
@@ -193,7 +206,7 @@ impl IntegratorKind {
     /// ```
     pub fn order(self) -> u32 {
         match self {
-            Self::ForestRuth | Self::Pefrl => 4,
+            Self::ForestRuth | Self::Pefrl | Self::RespaForestRuth => 4,
             Self::Verlet => 2,
         }
     }
@@ -237,6 +250,12 @@ pub struct ModelParams {
     /// Time step in R/c (paper: 10⁻³).
     pub time_step: f64,
     pub integrator: IntegratorKind,
+    /// Inner velocity-Verlet steps per Forest–Ruth drift of `respa-forest-ruth` (default 4);
+    /// the other integrators ignore it. With this integrator `time_step` is the outer step, so
+    /// the disk's inner steps are `time_step`/M. Written to run files only when it differs from
+    /// the default, so the identity of runs made before it existed is unchanged.
+    #[serde(skip_serializing_if = "is_default_respa_substeps")]
+    pub respa_substeps: usize,
     /// Largest allowed relative error of the total energy before the run is stopped (default
     /// 10⁻³: the segment-sum contact conserves energy to ~10⁻⁶, set by the jumps V0 e^{-a l_th}
     /// at the cutoff; a run past 10⁻³ has a real integration problem or a blow-up).
@@ -275,12 +294,20 @@ impl Default for ModelParams {
             incidence: Incidence::FixedSpeed,
             time_step: 1e-3,
             integrator: IntegratorKind::ForestRuth,
+            respa_substeps: DEFAULT_RESPA_SUBSTEPS,
             energy_bound: 1e-3,
             check_interval: 50,
             release_gap: 0.02,
             max_time: 200.0,
         }
     }
+}
+
+/// Inner steps per drift of `respa-forest-ruth` unless `respa_substeps` says otherwise.
+pub const DEFAULT_RESPA_SUBSTEPS: usize = 4;
+
+fn is_default_respa_substeps(m: &usize) -> bool {
+    *m == DEFAULT_RESPA_SUBSTEPS
 }
 
 /// The paper's k_a^(w)/k_a^(d) of its main runs. The wall-sound reading fixes the unit with it,
@@ -394,6 +421,13 @@ impl ModelParams {
             ));
         }
         positive("energy_bound", self.energy_bound)?;
+        if self.respa_substeps == 0 || self.respa_substeps > 1000 {
+            return Err(invalid(
+                "respa_substeps",
+                self.respa_substeps,
+                "must be between 1 and 1000 inner steps",
+            ));
+        }
         if self.check_interval == 0 {
             return Err(invalid("check_interval", 0, "must be at least 1 step"));
         }

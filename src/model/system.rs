@@ -28,6 +28,13 @@ pub struct System {
     pub contact: Contact,
     /// Whether (fx, fy) belong to the current positions.
     pub forces_current: bool,
+    /// Whether (fx, fy) hold only the fast part of the forces (disk springs and contact) and
+    /// (slow_fx, slow_fy) the slow part (wall springs), as `respa-forest-ruth` keeps them;
+    /// false when (fx, fy) are the total forces.
+    pub split_forces: bool,
+    /// The wall springs' forces of the last [`System::slow_forces`] (empty until the first).
+    pub slow_fx: Vec<f64>,
+    pub slow_fy: Vec<f64>,
     /// Force evaluations so far.
     pub force_evaluations: u64,
     /// What the last force evaluation found at the contact.
@@ -131,6 +138,9 @@ impl System {
             wall_springs,
             contact,
             forces_current: false,
+            split_forces: false,
+            slow_fx: Vec::new(),
+            slow_fy: Vec::new(),
             force_evaluations: 0,
             last_contact: ContactStats::default(),
         }
@@ -150,19 +160,182 @@ impl System {
         self.disk_springs.len() + self.wall_springs.len()
     }
 
-    /// Evaluates all forces at the current positions into (fx, fy).
+    /// Evaluates all forces at the current positions into (fx, fy): per point, the sum of its
+    /// springs ([`SpringSet::for_each_point`]) plus its contact force.
     pub fn compute_forces(&mut self) {
-        self.fx.iter_mut().for_each(|f| *f = 0.0);
-        self.fy.iter_mut().for_each(|f| *f = 0.0);
-        self.disk_springs
-            .add_forces(&self.x, &self.y, &mut self.fx, &mut self.fy);
-        self.wall_springs
-            .add_forces(&self.x, &self.y, &mut self.fx, &mut self.fy);
-        self.last_contact = self
-            .contact
-            .add_forces(&self.x, &self.y, &mut self.fx, &mut self.fy);
-        self.forces_current = true;
+        self.force_pass::<false, false>(0.0, 0.0);
+    }
+
+    /// [`System::compute_forces`], then the kick v += h_k F/m and, if `h_d` is given, the drift
+    /// r += h_d v, all in the same pass over the points as the spring sums: the same operations
+    /// as the three done one after the other, so the same bits.
+    pub fn compute_forces_and_kick(&mut self, h_k: f64, h_d: Option<f64>) {
+        match h_d {
+            Some(h_d) => self.force_pass::<true, true>(h_k, h_d),
+            None => self.force_pass::<true, false>(h_k, 0.0),
+        }
+    }
+
+    #[inline(always)]
+    fn force_pass<const KICK: bool, const DRIFT: bool>(&mut self, h_k: f64, h_d: f64) {
+        let n = self.x.len();
+        self.disk_springs.evaluate(&self.x, &self.y);
+        self.wall_springs.evaluate(&self.x, &self.y);
+        self.last_contact = self.contact.evaluate(&self.x, &self.y);
+        let System {
+            x,
+            y,
+            vx,
+            vy,
+            fx,
+            fy,
+            inv_mass,
+            disk_springs,
+            wall_springs,
+            contact,
+            ..
+        } = self;
+        let (cx, cy) = contact.forces();
+        let (x, y, vx, vy, fx, fy, inv_mass) = (
+            &mut x[..],
+            &mut y[..],
+            &mut vx[..],
+            &mut vy[..],
+            &mut fx[..],
+            &mut fy[..],
+            &inv_mass[..],
+        );
+        assert!(
+            [&*y, &*vx, &*vy, &*fx, &*fy, inv_mass, cx, cy]
+                .iter()
+                .all(|a| a.len() == n),
+            "the point arrays of a system have one length"
+        );
+        let mut visit = |p: usize, sx: f64, sy: f64| {
+            // SAFETY: p < n (the spring sets' ranges lie in their n_points = n, and the
+            // complement below is in 0..n), and every array here has length n (asserted above).
+            unsafe {
+                let f = sx + *cx.get_unchecked(p);
+                *fx.get_unchecked_mut(p) = f;
+                let g = sy + *cy.get_unchecked(p);
+                *fy.get_unchecked_mut(p) = g;
+                if KICK {
+                    let w = *inv_mass.get_unchecked(p);
+                    *vx.get_unchecked_mut(p) += h_k * f * w;
+                    *vy.get_unchecked_mut(p) += h_k * g * w;
+                }
+                if DRIFT {
+                    *x.get_unchecked_mut(p) += h_d * *vx.get_unchecked(p);
+                    *y.get_unchecked_mut(p) += h_d * *vy.get_unchecked(p);
+                }
+            }
+        };
+        // The sets' point ranges, an empty one placed at the other's start, in order.
+        let (mut a, mut b) = (disk_springs.point_range(), wall_springs.point_range());
+        if a.is_empty() {
+            a = b.start..b.start;
+        } else if b.is_empty() {
+            b = a.end..a.end;
+        }
+        let (a, b) = if a.start <= b.start { (a, b) } else { (b, a) };
+        if a.end <= b.start {
+            // Spring sums where the sets' points lie, the contact alone elsewhere.
+            for p in (0..a.start).chain(a.end..b.start).chain(b.end..n) {
+                visit(p, 0.0, 0.0);
+            }
+            disk_springs.for_each_point(&mut visit);
+            wall_springs.for_each_point(&mut visit);
+        } else {
+            // Overlapping sets (never a system of `new`): both sums onto zero first.
+            fx.iter_mut().for_each(|f| *f = 0.0);
+            fy.iter_mut().for_each(|f| *f = 0.0);
+            for set in [&*disk_springs, &*wall_springs] {
+                set.for_each_point(|p, gx, gy| {
+                    fx[p] += gx;
+                    fy[p] += gy;
+                });
+            }
+            for p in 0..n {
+                fx[p] += cx[p];
+                fy[p] += cy[p];
+                if KICK {
+                    vx[p] += h_k * fx[p] * inv_mass[p];
+                    vy[p] += h_k * fy[p] * inv_mass[p];
+                }
+                if DRIFT {
+                    x[p] += h_d * vx[p];
+                    y[p] += h_d * vy[p];
+                }
+            }
+        }
+        self.forces_current = !DRIFT;
+        self.split_forces = false;
         self.force_evaluations += 1;
+    }
+
+    /// The fast part of the forces for multiple time stepping, into (fx, fy): the disk's spring
+    /// sums plus the contact force on every point (a wall point gets its contact force only),
+    /// followed by the kick v += h F_fast/m in the same pass.
+    pub fn fast_forces_and_kick(&mut self, h: f64) {
+        let n = self.x.len();
+        self.disk_springs.evaluate(&self.x, &self.y);
+        self.last_contact = self.contact.evaluate(&self.x, &self.y);
+        let System {
+            vx,
+            vy,
+            fx,
+            fy,
+            inv_mass,
+            disk_springs,
+            contact,
+            ..
+        } = self;
+        let (cx, cy) = contact.forces();
+        let (vx, vy, fx, fy, inv_mass) = (
+            &mut vx[..n],
+            &mut vy[..n],
+            &mut fx[..n],
+            &mut fy[..n],
+            &inv_mass[..n],
+        );
+        let (cx, cy) = (&cx[..n], &cy[..n]);
+        let mut visit = |p: usize, sx: f64, sy: f64| {
+            let f = sx + cx[p];
+            let g = sy + cy[p];
+            fx[p] = f;
+            fy[p] = g;
+            vx[p] += h * f * inv_mass[p];
+            vy[p] += h * g * inv_mass[p];
+        };
+        let r = disk_springs.point_range();
+        for p in (0..r.start).chain(r.end.max(r.start)..n) {
+            visit(p, 0.0, 0.0);
+        }
+        disk_springs.for_each_point(&mut visit);
+        self.forces_current = true;
+        self.split_forces = true;
+        self.force_evaluations += 1;
+    }
+
+    /// The slow part of the forces for multiple time stepping, into (slow_fx, slow_fy): the
+    /// wall's spring sums, zero on every other point.
+    pub fn slow_forces(&mut self) {
+        let n = self.x.len();
+        if self.slow_fx.len() != n {
+            self.slow_fx = vec![0.0; n];
+            self.slow_fy = vec![0.0; n];
+        }
+        self.wall_springs.evaluate(&self.x, &self.y);
+        let r = self.wall_springs.point_range();
+        let (sx, sy) = (&mut self.slow_fx[..n], &mut self.slow_fy[..n]);
+        for p in (0..r.start).chain(r.end.max(r.start)..n) {
+            sx[p] = 0.0;
+            sy[p] = 0.0;
+        }
+        self.wall_springs.for_each_point(|p, gx, gy| {
+            sx[p] = gx;
+            sy[p] = gy;
+        });
     }
 
     /// The parts of the total energy at the current state.

@@ -74,6 +74,9 @@ pub fn free_disk_system(lattice: &Lattice, params: &ModelParams) -> System {
         wall_springs: no_wall,
         contact,
         forces_current: false,
+        split_forces: false,
+        slow_fx: Vec::new(),
+        slow_fy: Vec::new(),
         force_evaluations: 0,
         last_contact: Default::default(),
     }
@@ -354,7 +357,7 @@ pub fn impact_energy(
 ) -> Result<ImpactEnergy, ImpactError> {
     let (lattice, mut sys) = prepare(params, psi1, seed)?;
     let omega = disk_omega_max(&lattice, params);
-    let scheme = Scheme::new(params.integrator);
+    let scheme = Scheme::for_params(params);
     let dt = params.time_step;
     let cutoff = sys.contact.cutoff;
     let half = params.wall_width / 2.0;

@@ -11,7 +11,7 @@
 //! `tests/referee.rs`; `validate --full` runs these at paper size.
 
 use crate::model::impact::{run_impact, ImpactError};
-use crate::model::params::{ContactForm, ModelParams};
+use crate::model::params::{ContactForm, IntegratorKind, ModelParams};
 use crate::stats::Stat;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -82,47 +82,59 @@ pub fn dt_convergence(
         .collect()
 }
 
-/// The paired difference (default − nearest-segment) of e and μ at one Ψ1.
+/// The paired difference (reference − other) of e and μ at one Ψ1, on the same lattices.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-pub struct PairedLaws {
+pub struct PairedRuns {
     pub psi1: f64,
-    /// Disks (seeds) that ended normally under both laws.
+    /// Disks (seeds) that ended normally in both runs.
     pub seeds: Vec<u64>,
-    /// Statistics of e_default − e_gradient and of μ_default − μ_gradient over the disks.
+    /// Statistics of e_reference − e_other and of μ_reference − μ_other over the disks.
     pub de: Stat,
     pub dmu: Stat,
-    /// Largest energy error of the nearest-segment runs.
-    pub gradient_energy_error: f64,
-    /// Time step of the nearest-segment runs.
-    pub gradient_time_step: f64,
-    /// Pairs where either law failed (status words).
+    /// e and μ of the reference runs over the same disks: their SE is the sampling error a
+    /// sweep of these disks would quote.
+    #[serde(default)]
+    pub e_reference: Stat,
+    #[serde(default)]
+    pub mu_reference: Stat,
+    /// Largest energy error of the other runs.
+    pub other_energy_error: f64,
+    /// Time step of the other runs.
+    pub other_time_step: f64,
+    /// Wall seconds of the reference and of the other runs, summed over the disks.
+    #[serde(default)]
+    pub seconds: [f64; 2],
+    /// Pairs where either run failed (status words).
     pub failed: Vec<(u64, String)>,
 }
 
-impl PairedLaws {
+impl PairedRuns {
     /// Whether the mean difference of e is within `k` standard errors of zero.
     pub fn e_consistent(&self, k: f64) -> bool {
         self.de.n > 1 && self.de.mean.abs() <= k * self.de.sem()
     }
+
+    /// |mean Δe| and |mean Δμ| in units of the reference's sampling SE of e and of μ.
+    pub fn shift_in_sampling_se(&self) -> (f64, f64) {
+        (
+            self.de.mean.abs() / self.e_reference.sem(),
+            self.dmu.mean.abs() / self.mu_reference.sem(),
+        )
+    }
 }
 
-/// Default contact law (`params`) against [`ContactForm::Gradient`] at Δτ = `gradient_dt` on
-/// the same seeds, at every Ψ1.
-pub fn paired_contact_laws(
-    params: &ModelParams,
+/// `reference` against `other` on the same seeds, at every Ψ1, in parallel over the disks.
+pub fn paired_runs(
+    reference: &ModelParams,
+    other: &ModelParams,
     psi: &[f64],
     seeds: &[u64],
-    gradient_dt: f64,
-) -> Vec<PairedLaws> {
-    let gradient = ModelParams {
-        contact_form: ContactForm::Gradient,
-        ..with_time_step(params, gradient_dt)
-    };
+) -> Vec<PairedRuns> {
     psi.iter()
         .map(|&p| {
             let runs: Vec<_> = seeds
                 .par_iter()
-                .map(|&s| (s, run_impact(params, p, s), run_impact(&gradient, p, s)))
+                .map(|&s| (s, run_impact(reference, p, s), run_impact(other, p, s)))
                 .collect();
             let mut ok = Vec::new();
             let mut failed = Vec::new();
@@ -138,17 +150,67 @@ pub fn paired_contact_laws(
                     }
                 }
             }
-            PairedLaws {
+            PairedRuns {
                 psi1: p,
                 seeds: ok.iter().map(|r| r.0).collect(),
                 de: Stat::of(ok.iter().map(|(_, a, b)| a.e - b.e)),
                 dmu: Stat::of(ok.iter().map(|(_, a, b)| a.mu - b.mu)),
-                gradient_energy_error: ok.iter().map(|r| r.2.energy_error).fold(0.0, f64::max),
-                gradient_time_step: gradient_dt,
+                e_reference: Stat::of(ok.iter().map(|(_, a, _)| a.e)),
+                mu_reference: Stat::of(ok.iter().map(|(_, a, _)| a.mu)),
+                other_energy_error: ok.iter().map(|r| r.2.energy_error).fold(0.0, f64::max),
+                other_time_step: other.time_step,
+                seconds: [
+                    ok.iter().map(|r| r.1.wall_seconds).sum(),
+                    ok.iter().map(|r| r.2.wall_seconds).sum(),
+                ],
                 failed,
             }
         })
         .collect()
+}
+
+/// Default contact law (`params`) against [`ContactForm::Gradient`] at Δτ = `gradient_dt` on
+/// the same seeds, at every Ψ1.
+pub fn paired_contact_laws(
+    params: &ModelParams,
+    psi: &[f64],
+    seeds: &[u64],
+    gradient_dt: f64,
+) -> Vec<PairedRuns> {
+    let gradient = ModelParams {
+        contact_form: ContactForm::Gradient,
+        ..with_time_step(params, gradient_dt)
+    };
+    paired_runs(params, &gradient, psi, seeds)
+}
+
+/// Largest shift of the mean e or μ, in sampling SE of the reference, that lets multiple time
+/// stepping replace the reference integrator (issue 10, item 6).
+pub const RESPA_MAX_SHIFT_SE: f64 = 0.25;
+/// Largest energy error multiple time stepping may show and still replace the reference.
+pub const RESPA_MAX_ENERGY_ERROR: f64 = 1e-5;
+
+/// The multiple-time-step parameters paired with `params`: `respa-forest-ruth` with `substeps`
+/// inner steps at the outer step `substeps` × Δτ, so the disk's inner step stays Δτ.
+pub fn respa_params(params: &ModelParams, substeps: usize) -> ModelParams {
+    ModelParams {
+        integrator: IntegratorKind::RespaForestRuth,
+        respa_substeps: substeps,
+        ..with_time_step(params, params.time_step * substeps as f64)
+    }
+}
+
+/// Whether multiple time stepping passes at every angle: e and μ within
+/// [`RESPA_MAX_SHIFT_SE`] sampling SE and the energy error below [`RESPA_MAX_ENERGY_ERROR`].
+pub fn respa_passes(pairs: &[PairedRuns]) -> bool {
+    !pairs.is_empty()
+        && pairs.iter().all(|p| {
+            let (se, sm) = p.shift_in_sampling_se();
+            p.failed.is_empty()
+                && se < RESPA_MAX_SHIFT_SE
+                && sm < RESPA_MAX_SHIFT_SE
+                && p.other_energy_error < RESPA_MAX_ENERGY_ERROR
+        })
 }
 
 /// The paper-size referee checks of `validate --full`.
@@ -161,6 +223,10 @@ pub struct RefereePlan {
     pub paired_psi: Vec<f64>,
     pub paired_seeds: Vec<u64>,
     pub gradient_time_step: f64,
+    /// Inner steps of the multiple-time-step integrator paired with the default on the paired
+    /// laws' angles and seeds (0: not run).
+    #[serde(default)]
+    pub respa_substeps: usize,
 }
 
 impl RefereePlan {
@@ -174,6 +240,7 @@ impl RefereePlan {
             paired_psi: vec![0.0, 2.0, 4.0, 6.0, 8.0],
             paired_seeds: (1..=10).collect(),
             gradient_time_step: 2.5e-4,
+            respa_substeps: crate::model::params::DEFAULT_RESPA_SUBSTEPS,
         }
     }
 }
@@ -183,7 +250,10 @@ impl RefereePlan {
 pub struct RefereeSection {
     /// (variant, pairs) for the default model (`main`) and `hard-wall`.
     pub dt: Vec<(String, Vec<DtPair>)>,
-    pub paired: Vec<PairedLaws>,
+    pub paired: Vec<PairedRuns>,
+    /// The default integrator against `respa-forest-ruth` (reference − multiple time step).
+    #[serde(default)]
+    pub integrators: Vec<PairedRuns>,
 }
 
 /// Runs the referee checks at the size of `params` (the paper's, in `validate --full`).
@@ -213,7 +283,21 @@ pub fn run_referee(
         &plan.paired_seeds,
         plan.gradient_time_step,
     );
-    Ok(RefereeSection { dt, paired })
+    let integrators = if plan.respa_substeps > 0 {
+        paired_runs(
+            params,
+            &respa_params(params, plan.respa_substeps),
+            &plan.paired_psi,
+            &plan.paired_seeds,
+        )
+    } else {
+        Vec::new()
+    };
+    Ok(RefereeSection {
+        dt,
+        paired,
+        integrators,
+    })
 }
 
 /// The section of `VALIDATION.md`.
@@ -242,7 +326,7 @@ pub fn markdown(r: &RefereeSection) -> String {
         s,
         "\n**Paired contact laws**: default (segment sum) − nearest segment (`gradient`, Δτ = {:.1e}) \
          on the same lattices; mean ± SE over disks.\n\n| Ψ1 | disks | e difference | μ difference | largest energy error, nearest segment | failed |\n|---|---|---|---|---|---|",
-        r.paired.first().map_or(f64::NAN, |p| p.gradient_time_step)
+        r.paired.first().map_or(f64::NAN, |p| p.other_time_step)
     );
     for p in &r.paired {
         let _ = writeln!(
@@ -254,7 +338,7 @@ pub fn markdown(r: &RefereeSection) -> String {
             p.de.sem(),
             p.dmu.mean,
             p.dmu.sem(),
-            p.gradient_energy_error,
+            p.other_energy_error,
             if p.failed.is_empty() {
                 "none".to_string()
             } else {
@@ -262,6 +346,55 @@ pub fn markdown(r: &RefereeSection) -> String {
             }
         );
     }
+    if !r.integrators.is_empty() {
+        s.push_str(&integrators_markdown(&r.integrators));
+    }
     s.push('\n');
+    s
+}
+
+/// The table of the paired integrators: default − `respa-forest-ruth`.
+pub fn integrators_markdown(pairs: &[PairedRuns]) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "\n**Multiple time stepping** (`respa-forest-ruth`, outer Δτ = {:.1e}): the default \
+         integrator − it on the same lattices, mean ± SE over disks, and the shift in units of the \
+         default's sampling SE (it may replace the default only if every shift is below \
+         {RESPA_MAX_SHIFT_SE} and its energy error below {RESPA_MAX_ENERGY_ERROR:.0e}).\n\n\
+         | Ψ1 | disks | e difference | shift/SE(e) | μ difference | shift/SE(μ) | largest energy error | wall time, default/MTS | failed |\n\
+         |---|---|---|---|---|---|---|---|---|",
+        pairs.first().map_or(f64::NAN, |p| p.other_time_step)
+    );
+    for p in pairs {
+        let (se, sm) = p.shift_in_sampling_se();
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:+.1e} ± {:.1e} | {se:.3} | {:+.1e} ± {:.1e} | {sm:.3} | {:.1e} | {:.2} | {} |",
+            p.psi1,
+            p.seeds.len(),
+            p.de.mean,
+            p.de.sem(),
+            p.dmu.mean,
+            p.dmu.sem(),
+            p.other_energy_error,
+            p.seconds[0] / p.seconds[1],
+            if p.failed.is_empty() {
+                "none".to_string()
+            } else {
+                format!("{:?}", p.failed)
+            }
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nVerdict: multiple time stepping {} replace the default integrator by this rule.",
+        if respa_passes(pairs) {
+            "may"
+        } else {
+            "may not"
+        }
+    );
     s
 }
