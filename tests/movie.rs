@@ -1,22 +1,12 @@
 //! The movie of an impact: a GIF of at least 30 frames of the promised size, ending on the final
 //! state; a path that cannot be written gets one sentence that says the write failed.
 
+mod common;
+
+use common::tiny;
 use restitution::model::impact::{run_impact_with, RunOptions};
-use restitution::model::params::{ModelParams, UnitsReading};
 use restitution::plot::movie::{MOVIE_FRAMES, MOVIE_SIZE};
 use restitution::record::{run_recorded, Recording};
-use std::process::Command;
-
-fn tiny() -> ModelParams {
-    ModelParams {
-        disk_points: 40,
-        wall_points: 200,
-        wall_width: 4.0,
-        wall_height: 1.0,
-        reading: UnitsReading::WallSound,
-        ..ModelParams::default()
-    }
-}
 
 #[test]
 fn a_movie_is_a_gif_of_at_least_30_frames() {
@@ -54,16 +44,8 @@ fn a_movie_is_a_gif_of_at_least_30_frames() {
 
 #[test]
 fn an_unwritable_movie_says_the_write_failed() {
-    let out = Command::new(env!("CARGO_BIN_EXE_restitution"))
-        .args(["impact", "--psi", "1", "--movie", "/no/such/dir/m.gif"])
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success());
-    assert!(
-        err.contains("cannot write the movie /no/such/dir/m.gif"),
-        "{err}"
+    common::assert_one_line_failure(
+        &["impact", "--psi", "1", "--movie", "/no/such/dir/m.gif"],
+        "cannot write the movie /no/such/dir/m.gif",
     );
-    assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(!err.contains("panicked"), "{err}");
 }

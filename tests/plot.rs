@@ -1,20 +1,11 @@
 //! Pictures are drawn with the bundled font (no system font needed): the collision picture of a
 //! tiny impact and the figures with a theory curve read from CSV.
 
-use restitution::model::impact::{run_impact_with, RunOptions};
-use restitution::model::params::{ModelParams, UnitsReading};
-use restitution::plot::{collision_picture, read_theory};
+mod common;
 
-fn tiny() -> ModelParams {
-    ModelParams {
-        disk_points: 40,
-        wall_points: 200,
-        wall_width: 4.0,
-        wall_height: 1.0,
-        reading: UnitsReading::WallSound,
-        ..ModelParams::default()
-    }
-}
+use common::tiny;
+use restitution::model::impact::{run_impact_with, RunOptions};
+use restitution::plot::{collision_picture, read_theory};
 
 #[test]
 fn collision_picture_is_a_png_and_an_svg() {

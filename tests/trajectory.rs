@@ -4,29 +4,20 @@
 //! observed run gives the plain run's outcome, and a path that cannot be written gets one
 //! sentence that says the write failed.
 
+mod common;
+
+use common::tiny;
 use restitution::model::impact::{
     prepare, run_impact_observed, run_impact_with, ImpactError, ImpactOutcome, RunOptions,
 };
 use restitution::model::integrator::Scheme;
 use restitution::model::observe::{Frame, Observer};
-use restitution::model::params::{ModelParams, UnitsReading};
+use restitution::model::params::ModelParams;
 use restitution::model::system::System;
 use restitution::record::trajectory::{TrajectoryWriter, PROPERTIES};
 use restitution::record::{run_recorded, Recording};
 use std::collections::HashMap;
 use std::ops::ControlFlow;
-use std::process::Command;
-
-fn tiny() -> ModelParams {
-    ModelParams {
-        disk_points: 40,
-        wall_points: 200,
-        wall_width: 4.0,
-        wall_height: 1.0,
-        reading: UnitsReading::WallSound,
-        ..ModelParams::default()
-    }
-}
 
 /// One frame as read back.
 struct ReadFrame {
@@ -259,17 +250,9 @@ fn a_paper_size_trajectory_has_4800_points_a_frame() {
 
 #[test]
 fn an_unwritable_trajectory_says_the_write_failed() {
-    let out = Command::new(env!("CARGO_BIN_EXE_restitution"))
-        .args(["impact", "--psi", "1", "--trajectory", "/no/such/dir/t.xyz"])
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success());
-    assert!(
-        err.contains("cannot write the trajectory /no/such/dir/t.xyz"),
-        "{err}"
+    let out = common::assert_one_line_failure(
+        &["impact", "--psi", "1", "--trajectory", "/no/such/dir/t.xyz"],
+        "cannot write the trajectory /no/such/dir/t.xyz",
     );
-    assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(!err.contains("panicked"), "{err}");
     assert!(out.stdout.is_empty());
 }

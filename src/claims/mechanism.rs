@@ -280,6 +280,17 @@ pub fn judge_c17(rows: &[AlphaRow], claim: &Claim, rule: &C17Rule) -> ClaimResul
         .iter()
         .filter(|r| significant_sign(r, rule) < 0 && magnitude_agrees(r, rule) == Some(true))
         .count();
+    // Angles where the tilt is smaller than eq. (5) allows by more than its factor, beyond
+    // `sign_se` standard errors: reported, not a verdict of its own.
+    let too_small = j
+        .iter()
+        .filter(|r| {
+            let (Some(p), Some(se)) = (r.eq5_lattice, r.tan_alpha_fit.checked_sem()) else {
+                return false;
+            };
+            r.tan_alpha_fit.mean.abs() + rule.sign_se * se < p.abs() / rule.magnitude_factor
+        })
+        .count();
     let mean_fit = j.iter().map(|r| r.tan_alpha_fit.mean).sum::<f64>() / j.len() as f64;
     let mean_eq5 = j.iter().filter_map(|r| r.eq5_lattice).sum::<f64>() / j.len() as f64;
     let ours = format!(
@@ -319,10 +330,12 @@ pub fn judge_c17(rows: &[AlphaRow], claim: &Claim, rule: &C17Rule) -> ClaimResul
         (
             Verdict::Inconclusive,
             format!(
-                "neither sign is significant ({} SE) at {} of the {} angles",
+                "neither sign is significant ({} SE) at {} of the {} angles; |tan α_fit| lies \
+                 significantly below |eq. (5)|/{} at {too_small} of them",
                 rule.sign_se,
                 rule.angle_fraction,
-                j.len()
+                j.len(),
+                rule.magnitude_factor
             ),
         )
     };

@@ -88,6 +88,9 @@ pub struct SweepPart {
     pub finished: usize,
     pub failed: BTreeMap<String, usize>,
     pub rows: Vec<AngleStats>,
+    /// The version of the program that made the run (its run.json): runs of different versions
+    /// agree in their physics and may differ in the last bits.
+    pub version: String,
 }
 
 /// What `reproduction.json` holds.
@@ -198,6 +201,7 @@ fn part(name: &str, dir: &Path) -> Result<Option<SweepPart>, ReproduceError> {
         preset: name.to_string(),
         dir: dir.display().to_string(),
         points: [spec.params.disk_points, spec.params.wall_points],
+        version: spec.version.clone(),
         disks: spec.disks,
         angles: spec.angles.len(),
         finished: rows.iter().map(|r| r.n).sum::<usize>() + failed.values().sum::<usize>(),
@@ -443,7 +447,7 @@ pub fn markdown(r: &Reproduction) -> String {
     for p in &r.sweeps {
         let _ = writeln!(
             s,
-            "## Sweep `{}` ({}/{} points, {} disks × {} angles; {} of {} impacts finished; failures: {})\n\nRun directory: `{}`.\n",
+            "## Sweep `{}` ({}/{} points, {} disks × {} angles; {} of {} impacts finished; failures: {})\n\nRun directory: `{}`, made by restitution {}.\n",
             p.preset,
             p.points[0],
             p.points[1],
@@ -452,7 +456,8 @@ pub fn markdown(r: &Reproduction) -> String {
             p.finished,
             p.disks * p.angles,
             if p.failed.is_empty() { "none".to_string() } else { format!("{:?}", p.failed) },
-            p.dir
+            p.dir,
+            p.version
         );
         let _ = writeln!(s, "| Ψ1 | n | e (mean ± sd) | μ (mean ± sd) | ⟨|ω|⟩ (c/R) | τc (R/c) | x_c − x_a (R) | max energy error |\n|---|---|---|---|---|---|---|---|");
         for a in &p.rows {

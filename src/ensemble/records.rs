@@ -411,7 +411,9 @@ pub const RESULTS_HEADER: [&str; 41] = [
     "failure_message",
 ];
 
-fn num(v: f64) -> String {
+/// A CSV cell of a number: Rust's shortest round-trip form (the same bits always give the same
+/// text), empty for a non-finite value.
+pub(crate) fn num(v: f64) -> String {
     // Rust's shortest round-trip form: the same bits always give the same text.
     if v.is_finite() {
         format!("{v:?}")
@@ -421,7 +423,7 @@ fn num(v: f64) -> String {
 }
 
 /// An absent measurement is an empty cell.
-fn opt(v: Option<f64>) -> String {
+pub(crate) fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), num)
 }
 

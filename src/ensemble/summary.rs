@@ -12,7 +12,7 @@
 //! [`load`] returns the rows and the per-disk samples (Ψ1, e, μ) that the fitter uses;
 //! `restitution summarize` prints the rows and writes `summary.csv` and `summary.json`.
 
-use crate::ensemble::records::{read_records, ImpactRecord, Observables};
+use crate::ensemble::records::{num, opt as num_opt, read_records, ImpactRecord, Observables};
 use crate::ensemble::spec::RunSpec;
 use crate::ensemble::EnsembleError;
 use crate::stats::Stat;
@@ -225,19 +225,6 @@ pub fn load(dir: &Path) -> Result<EnsembleSummary, EnsembleError> {
     let spec = RunSpec::load(dir)?;
     let records = read_records(dir, &spec)?;
     Ok(summarize_records(&spec, &records.records))
-}
-
-fn num(v: f64) -> String {
-    if v.is_finite() {
-        format!("{v:?}")
-    } else {
-        String::new()
-    }
-}
-
-/// An undefined statistic is an empty cell.
-fn num_opt(v: Option<f64>) -> String {
-    v.map_or(String::new(), num)
 }
 
 /// The rows as CSV: psi1, counts, then mean/sd/sem/n of each observable, then the failures as

@@ -51,24 +51,15 @@ fn ranges(fig: &AlphaFigure) -> ((f64, f64), (f64, f64)) {
 
 fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &AlphaFigure) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    root.fill(&WHITE).map_err(e)?;
     let ((x0, x1), (y0, y1)) = ranges(fig);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(&fig.title, (FAMILY, 20))
-        .margin(16)
-        .x_label_area_size(48)
-        .y_label_area_size(72)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(e)?;
-    chart
-        .configure_mesh()
-        .light_line_style(WHITE.mix(0.0))
-        .x_desc("Ψ1 = tan γ")
-        .y_desc("tan α along the motion")
-        .label_style((FAMILY, 16))
-        .axis_desc_style((FAMILY, 18))
-        .draw()
-        .map_err(e)?;
+    let mut chart = super::psi_chart(
+        &root,
+        &fig.title,
+        "tan α along the motion",
+        72,
+        x0..x1,
+        y0..y1,
+    )?;
     chart
         .draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], BLACK.mix(0.4)))
         .map_err(e)?;

@@ -223,29 +223,51 @@ fn figure_ranges(fig: &Figure) -> ((f64, f64), (f64, f64)) {
     ((x0 - pad_x, x1 + pad_x), (y0, y1 + (y1 - y0) * 0.08))
 }
 
-fn draw_figure<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
-    fig: &Figure,
-) -> Result<(), String> {
+/// The axes of a figure against Ψ1 = tan γ: a white page, the title, margins and label areas
+/// (the y labels `y_area` pixels wide), a mesh without minor lines, the bundled font.
+pub(crate) fn psi_chart<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, Shift>,
+    title: &str,
+    y_label: &str,
+    y_area: u32,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+) -> Result<
+    ChartContext<
+        'a,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    String,
+> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
-    let ((x0, x1), (y0, y1)) = figure_ranges(fig);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(&fig.title, (FAMILY, 20))
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, (FAMILY, 20))
         .margin(16)
         .x_label_area_size(48)
-        .y_label_area_size(64)
-        .build_cartesian_2d(x0..x1, y0..y1)
+        .y_label_area_size(y_area)
+        .build_cartesian_2d(x, y)
         .map_err(e)?;
     chart
         .configure_mesh()
         .light_line_style(WHITE.mix(0.0))
         .x_desc("Ψ1 = tan γ")
-        .y_desc(fig.y_label)
+        .y_desc(y_label)
         .label_style((FAMILY, 16))
         .axis_desc_style((FAMILY, 18))
         .draw()
         .map_err(e)?;
+    Ok(chart)
+}
+
+fn draw_figure<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    fig: &Figure,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let ((x0, x1), (y0, y1)) = figure_ranges(fig);
+    let mut chart = psi_chart(&root, &fig.title, fig.y_label, 64, x0..x1, y0..y1)?;
     if fig.unit_line {
         chart
             .draw_series(DashedLineSeries::new(

@@ -371,7 +371,7 @@ pub fn integrators_markdown(pairs: &[PairedRuns]) -> String {
         let (se, sm) = p.shift_in_sampling_se();
         let _ = writeln!(
             s,
-            "| {} | {} | {:+.1e} ± {:.1e} | {se:.3} | {:+.1e} ± {:.1e} | {sm:.3} | {:.1e} | {:.2} | {} |",
+            "| {} | {} | {:+.1e} ± {:.1e} | {se:.1e} | {:+.1e} ± {:.1e} | {sm:.1e} | {:.1e} | {:.2} | {} |",
             p.psi1,
             p.seeds.len(),
             p.de.mean,
