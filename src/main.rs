@@ -118,6 +118,9 @@ enum Command {
         /// Print one JSON object (moduli, order slopes, verdicts) instead of a summary.
         #[arg(long)]
         json: bool,
+        /// With --full: re-run only the referee's checks and keep the rest of OUT/validation.json.
+        #[arg(long, requires = "full")]
+        referee_only: bool,
         /// Folder of the report.
         #[arg(long, default_value = "paper")]
         out: PathBuf,
@@ -317,15 +320,19 @@ fn run(cli: Cli) -> Result<(), Failure> {
             println!("{}", rep.summary);
             Ok(())
         }
-        Command::Validate { full, json, out } => {
-            cli::validate::run(&cli::validate::ValidateOptions {
-                full,
-                json,
-                out_dir: out,
-                progress: true,
-            })
-            .map_err(|e| Failure::Run(e.to_string()))
-        }
+        Command::Validate {
+            full,
+            json,
+            referee_only,
+            out,
+        } => cli::validate::run(&cli::validate::ValidateOptions {
+            full,
+            json,
+            referee_only,
+            out_dir: out,
+            progress: true,
+        })
+        .map_err(|e| Failure::Run(e.to_string())),
         Command::Reproduce {
             quick: _,
             full,

@@ -165,3 +165,25 @@ fn export_lammps_writes_the_network_and_the_input() {
     assert!(input.contains("fix             integrate mobile nve"));
     assert!(input.contains("read_data       network.data"));
 }
+
+#[test]
+fn referee_only_needs_a_full_report() {
+    // paper/quick/validation.json is the default plan's report: nothing is re-run on it.
+    let out = restitution(&[
+        "validate",
+        "--full",
+        "--referee-only",
+        "--out",
+        "paper/quick",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains(
+            "--referee-only needs the full report paper/quick/validation.json: it is a default run"
+        ),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(out.stdout.is_empty());
+}

@@ -5,7 +5,8 @@ use restitution::claims::judge::judge;
 use restitution::claims::ledger::{ClaimInputs, LedgerError};
 use restitution::claims::suite::{validation_verdicts_md, VALIDATION_CLAIMS};
 use restitution::validation::validate::{
-    case_label, headline, json_summary, run_validation, write_report, Plan, ValidateError,
+    case_label, headline, json_summary, rerun_referee, run_validation, write_report, Plan,
+    ValidateError,
 };
 use std::path::PathBuf;
 
@@ -16,6 +17,8 @@ pub enum ValidateCommandError {
     Validate(#[from] ValidateError),
     #[error(transparent)]
     Ledger(#[from] LedgerError),
+    #[error("--referee-only needs the full report {path}: {reason}")]
+    NoFullReport { path: String, reason: String },
 }
 
 /// Options of the `validate` command.
@@ -24,6 +27,8 @@ pub struct ValidateOptions {
     pub full: bool,
     pub json: bool,
     pub out_dir: PathBuf,
+    /// Re-run only the referee's checks of the full report in `out_dir`.
+    pub referee_only: bool,
     /// Progress lines on stderr.
     pub progress: bool,
 }
@@ -36,7 +41,22 @@ pub fn run(opts: &ValidateOptions) -> Result<(), ValidateCommandError> {
     } else {
         Plan::default_run()
     };
-    let report = run_validation(&plan, opts.progress)?;
+    let report = if opts.referee_only {
+        let path = opts.out_dir.join("validation.json");
+        let bad = |reason: String| ValidateCommandError::NoFullReport {
+            path: path.display().to_string(),
+            reason,
+        };
+        let mut report = restitution::claims::reproduce::read_validation(&path)
+            .map_err(|e| bad(e.to_string()))?;
+        if report.mode != "full" {
+            return Err(bad(format!("it is a {} run", report.mode)));
+        }
+        rerun_referee(&mut report, opts.progress)?;
+        report
+    } else {
+        run_validation(&plan, opts.progress)?
+    };
     // The judge rules on the validation alone here: C14 waits for the main sweep
     // (`restitution reproduce` judges it with the sweep and rewrites the report).
     let inputs = ClaimInputs {

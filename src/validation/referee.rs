@@ -10,7 +10,7 @@
 //! [`crate::model::lattice::Lattice::mirrored`]; it and reduced-size versions of these checks are in
 //! `tests/referee.rs`; `validate --full` runs these at paper size.
 
-use crate::model::impact::{run_impact, ImpactError};
+use crate::model::impact::{run_impact, ImpactError, ImpactOutcome};
 use crate::model::params::{ContactForm, IntegratorKind, ModelParams};
 use crate::stats::Stat;
 use rayon::prelude::*;
@@ -99,8 +99,11 @@ pub struct PairedRuns {
     pub mu_reference: Stat,
     /// Largest energy error of the other runs.
     pub other_energy_error: f64,
-    /// Time step of the other runs.
+    /// Time step of the other runs (the first tried, for the nearest-segment law).
     pub other_time_step: f64,
+    /// The Δτ each pair's other run used, in the order of `seeds`.
+    #[serde(default)]
+    pub other_time_steps: Vec<f64>,
     /// Wall seconds of the reference and of the other runs, summed over the disks.
     #[serde(default)]
     pub seconds: [f64; 2],
@@ -134,54 +137,100 @@ pub fn paired_runs(
         .map(|&p| {
             let runs: Vec<_> = seeds
                 .par_iter()
-                .map(|&s| (s, run_impact(reference, p, s), run_impact(other, p, s)))
+                .map(|&s| {
+                    let b = run_impact(other, p, s).map(|o| (o, other.time_step));
+                    (s, run_impact(reference, p, s), b)
+                })
                 .collect();
-            let mut ok = Vec::new();
-            let mut failed = Vec::new();
-            for (s, a, b) in runs {
-                match (a, b) {
-                    (Ok(a), Ok(b)) => ok.push((s, a, b)),
-                    (a, b) => {
-                        let word = |r: &Result<_, ImpactError>| match r {
-                            Ok(_) => "ok",
-                            Err(e) => e.status(),
-                        };
-                        failed.push((s, format!("{}/{}", word(&a), word(&b))));
-                    }
-                }
-            }
-            PairedRuns {
-                psi1: p,
-                seeds: ok.iter().map(|r| r.0).collect(),
-                de: Stat::of(ok.iter().map(|(_, a, b)| a.e - b.e)),
-                dmu: Stat::of(ok.iter().map(|(_, a, b)| a.mu - b.mu)),
-                e_reference: Stat::of(ok.iter().map(|(_, a, _)| a.e)),
-                mu_reference: Stat::of(ok.iter().map(|(_, a, _)| a.mu)),
-                other_energy_error: ok.iter().map(|r| r.2.energy_error).fold(0.0, f64::max),
-                other_time_step: other.time_step,
-                seconds: [
-                    ok.iter().map(|r| r.1.wall_seconds).sum(),
-                    ok.iter().map(|r| r.2.wall_seconds).sum(),
-                ],
-                failed,
-            }
+            pair_statistics(p, other.time_step, runs)
         })
         .collect()
 }
 
-/// Default contact law (`params`) against [`ContactForm::Gradient`] at Δτ = `gradient_dt` on
-/// the same seeds, at every Ψ1.
+/// The statistics of one angle's pairs (seed, reference run, other run and its Δτ).
+fn pair_statistics(
+    psi1: f64,
+    other_time_step: f64,
+    runs: Vec<(u64, RunResult, Result<(ImpactOutcome, f64), ImpactError>)>,
+) -> PairedRuns {
+    let mut ok = Vec::new();
+    let mut failed = Vec::new();
+    for (s, a, b) in runs {
+        match (a, b) {
+            (Ok(a), Ok((b, dt))) => ok.push((s, a, b, dt)),
+            (a, b) => {
+                let word_a = a.as_ref().map_or_else(|e| e.status(), |_| "ok");
+                let word_b = b.as_ref().map_or_else(|e| e.status(), |_| "ok");
+                failed.push((s, format!("{word_a}/{word_b}")));
+            }
+        }
+    }
+    PairedRuns {
+        psi1,
+        seeds: ok.iter().map(|r| r.0).collect(),
+        de: Stat::of(ok.iter().map(|(_, a, b, _)| a.e - b.e)),
+        dmu: Stat::of(ok.iter().map(|(_, a, b, _)| a.mu - b.mu)),
+        e_reference: Stat::of(ok.iter().map(|(_, a, _, _)| a.e)),
+        mu_reference: Stat::of(ok.iter().map(|(_, a, _, _)| a.mu)),
+        other_energy_error: ok.iter().map(|r| r.2.energy_error).fold(0.0, f64::max),
+        other_time_step,
+        other_time_steps: ok.iter().map(|r| r.3).collect(),
+        seconds: [
+            ok.iter().map(|r| r.1.wall_seconds).sum(),
+            ok.iter().map(|r| r.2.wall_seconds).sum(),
+        ],
+        failed,
+    }
+}
+
+type RunResult = Result<ImpactOutcome, ImpactError>;
+
+/// Energy error the nearest-segment runs of the paired comparison must stay below (issue 13):
+/// above it, the pair would compare integration errors, not contact laws.
+pub const GRADIENT_ENERGY_TARGET: f64 = 1e-4;
+/// Most halvings of the nearest-segment law's Δτ to reach [`GRADIENT_ENERGY_TARGET`] (its error
+/// falls as Δτ² at Ψ1 = 0, `paper/VALIDATION.md`; four halvings cut it 256-fold: at paper size
+/// three left one disk of ten at 1.4e-4).
+pub const GRADIENT_MAX_HALVINGS: u32 = 4;
+
+/// Default contact law (`params`) against [`ContactForm::Gradient`] on the same seeds, at every
+/// Ψ1: each nearest-segment run starts at Δτ = `gradient_dt` and is repeated at half the step
+/// while its energy error is at least [`GRADIENT_ENERGY_TARGET`] (or passes the energy bound),
+/// at most [`GRADIENT_MAX_HALVINGS`] times; the Δτ each pair used is recorded.
 pub fn paired_contact_laws(
     params: &ModelParams,
     psi: &[f64],
     seeds: &[u64],
     gradient_dt: f64,
 ) -> Vec<PairedRuns> {
-    let gradient = ModelParams {
+    let gradient_at = |dt: f64| ModelParams {
         contact_form: ContactForm::Gradient,
-        ..with_time_step(params, gradient_dt)
+        ..with_time_step(params, dt)
     };
-    paired_runs(params, &gradient, psi, seeds)
+    psi.iter()
+        .map(|&p| {
+            let runs: Vec<_> = seeds
+                .par_iter()
+                .map(|&s| {
+                    let mut dt = gradient_dt;
+                    let mut b = run_impact(&gradient_at(dt), p, s);
+                    for _ in 0..GRADIENT_MAX_HALVINGS {
+                        let too_coarse = match &b {
+                            Ok(o) => o.energy_error >= GRADIENT_ENERGY_TARGET,
+                            Err(e) => e.status() == "energy-bound",
+                        };
+                        if !too_coarse {
+                            break;
+                        }
+                        dt /= 2.0;
+                        b = run_impact(&gradient_at(dt), p, s);
+                    }
+                    (s, run_impact(params, p, s), b.map(|o| (o, dt)))
+                })
+                .collect();
+            pair_statistics(p, gradient_dt, runs)
+        })
+        .collect()
 }
 
 /// Largest shift of the mean e or μ, in sampling SE of the reference, that lets multiple time
@@ -324,14 +373,16 @@ pub fn markdown(r: &RefereeSection) -> String {
     }
     let _ = writeln!(
         s,
-        "\n**Paired contact laws**: default (segment sum) − nearest segment (`gradient`, Δτ = {:.1e}) \
-         on the same lattices; mean ± SE over disks.\n\n| Ψ1 | disks | e difference | μ difference | largest energy error, nearest segment | failed |\n|---|---|---|---|---|---|",
+        "\n**Paired contact laws**: default (segment sum) − nearest segment (`gradient`, from \
+         Δτ = {:.1e}, halved up to {GRADIENT_MAX_HALVINGS} times per disk until its energy error is \
+         below {GRADIENT_ENERGY_TARGET:.0e}) on the same lattices; mean ± SE over disks.\n\n\
+         | Ψ1 | disks | e difference | μ difference | largest energy error, nearest segment | its Δτ | failed |\n|---|---|---|---|---|---|---|",
         r.paired.first().map_or(f64::NAN, |p| p.other_time_step)
     );
     for p in &r.paired {
         let _ = writeln!(
             s,
-            "| {} | {} | {:+.4} ± {:.4} | {:+.4} ± {:.4} | {:.1e} | {} |",
+            "| {} | {} | {:+.4} ± {:.4} | {:+.4} ± {:.4} | {:.1e} | {} | {} |",
             p.psi1,
             p.seeds.len(),
             p.de.mean,
@@ -339,6 +390,7 @@ pub fn markdown(r: &RefereeSection) -> String {
             p.dmu.mean,
             p.dmu.sem(),
             p.other_energy_error,
+            time_steps(p),
             if p.failed.is_empty() {
                 "none".to_string()
             } else {
@@ -351,6 +403,23 @@ pub fn markdown(r: &RefereeSection) -> String {
     }
     s.push('\n');
     s
+}
+
+/// The range of Δτ the pairs' other runs used.
+fn time_steps(p: &PairedRuns) -> String {
+    let lo = p
+        .other_time_steps
+        .iter()
+        .cloned()
+        .fold(f64::INFINITY, f64::min);
+    let hi = p.other_time_steps.iter().cloned().fold(0.0, f64::max);
+    if p.other_time_steps.is_empty() {
+        format!("{:.1e}", p.other_time_step)
+    } else if lo == hi {
+        format!("{lo:.1e}")
+    } else {
+        format!("{lo:.1e}–{hi:.1e}")
+    }
 }
 
 /// The table of the paired integrators: default − `respa-forest-ruth`.

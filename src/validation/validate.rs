@@ -206,7 +206,11 @@ pub struct ValidationReport {
     pub audit: AuditResult,
     /// The referee's checks, when the plan has them.
     pub referee: Option<crate::validation::referee::RefereeSection>,
+    /// Wall seconds of the whole run, re-runs of the referee section included.
     pub seconds: f64,
+    /// How many times `validate --full --referee-only` re-ran the referee section since.
+    #[serde(default)]
+    pub referee_reruns: usize,
 }
 
 fn log(progress: bool, msg: impl AsRef<str>) {
@@ -443,7 +447,28 @@ pub fn run_validation(plan: &Plan, progress: bool) -> Result<ValidationReport, V
         audit,
         referee,
         seconds: t.elapsed().as_secs_f64(),
+        referee_reruns: 0,
     })
+}
+
+/// Re-runs only the referee's checks of a full report (its plan's, or the full plan's when it
+/// has none) and puts them in place, keeping every other measurement: for `validate --full
+/// --referee-only`, after a change to the referee alone.
+pub fn rerun_referee(report: &mut ValidationReport, progress: bool) -> Result<(), ValidateError> {
+    let t = std::time::Instant::now();
+    let plan = report
+        .plan
+        .referee
+        .clone()
+        .unwrap_or_else(crate::validation::referee::RefereePlan::full);
+    log(progress, "referee: Δτ convergence and paired contact laws");
+    let section = crate::validation::referee::run_referee(&ModelParams::default(), &plan)?;
+    report.plan.referee = Some(plan);
+    report.referee = Some(section);
+    report.version = env!("CARGO_PKG_VERSION").into();
+    report.seconds += t.elapsed().as_secs_f64();
+    report.referee_reruns += 1;
+    Ok(())
 }
 
 /// The short JSON object of `validate --json`.
