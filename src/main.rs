@@ -353,7 +353,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let rep = reproduce::reproduce(&opts).map_err(|e| Failure::Run(e.to_string()))?;
             print!(
                 "{}",
-                restitution::claims::report::markdown_table(&rep.claims)
+                restitution::claims::report::markdown_table(&rep.claims, rep.best.as_ref())
             );
             println!("report: {}", opts.out.join("REPRODUCTION.md").display());
             Ok(())

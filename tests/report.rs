@@ -92,6 +92,51 @@ fn a_flat_sweep_does_not_reproduce_them() {
     assert_eq!(verdict("C16"), Verdict::NotReproduced);
 }
 
+/// A peak is located only as well as the comparisons with every other angle allow: a bump of
+/// about one standard error over a plateau leaves its position open (the angles tied with the
+/// maximum at family-wise 5% reach the end of the sweep), where a lone 2-SE test at the best angle
+/// would have called it; the same bump, measured ten times more precisely, is a peak near 6.
+#[test]
+fn a_peak_is_placed_with_every_angle_it_is_compared_with() {
+    // One-sided Bonferroni quantile for 20 comparisons at 5%: Φ⁻¹(1 − 0.0025).
+    let z = restitution::claims::sweeps::bonferroni_z(0.05, 20);
+    assert!((z - 2.807).abs() < 1e-3, "{z}");
+    let bump = |sd: f64| -> Vec<AngleStats> {
+        (0..=20)
+            .map(|k| {
+                let p = 0.5 * k as f64;
+                let e = 0.9 + 0.1 * p.min(3.0) / 3.0 + 0.03 * (-(p - 6.0).powi(2) / 2.0).exp();
+                AngleStats {
+                    e_sd: sd,
+                    ..row(p, e, 0.05)
+                }
+            })
+            .collect()
+    };
+    let c4 = |rows| {
+        let inputs = ClaimInputs {
+            main: Some(rows),
+            speed: 0.1,
+            ..ClaimInputs::default()
+        };
+        judge(&inputs)
+            .unwrap()
+            .into_iter()
+            .find(|r| r.id == "C4")
+            .unwrap()
+    };
+    let noisy = c4(bump(0.3));
+    assert_eq!(noisy.verdict, Verdict::Inconclusive, "{}", noisy.reason);
+    assert!(
+        noisy.ours.contains("Ψ1 = 10") || noisy.ours.contains("–10"),
+        "{}",
+        noisy.ours
+    );
+    let precise = c4(bump(0.03));
+    assert_eq!(precise.verdict, Verdict::Reproduced, "{}", precise.reason);
+    assert!(precise.reason.contains("Bonferroni"), "{}", precise.reason);
+}
+
 /// The quick configuration's committed validation report, read back typed.
 fn quick_validation() -> ValidationReport {
     read_validation(Path::new("paper/quick/validation.json")).expect("paper/quick/validation.json")
@@ -298,7 +343,7 @@ fn reports_agree(dir: &str, main: &str) {
         .into_iter()
         .filter(|r| VALIDATION_CLAIMS.contains(&r.id.as_str()))
         .collect();
-    let expected = rows_of(&markdown_table(&judged), &VALIDATION_CLAIMS);
+    let expected = rows_of(&markdown_table(&judged, None), &VALIDATION_CLAIMS);
     assert_eq!(expected.len(), 3);
     assert_eq!(
         rows_of(&validation_verdicts_md(&judged), &VALIDATION_CLAIMS),
@@ -306,11 +351,15 @@ fn reports_agree(dir: &str, main: &str) {
     );
     for report in ["REPRODUCTION.md", "VALIDATION.md"] {
         let text = std::fs::read_to_string(Path::new(dir).join(report)).unwrap();
-        assert_eq!(
-            rows_of(&text, &VALIDATION_CLAIMS),
-            expected,
-            "{dir}/{report} is not what the judge rules on the committed inputs; run `restitution reproduce`"
-        );
+        // REPRODUCTION.md may carry the best scan cell's two columns after the default's.
+        let rows = rows_of(&text, &VALIDATION_CLAIMS);
+        assert_eq!(rows.len(), expected.len(), "{dir}/{report}");
+        for (row, want) in rows.iter().zip(&expected) {
+            assert!(
+                row.starts_with(want.as_str()),
+                "{dir}/{report} is not what the judge rules on the committed inputs; run `restitution reproduce`:\n{row}\n{want}"
+            );
+        }
     }
 }
 

@@ -149,11 +149,17 @@ fn a_tiny_scan_runs_resumes_and_is_judged_cell_by_cell() {
         "## Verdicts, claims × cells",
         "## Distance from the paper",
         "s300-r0.03-segment-sum",
+        "Best-matching cell",
         sensitivity::FIG_E,
+        sensitivity::FIG_HEAT,
     ] {
         assert!(md.contains(needle), "SENSITIVITY.md lacks {needle}");
     }
     assert!(!json["answer"].as_str().unwrap().is_empty());
+    // Every cell ran its whole design, so one of them is the best-matching cell.
+    assert!(cells_json.iter().all(|c| c["complete"] == true));
+    let best = json["best"].as_str().unwrap();
+    assert!(cells_json.iter().any(|c| c["name"] == best), "{best}");
 }
 
 #[test]

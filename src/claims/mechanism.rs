@@ -330,8 +330,9 @@ pub fn judge_c17(rows: &[AlphaRow], claim: &Claim, rule: &C17Rule) -> ClaimResul
         (
             Verdict::Inconclusive,
             format!(
-                "neither sign is significant ({} SE) at {} of the {} angles; |tan α_fit| lies \
-                 significantly below |eq. (5)|/{} at {too_small} of them",
+                "neither sign is significant ({} SE) at the rule's share ({}) of the {} angles \
+                 (printed at {same}, opposite at {opposite}); |tan α_fit| lies significantly \
+                 below |eq. (5)|/{} at {too_small} of them",
                 rule.sign_se,
                 rule.angle_fraction,
                 j.len(),

@@ -5,8 +5,10 @@
 //! [`mechanism`]: C17, the measured tilt of eq. (5)),
 //! [`report`] writes the verdict table, and [`reproduce`] runs (or reuses) every stage a claim
 //! needs and writes `REPRODUCTION.md` and `VALIDATION.md` from the same rulings; [`sensitivity`] judges every
-//! cell of a parameter scan and writes `SENSITIVITY.md`.
+//! cell of a parameter scan and writes `SENSITIVITY.md`; [`best`] judges the best-matching scan
+//! cell as the report's second column.
 
+pub mod best;
 pub mod judge;
 pub mod ledger;
 pub mod mechanism;

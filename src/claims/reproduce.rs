@@ -13,6 +13,7 @@
 //! Both modes write `VALIDATION.md` (and `validation.json`) beside `REPRODUCTION.md` from the same
 //! judged claims, so the two reports cannot rule differently on C1, C2 and C14.
 
+use crate::claims::best;
 use crate::claims::judge::judge;
 use crate::claims::ledger::{AngleStats, ClaimInputs, ClaimResult, LedgerError, Measured};
 use crate::claims::mechanism;
@@ -54,6 +55,8 @@ pub enum ReproduceError {
     Validation(String),
     #[error(transparent)]
     Ledger(#[from] LedgerError),
+    #[error("the best-matching scan cell: {0}")]
+    Sensitivity(#[from] crate::claims::sensitivity::SensitivityError),
     #[error("cannot write {path}: {source}")]
     Write {
         path: String,
@@ -109,6 +112,8 @@ pub struct Reproduction {
     pub params: serde_json::Value,
     /// C17: the measured tilt of the wall against eq. (5), when the main run exists.
     pub mechanism: Option<mechanism::Mechanism>,
+    /// The second column: the best-matching complete scan cell (full mode, once a scan has one).
+    pub best: Option<best::BestColumn>,
 }
 
 /// Which validation run the report used.
@@ -318,6 +323,14 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         ..inputs
     };
     let claims = judge(&inputs)?;
+    // The second column: the best scan cell, against the main run's parameters.
+    let best = match (opts.full, inputs.validation.as_deref()) {
+        (true, Some(v)) if main_dir.join("run.json").exists() => {
+            let main_spec = RunSpec::load(&main_dir)?;
+            best::best_column(&main_spec.params, main_spec.disks, v)?
+        }
+        _ => None,
+    };
     // The validation report, headed by the same rulings as REPRODUCTION.md.
     if let Some(v) = inputs.validation.as_deref() {
         validate::write_report(v, &opts.out, &validation_verdicts_md(&claims))
@@ -338,6 +351,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         validation_inputs,
         params,
         mechanism,
+        best,
     };
     write_atomic(
         &opts.out.join("reproduction.json"),
@@ -443,7 +457,14 @@ pub fn markdown(r: &Reproduction) -> String {
              system. The paper-size report is `paper/REPRODUCTION.md`.\n"
         );
     }
-    let _ = writeln!(s, "## Claims\n\n{}", report::markdown_table(&r.claims));
+    let _ = writeln!(
+        s,
+        "## Claims\n\n{}",
+        report::markdown_table(&r.claims, r.best.as_ref())
+    );
+    if let Some(b) = &r.best {
+        s.push_str(&best::markdown(b));
+    }
     for p in &r.sweeps {
         let _ = writeln!(
             s,

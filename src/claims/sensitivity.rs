@@ -18,7 +18,7 @@ use crate::claims::reproduce::angle_stats;
 use crate::ensemble::summary;
 use crate::ensemble::EnsembleError;
 use crate::files::write_atomic;
-use crate::plot::scan::{small_multiples, Panel};
+use crate::plot::scan::{heat_map, small_multiples, HeatRow, Panel};
 use crate::plot::PlotError;
 use crate::theory::{self, TanAlphaSign};
 use serde::Serialize;
@@ -35,6 +35,15 @@ pub const PAPER_E_PEAK_PSI: f64 = 6.0;
 pub const PAPER_MU_PEAK_PSI: f64 = 3.0;
 /// The paper's e(0): e_α of eq. (6) (C16).
 pub const PAPER_E0: f64 = 0.95;
+/// The columns of the distance table and heat map.
+pub const DISTANCE_COLUMNS: [&str; 6] = [
+    "τc(0)",
+    "e(0)",
+    "μ peak value",
+    "μ peak Ψ1",
+    "e peak value",
+    "e peak Ψ1",
+];
 /// Fine grid for the peaks of the paper's curves (Ψ1 step).
 pub const THEORY_GRID_STEP: f64 = 0.01;
 /// Relative distance from the paper below which a cell is marked close, and above which far.
@@ -46,6 +55,7 @@ pub const REPORT_JSON: &str = "sensitivity.json";
 pub const REPORT_MD: &str = "SENSITIVITY.md";
 pub const FIG_E: &str = "sensitivity_e.svg";
 pub const FIG_MU: &str = "sensitivity_mu.svg";
+pub const FIG_HEAT: &str = "sensitivity_distance.svg";
 
 /// Errors of the report.
 #[derive(Debug, thiserror::Error)]
@@ -154,8 +164,64 @@ pub struct CellResult {
     /// Claim id → what the judge measured.
     pub ours: BTreeMap<String, String>,
     pub distance: Distances,
-    /// Wall time of the cell's runs (s), from `cell.json`, if present.
+    /// Wall time of the cell's scan runs (s), from `cell.json`, if present: the runs that
+    /// finished the cell (a run stopped part-way writes none).
     pub wall_seconds: Option<f64>,
+    /// The impacts' own wall times added up (core-seconds, from the records): the cell's cost
+    /// however many runs it took.
+    pub core_seconds: f64,
+    /// Every (disk, angle) pair of the cell's design has a record (ok or failed).
+    pub complete: bool,
+    /// How well the cell matches the paper ([`match_score`]).
+    pub score: MatchScore,
+}
+
+/// How well a cell matches the paper: the claims of [`TOGETHER`] it reproduces, and the mean
+/// distance over the six measures of [`Distances`] (|ours/paper − 1|, each capped at
+/// [`DISTANCE_CAP`]; a missing measure counts as the cap).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct MatchScore {
+    pub together_reproduced: usize,
+    pub mean_distance: f64,
+}
+
+/// Cap of one measure in [`MatchScore::mean_distance`], so one measure cannot outweigh the rest.
+pub const DISTANCE_CAP: f64 = 1.0;
+
+/// The score of a cell with `verdicts` and `distance`.
+pub fn match_score(verdicts: &BTreeMap<String, String>, d: &Distances) -> MatchScore {
+    let reproduced = Verdict::Reproduced.to_string();
+    let together_reproduced = TOGETHER
+        .iter()
+        .filter(|id| verdicts.get(**id) == Some(&reproduced))
+        .count();
+    let all = [
+        d.tau_c0,
+        d.e0,
+        d.mu_peak_value,
+        d.mu_peak_psi,
+        d.e_peak_value,
+        d.e_peak_psi,
+    ];
+    let sum: f64 = all
+        .iter()
+        .map(|m| m.map_or(DISTANCE_CAP, |m| m.relative.abs().min(DISTANCE_CAP)))
+        .sum();
+    MatchScore {
+        together_reproduced,
+        mean_distance: sum / all.len() as f64,
+    }
+}
+
+/// The best-matching complete cell: the most claims of [`TOGETHER`] reproduced, ties broken by
+/// the smallest mean distance from the paper. Partial cells (a scan still running) take no part.
+pub fn best_cell(cells: &[CellResult]) -> Option<&CellResult> {
+    cells.iter().filter(|c| c.complete).min_by(|a, b| {
+        b.score
+            .together_reproduced
+            .cmp(&a.score.together_reproduced)
+            .then(a.score.mean_distance.total_cmp(&b.score.mean_distance))
+    })
 }
 
 /// What `sensitivity.json` holds.
@@ -170,6 +236,8 @@ pub struct Sensitivity {
     pub together: Vec<String>,
     /// For each pair of [`TOGETHER`], the cells where both are reproduced.
     pub co_holding: BTreeMap<String, BTreeMap<String, usize>>,
+    /// The best-matching complete cell ([`best_cell`]), if any cell is complete.
+    pub best: Option<String>,
     /// The answer in words.
     pub answer: String,
 }
@@ -200,6 +268,11 @@ fn curve_peak(f: impl Fn(f64) -> f64) -> (f64, f64) {
             (0.0, f64::NEG_INFINITY),
             |a, b| if b.1 > a.1 { b } else { a },
         )
+}
+
+/// The peak (Ψ1, value) of the paper's eq. (11) μ at impact speed `speed` (e = 1).
+pub fn paper_mu_peak(speed: f64) -> (f64, f64) {
+    curve_peak(|p| paper_mu(p, speed))
 }
 
 /// The paper's μ(Ψ1): eq. (11) with its η0ρR and β, e = 1.
@@ -285,6 +358,14 @@ fn judge_cell(dir: &Path, ids: &[String]) -> Result<CellResult, SensitivityError
     for k in ["reading", "roughness", "contact_form", "time_step", "speed"] {
         picked.insert(k.to_string(), params[k].clone());
     }
+    let complete = s.rows.iter().all(|r| r.n_ok + r.n_failed >= spec.disks);
+    let core_seconds = crate::ensemble::records::read_records(dir, &spec)?
+        .records
+        .iter()
+        .map(|r| r.wall_seconds)
+        .filter(|w| w.is_finite())
+        .sum();
+    let score = match_score(&verdicts, &distance);
     let wall_seconds = std::fs::read_to_string(dir.join(crate::ensemble::scan::CELL_FILE))
         .ok()
         .and_then(|t| serde_json::from_str::<crate::ensemble::scan::CellRecord>(&t).ok())
@@ -302,6 +383,9 @@ fn judge_cell(dir: &Path, ids: &[String]) -> Result<CellResult, SensitivityError
         ours,
         distance,
         wall_seconds,
+        core_seconds,
+        complete,
+        score,
     })
 }
 
@@ -362,6 +446,7 @@ pub fn analyse(scan_dir: &Path) -> Result<Sensitivity, SensitivityError> {
         co_holding.insert(a.to_string(), row);
     }
     let answer = answer_text(&cells, &together, &co_holding);
+    let best = best_cell(&cells).map(|c| c.name.clone());
     Ok(Sensitivity {
         program: env!("CARGO_PKG_NAME").into(),
         version: env!("CARGO_PKG_VERSION").into(),
@@ -370,6 +455,7 @@ pub fn analyse(scan_dir: &Path) -> Result<Sensitivity, SensitivityError> {
         cells,
         together,
         co_holding,
+        best,
         answer,
     })
 }
@@ -465,8 +551,42 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
         r.version,
         r.cells.len()
     );
+    let partial = r.cells.iter().filter(|c| !c.complete).count();
+    if partial > 0 {
+        let _ = writeln!(
+            s,
+            "**{partial} of the {} cells are partial** (their scan has not finished; `restitution \
+             scan` resumes them): their verdicts and distances rest on the impacts so far, and they \
+             take no part in the choice of the best-matching cell.\n",
+            r.cells.len()
+        );
+    }
     let _ = writeln!(s, "## The answer\n\n{}\n", r.answer);
-    let _ = writeln!(s, "## Cells\n\n| cell | reading | σ/R | contact | Δτ (R/c) | points | disks | impacts ok / failed | wall time (s) |\n|---|---|---|---|---|---|---|---|---|");
+    let complete = r.cells.iter().filter(|c| c.complete).count();
+    match r
+        .best
+        .as_ref()
+        .and_then(|b| r.cells.iter().find(|c| &c.name == b))
+    {
+        Some(b) => {
+            let _ = writeln!(
+                s,
+                "**Best-matching cell: `{}`** ({} of the {} claims above reproduced, mean distance \
+                 from the paper {:.2}; of {complete} complete cells). The rule: the most of {} \
+                 reproduced, ties broken by the smallest mean of the six distances below (each \
+                 |ours/paper − 1|, capped at {DISTANCE_CAP}).\n",
+                b.name,
+                b.score.together_reproduced,
+                TOGETHER.len(),
+                b.score.mean_distance,
+                TOGETHER.join(", ")
+            );
+        }
+        None => {
+            let _ = writeln!(s, "No cell is complete yet: no best-matching cell.\n");
+        }
+    }
+    let _ = writeln!(s, "## Cells\n\n| cell | reading | σ/R | contact | Δτ (R/c) | points | disks | impacts ok / failed | complete | wall time (s) | impact time (core-h) |\n|---|---|---|---|---|---|---|---|---|---|---|");
     for c in &r.cells {
         let v = |k: &str| {
             c.params.get(k).map_or("–".into(), |v| {
@@ -477,7 +597,7 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
         let failed: usize = c.per_angle.iter().map(|a| a.n_failed).sum();
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {}/{} | {} | {ok} / {failed} | {} |",
+            "| {} | {} | {} | {} | {} | {}/{} | {} | {ok} / {failed} | {} | {} | {:.2} |",
             c.name,
             v("reading"),
             v("roughness"),
@@ -486,13 +606,20 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
             c.points[0],
             c.points[1],
             c.disks,
-            c.wall_seconds.map_or("–".into(), |w| format!("{w:.0}"))
+            if c.complete { "yes" } else { "no" },
+            c.wall_seconds.map_or("–".into(), |w| format!("{w:.0}")),
+            c.core_seconds / 3600.0
         );
     }
     let _ = writeln!(s, "\n## Verdicts, claims × cells\n");
     let _ = write!(s, "| claim |");
     for c in &r.cells {
-        let _ = write!(s, " {} |", c.name);
+        let _ = write!(
+            s,
+            " {}{} |",
+            c.name,
+            if c.complete { "" } else { " (partial)" }
+        );
     }
     let _ = write!(s, "\n|---|");
     for _ in &r.cells {
@@ -542,19 +669,29 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
         100.0 * CLOSE,
         100.0 * FAR
     );
-    let _ = writeln!(s, "| cell | τc(0) | e(0) | μ peak value | μ peak Ψ1 | e peak value | e peak Ψ1 |\n|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "| cell | τc(0) | e(0) | μ peak value | μ peak Ψ1 | e peak value | e peak Ψ1 | claims held | mean distance |\n|---|---|---|---|---|---|---|---|---|");
     for c in &r.cells {
         let d = &c.distance;
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} of {} | {:.2} |",
             c.name,
             mark(&d.tau_c0),
             mark(&d.e0),
             mark(&d.mu_peak_value),
             mark(&d.mu_peak_psi),
             mark(&d.e_peak_value),
-            mark(&d.e_peak_psi)
+            mark(&d.e_peak_psi),
+            c.score.together_reproduced,
+            TOGETHER.len(),
+            c.score.mean_distance
+        );
+    }
+    if figures {
+        let _ = writeln!(
+            s,
+            "\nThe same distances as a heat map (colour: |ours/paper − 1|, from green at 0 to red \
+             at {DISTANCE_CAP} and beyond):\n\n![distance from the paper]({FIG_HEAT})"
         );
     }
     if figures {
@@ -636,6 +773,29 @@ pub fn write_report(scan_dir: &Path, out: &Path) -> Result<Written, SensitivityE
     let (fig_e, fig_mu) = (out.join(FIG_E), out.join(FIG_MU));
     small_multiples(&panels(&r, false), &fig_e, "e", true)?;
     small_multiples(&panels(&r, true), &fig_mu, "μ", false)?;
+    let fig_heat = out.join(FIG_HEAT);
+    let heat_rows: Vec<HeatRow> = r
+        .cells
+        .iter()
+        .map(|c| {
+            let d = &c.distance;
+            HeatRow {
+                label: c.name.clone(),
+                values: [
+                    d.tau_c0,
+                    d.e0,
+                    d.mu_peak_value,
+                    d.mu_peak_psi,
+                    d.e_peak_value,
+                    d.e_peak_psi,
+                ]
+                .iter()
+                .map(|m| m.map(|m| m.relative))
+                .collect(),
+            }
+        })
+        .collect();
+    heat_map(&heat_rows, &DISTANCE_COLUMNS, DISTANCE_CAP, &fig_heat)?;
     let json = serde_json::to_string_pretty(&r).expect("serialisable") + "\n";
     let (json_path, md_path) = (out.join(REPORT_JSON), out.join(REPORT_MD));
     write_atomic(&json_path, json.as_bytes())?;
@@ -648,7 +808,67 @@ pub fn write_report(scan_dir: &Path, out: &Path) -> Result<Written, SensitivityE
     );
     Ok(Written {
         report: r,
-        files: vec![json_path, md_path, fig_e, fig_mu],
+        files: vec![json_path, md_path, fig_e, fig_mu, fig_heat],
         summary,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cell(name: &str, reproduced: &[&str], tau_c0: f64, complete: bool) -> CellResult {
+        let verdicts: BTreeMap<String, String> = TOGETHER
+            .iter()
+            .map(|id| {
+                let v = if reproduced.contains(id) {
+                    Verdict::Reproduced
+                } else {
+                    Verdict::NotReproduced
+                };
+                (id.to_string(), v.to_string())
+            })
+            .collect();
+        let distance = Distances {
+            tau_c0: distance(tau_c0, 6.0),
+            e0: distance(0.95, PAPER_E0),
+            mu_peak_value: None,
+            mu_peak_psi: None,
+            e_peak_value: None,
+            e_peak_psi: None,
+        };
+        let score = match_score(&verdicts, &distance);
+        CellResult {
+            name: name.into(),
+            dir: name.into(),
+            params: BTreeMap::new(),
+            disks: 20,
+            points: [800, 4000],
+            per_angle: Vec::new(),
+            verdicts,
+            ours: BTreeMap::new(),
+            distance,
+            wall_seconds: None,
+            core_seconds: 0.0,
+            complete,
+            score,
+        }
+    }
+
+    #[test]
+    fn the_best_cell_holds_most_claims_then_lies_nearest_and_is_complete() {
+        let cells = [
+            cell("near", &["C3"], 6.1, true),
+            cell("more-claims", &["C3", "C15"], 9.0, true),
+            cell("more-claims-nearer", &["C3", "C16"], 7.0, true),
+            cell("partial", &["C3", "C4", "C5"], 6.0, false),
+        ];
+        // Four measures missing count as the cap: (|7/6 − 1| + 0 + 4) / 6.
+        let s = cells[2].score;
+        assert_eq!(s.together_reproduced, 2);
+        assert!((s.mean_distance - (1.0 / 6.0 + 4.0) / 6.0).abs() < 1e-12);
+        assert_eq!(best_cell(&cells).unwrap().name, "more-claims-nearer");
+        assert_eq!(best_cell(&cells[..1]).unwrap().name, "near");
+        assert!(best_cell(&cells[3..]).is_none());
+    }
 }

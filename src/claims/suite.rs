@@ -303,6 +303,6 @@ pub fn validation_verdicts_md(results: &[ClaimResult]) -> String {
          `paper/claims.toml`) on this report's measurements; `REPRODUCTION.md` shows the same \
          rows. C14 also needs the main sweep's energy errors: without them (`restitution \
          validate` alone) it is inconclusive until `restitution reproduce` judges it.\n\n{}",
-        report::markdown_table(&rows)
+        report::markdown_table(&rows, None)
     )
 }

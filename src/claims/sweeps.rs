@@ -39,23 +39,64 @@ fn smoothed(
         .collect()
 }
 
-/// How a peak is located: the width of the running mean and the significance it must clear.
+/// How a peak is located: the width of the running mean and the family-wise level at which
+/// an angle counts as significantly below the maximum.
 #[derive(Clone, Copy, Debug)]
 struct PeakSpec {
     running_mean_points: usize,
-    significance_se: f64,
+    family_alpha: f64,
 }
 
-/// The peak of a smoothed curve.
-#[derive(Clone, Copy, Debug)]
+/// One-sided standard-normal quantile for `comparisons` tests sharing the family-wise level
+/// `family_alpha` (Bonferroni): each test is run at `family_alpha / comparisons`.
+pub fn bonferroni_z(family_alpha: f64, comparisons: usize) -> f64 {
+    use statrs::distribution::{ContinuousCDF, Normal};
+    Normal::standard().inverse_cdf(1.0 - family_alpha / comparisons.max(1) as f64)
+}
+
+/// The peak of a smoothed curve, with the set of angles that may hold it.
+#[derive(Clone, Debug)]
 struct Peak {
     psi1: f64,
-    /// Above the value at the largest Ψ1 by the significance, and not at the last angle.
+    /// Neither the first nor the last angle can hold the maximum: both lie significantly
+    /// below it (at the family-wise level).
     interior: bool,
     value: f64,
     se: f64,
+    /// The z every comparison with the maximum clears (Bonferroni over the other angles).
+    z: f64,
+    /// The angles not significantly below the maximum: a confidence set for the position of
+    /// the peak at the family-wise level, which accounts for comparing every angle with the
+    /// best one (the maximum itself included).
+    tied: Vec<f64>,
 }
 
+impl Peak {
+    /// The tied angles as ranges of consecutive grid angles, e.g. "5.5–7, 9".
+    fn tied_text(&self, step: f64) -> String {
+        let mut parts: Vec<String> = Vec::new();
+        let mut k = 0;
+        while k < self.tied.len() {
+            let mut j = k;
+            while j + 1 < self.tied.len() && self.tied[j + 1] - self.tied[j] <= step + SAME_ANGLE {
+                j += 1;
+            }
+            parts.push(if j == k {
+                format!("{}", self.tied[k])
+            } else {
+                format!("{}–{}", self.tied[k], self.tied[j])
+            });
+            k = j + 1;
+        }
+        parts.join(", ")
+    }
+}
+
+/// The maximum of the running mean of `get` and its confidence set: an angle is tied with the
+/// maximum unless the maximum exceeds it by more than z combined standard errors, z the
+/// Bonferroni quantile of `spec.family_alpha` over the other angles. Neighbouring running means
+/// share impacts and every angle reuses the same disks, so the tests are positively correlated
+/// and Bonferroni is conservative (the set errs on the wide side).
 fn peak(
     rows: &[AngleStats],
     spec: PeakSpec,
@@ -65,18 +106,18 @@ fn peak(
         return None;
     }
     let s = smoothed(rows, spec.running_mean_points, &get);
-    let (k, &(psi1, value, se)) = s
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1 .1.total_cmp(&b.1 .1))?;
-    let (last, last_se) = get(rows.last()?);
-    let interior = k + 1 < rows.len()
-        && value - last > spec.significance_se * (se * se + last_se * last_se).sqrt();
+    let &(psi1, value, se) = s.iter().max_by(|a, b| a.1.total_cmp(&b.1))?;
+    let z = bonferroni_z(spec.family_alpha, s.len() - 1);
+    let below = |q: &(f64, f64, f64)| value - q.1 > z * (se * se + q.2 * q.2).sqrt();
+    let tied: Vec<f64> = s.iter().filter(|q| !below(q)).map(|q| q.0).collect();
+    let interior = below(s.first()?) && below(s.last()?);
     Some(Peak {
         psi1,
         interior,
         value,
         se,
+        z,
+        tied,
     })
 }
 
@@ -180,24 +221,38 @@ pub fn e_rises_past_one(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledge
 struct PeakNumbers {
     window: [f64; 2],
     running_mean_points: usize,
-    significance_se: f64,
+    family_alpha: f64,
     min_impacts: usize,
+}
+
+/// Checks a running-mean width (odd) and a family-wise level (in (0, 1)).
+fn check_peak_numbers(c: &Claim, points: usize, alpha: f64) -> Result<(), LedgerError> {
+    if points.is_multiple_of(2) || !(alpha > 0.0 && alpha < 1.0) {
+        return Err(LedgerError::Numbers {
+            id: c.id.clone(),
+            message: "running_mean_points must be odd and family_alpha in (0, 1)".into(),
+        });
+    }
+    Ok(())
 }
 
 impl PeakNumbers {
     fn read(c: &Claim) -> Result<Self, LedgerError> {
         let p: Self = c.numbers()?;
-        if p.window[0] > p.window[1] || p.running_mean_points.is_multiple_of(2) {
+        if p.window[0] > p.window[1] {
             return Err(LedgerError::Numbers {
                 id: c.id.clone(),
-                message: "window must be [low, high] and running_mean_points odd".into(),
+                message: "window must be [low, high]".into(),
             });
         }
+        check_peak_numbers(c, p.running_mean_points, p.family_alpha)?;
         Ok(p)
     }
 }
 
-/// C4 and C5: the maximum of the running mean lies in the window and is an interior maximum.
+/// C4 and C5: the peak's confidence set ([`peak`]) lies inside the window and the peak is
+/// interior (reproduced); every angle of the window is significantly below the maximum (not
+/// reproduced); anything else is inconclusive. Significance is family-wise over the angles.
 fn peak_in_window(
     c: &Claim,
     x: &ClaimInputs,
@@ -210,45 +265,46 @@ fn peak_in_window(
     };
     let spec = PeakSpec {
         running_mean_points: p.running_mean_points,
-        significance_se: p.significance_se,
+        family_alpha: p.family_alpha,
     };
-    let Some(Peak {
-        psi1: psi,
-        interior,
-        value: m,
-        se,
-    }) = peak(&rows, spec, get)
-    else {
+    let Some(pk) = peak(&rows, spec, get) else {
         return Ok(missing(c, "a sweep with at least 3 angles"));
     };
-    let window = (p.window[0], p.window[1]);
-    let ours = format!("maximum of the running mean of {name}: {m:.3} ± {se:.3} at Ψ1 = {psi}");
-    let inside = (window.0..=window.1).contains(&psi);
-    // Best of the window against the maximum outside it: a window that stays significantly
-    // below the curve elsewhere holds no peak.
-    let curve = smoothed(&rows, p.running_mean_points, get);
-    let in_window = curve
-        .iter()
-        .filter(|q| (window.0..=window.1).contains(&q.0))
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .copied();
-    let below_elsewhere = in_window.is_some_and(|(_, mw, sw)| {
-        !inside && m - mw > p.significance_se * (se * se + sw * sw).sqrt()
-    });
-    let verdict = match (interior, inside, below_elsewhere) {
-        (true, true, _) => Verdict::Reproduced,
-        (_, _, true) | (true, false, _) => Verdict::NotReproduced,
-        _ => Verdict::Inconclusive,
-    };
-    let reason = if interior && inside {
-        format!(
-            "significant interior maximum at Ψ1 = {psi}; window [{}, {}]",
-            window.0, window.1
-        )
-    } else if let (true, Some((pw, mw, sw))) = (below_elsewhere, in_window) {
-        format!("the window's best, {mw:.3} ± {sw:.3} at Ψ1 = {pw}, lies significantly below the maximum at Ψ1 = {psi}")
+    let step = rows[1].psi1 - rows[0].psi1;
+    let (lo, hi) = (p.window[0], p.window[1]);
+    let in_window = |q: &f64| (lo - SAME_ANGLE..=hi + SAME_ANGLE).contains(q);
+    let tied = pk.tied_text(step);
+    let ours = format!(
+        "maximum of the running mean of {name}: {:.3} ± {:.3} at Ψ1 = {}; not below it at family-wise {}: Ψ1 = {tied}",
+        pk.value, pk.se, pk.psi1, p.family_alpha
+    );
+    let all_inside = pk.tied.iter().all(in_window);
+    let none_inside = !pk.tied.iter().any(in_window);
+    let verdict = if all_inside && pk.interior {
+        Verdict::Reproduced
+    } else if none_inside {
+        Verdict::NotReproduced
     } else {
-        "no maximum significantly above the value at the largest Ψ1".into()
+        Verdict::Inconclusive
+    };
+    let test = format!(
+        "{:.2} combined SE (Bonferroni, {} comparisons)",
+        pk.z,
+        rows.len() - 1
+    );
+    let reason = match verdict {
+        Verdict::Reproduced => format!(
+            "every angle that may hold the maximum lies in [{lo}, {hi}], and the ends lie below it by {test}"
+        ),
+        Verdict::NotReproduced => format!(
+            "every angle of [{lo}, {hi}] lies below the maximum by {test}"
+        ),
+        _ if all_inside => format!(
+            "the maximum may lie in [{lo}, {hi}] only, but an end of the sweep is not below it by {test}"
+        ),
+        _ => format!(
+            "the angles not below the maximum by {test} reach both inside and outside [{lo}, {hi}]"
+        ),
     };
     Ok(result(c, paper_text(c), ours, verdict, reason))
 }
@@ -468,7 +524,7 @@ pub fn fixed_normal_speed(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Led
 #[serde(deny_unknown_fields)]
 struct SlowNumbers {
     running_mean_points: usize,
-    significance_se: f64,
+    family_alpha: f64,
     min_grid_steps: f64,
     min_impacts: usize,
 }
@@ -476,6 +532,7 @@ struct SlowNumbers {
 /// C10: the peak of e at 0.01c lies at least a grid step beyond the one at 0.1c.
 pub fn slow_peak_moves(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: SlowNumbers = c.numbers()?;
+    check_peak_numbers(c, p.running_mean_points, p.family_alpha)?;
     let (Some(main), Some(slow)) = (
         ok_rows(x.main.as_deref(), p.min_impacts),
         ok_rows(x.slow.as_deref(), p.min_impacts),
@@ -484,27 +541,38 @@ pub fn slow_peak_moves(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledger
     };
     let spec = PeakSpec {
         running_mean_points: p.running_mean_points,
-        significance_se: p.significance_se,
+        family_alpha: p.family_alpha,
     };
     let (Some(pm), Some(ps)) = (peak(&main, spec, e_of), peak(&slow, spec, e_of)) else {
         return Ok(missing(c, "sweeps with at least 3 angles"));
     };
     // `peak` found at least three angles, so the grid step is defined.
     let step = main[1].psi1 - main[0].psi1;
-    let moved = ps.psi1 >= pm.psi1 + p.min_grid_steps * step;
-    let verdict = if !(pm.interior && ps.interior) {
-        Verdict::Inconclusive
-    } else {
-        holds(moved)
+    let span = |q: &Peak| {
+        let lo = q.tied.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = q.tied.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
     };
-    // A maximum at the last angle is no peak: say which curve lacks one, since a peak cannot
-    // be seen to move when either curve only rises.
-    let peak_text = |q: Peak| {
+    let ((_, main_hi), (slow_lo, slow_hi)) = (span(&pm), span(&ps));
+    // Moved: every angle that may hold the slow peak lies beyond every one that may hold the
+    // main peak, by the grid steps asked; not moved: none lies beyond every one of the main set.
+    let moved = slow_lo >= main_hi + p.min_grid_steps * step - SAME_ANGLE;
+    let not_moved = slow_hi <= main_hi + SAME_ANGLE;
+    let both = pm.interior && ps.interior;
+    let verdict = match (both, moved, not_moved) {
+        (true, true, _) => Verdict::Reproduced,
+        (true, _, true) => Verdict::NotReproduced,
+        _ => Verdict::Inconclusive,
+    };
+    // A maximum that an end of the sweep may hold is no peak: say which curve lacks one, since a
+    // peak cannot be seen to move when either curve only rises.
+    let peak_text = |q: &Peak| {
+        let set = q.tied_text(step);
         if q.interior {
-            format!("peak at Ψ1 = {}", q.psi1)
+            format!("peak at Ψ1 = {} (may lie at {set})", q.psi1)
         } else {
             format!(
-                "no significant peak (largest running mean at Ψ1 = {})",
+                "no significant peak (largest running mean at Ψ1 = {}; tied: {set})",
                 q.psi1
             )
         }
@@ -517,11 +585,11 @@ pub fn slow_peak_moves(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledger
     Ok(result(
         c,
         paper_text(c),
-        format!("0.1c: {}; 0.01c: {}", peak_text(pm), peak_text(ps)),
+        format!("0.1c: {}; 0.01c: {}", peak_text(&pm), peak_text(&ps)),
         verdict,
         format!(
-            "both peaks significant: {}; moved by {steps}: {moved}",
-            pm.interior && ps.interior
+            "both peaks significant (family-wise {}): {both}; the slow set beyond the main one by {steps}: {moved}",
+            p.family_alpha
         ),
     ))
 }

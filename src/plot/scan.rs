@@ -5,6 +5,7 @@
 use crate::plot::{draw_then_write, register_fonts, PlotError, FAMILY};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor;
 use std::path::Path;
 
 /// Pixels of one panel.
@@ -117,5 +118,114 @@ pub fn small_multiples(
         SVGBackend::new(path, size).into_drawing_area(),
         path,
         |root| draw_panels(root, panels, cols, y_label, unit_line),
+    )
+}
+
+/// One row of a heat map: a label and one signed relative distance per column (`None`: not
+/// measured).
+#[derive(Clone, Debug)]
+pub struct HeatRow {
+    pub label: String,
+    pub values: Vec<Option<f64>>,
+}
+
+/// Pixels of a heat-map cell, and the width of the row labels.
+pub const HEAT_CELL: (u32, u32) = (110, 26);
+pub const HEAT_LABEL_WIDTH: u32 = 260;
+
+/// Colour of |relative distance| `d` on [0, cap]: green, through yellow, to red.
+fn heat_colour(d: f64, cap: f64) -> RGBColor {
+    let t = (d.abs() / cap).clamp(0.0, 1.0);
+    let lerp = |a: f64, b: f64, u: f64| (a + (b - a) * u).round() as u8;
+    if t < 0.5 {
+        let u = t / 0.5;
+        RGBColor(
+            lerp(60.0, 240.0, u),
+            lerp(170.0, 200.0, u),
+            lerp(80.0, 60.0, u),
+        )
+    } else {
+        let u = (t - 0.5) / 0.5;
+        RGBColor(
+            lerp(240.0, 210.0, u),
+            lerp(200.0, 50.0, u),
+            lerp(60.0, 40.0, u),
+        )
+    }
+}
+
+fn draw_heat<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    rows: &[HeatRow],
+    columns: &[&str],
+    cap: f64,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let (w, h) = (HEAT_CELL.0 as i32, HEAT_CELL.1 as i32);
+    let x0 = HEAT_LABEL_WIDTH as i32;
+    let font = (FAMILY, 12).into_font();
+    let centred = TextStyle::from(font.clone()).pos(text_anchor::Pos::new(
+        text_anchor::HPos::Center,
+        text_anchor::VPos::Center,
+    ));
+    for (j, c) in columns.iter().enumerate() {
+        root.draw(&Text::new(
+            c.to_string(),
+            (x0 + j as i32 * w + w / 2, h / 2),
+            centred.clone(),
+        ))
+        .map_err(e)?;
+    }
+    for (i, r) in rows.iter().enumerate() {
+        let y = (i as i32 + 1) * h;
+        root.draw(&Text::new(
+            r.label.clone(),
+            (6, y + h / 2),
+            TextStyle::from(font.clone()).pos(text_anchor::Pos::new(
+                text_anchor::HPos::Left,
+                text_anchor::VPos::Center,
+            )),
+        ))
+        .map_err(e)?;
+        for (j, v) in r.values.iter().enumerate() {
+            let x = x0 + j as i32 * w;
+            let (fill, text) = match v {
+                Some(d) => (heat_colour(*d, cap), format!("{:+.0}%", 100.0 * d)),
+                None => (RGBColor(220, 220, 220), "–".to_string()),
+            };
+            root.draw(&Rectangle::new(
+                [(x, y), (x + w - 2, y + h - 2)],
+                fill.filled(),
+            ))
+            .map_err(e)?;
+            root.draw(&Text::new(text, (x + w / 2, y + h / 2), centred.clone()))
+                .map_err(e)?;
+        }
+    }
+    Ok(())
+}
+
+/// Draws a heat map of signed relative distances into the SVG `path`: one row per entry of
+/// `rows`, one column per entry of `columns`, coloured by |distance| up to `cap`, each cell
+/// labelled with its distance in percent.
+pub fn heat_map(
+    rows: &[HeatRow],
+    columns: &[&str],
+    cap: f64,
+    path: &Path,
+) -> Result<(), PlotError> {
+    if rows.is_empty() {
+        return Err(PlotError::NoData);
+    }
+    register_fonts();
+    let size = (
+        HEAT_LABEL_WIDTH + HEAT_CELL.0 * columns.len() as u32 + 8,
+        HEAT_CELL.1 * (rows.len() as u32 + 1) + 8,
+    );
+    draw_then_write(
+        SVGBackend::new(path, size).into_drawing_area(),
+        path,
+        |root| draw_heat(root, rows, columns, cap),
     )
 }
