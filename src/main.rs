@@ -315,8 +315,24 @@ fn run(cli: Cli) -> Result<(), Failure> {
             }
         }),
         Command::Sensitivity(args) => {
-            let rep = restitution::claims::sensitivity::write_report(&args.scan_dir, &args.out)
-                .map_err(|e| Failure::Run(e.to_string()))?;
+            let validation = if args.validation.is_file() {
+                Some(
+                    restitution::claims::reproduce::read_validation(&args.validation)
+                        .map_err(|e| Failure::Run(e.to_string()))?,
+                )
+            } else {
+                eprintln!(
+                    "{} not found: the cells nearest each of the paper's numbers are left out",
+                    args.validation.display()
+                );
+                None
+            };
+            let rep = restitution::claims::sensitivity::write_report(
+                &args.scan_dir,
+                &args.out,
+                validation.as_ref(),
+            )
+            .map_err(|e| Failure::Run(e.to_string()))?;
             println!("{}", rep.summary);
             Ok(())
         }

@@ -10,7 +10,8 @@ use restitution::ensemble::records::read_records;
 use restitution::ensemble::run::{sweep, SweepOptions};
 use restitution::ensemble::spec::{RunSpec, Shard};
 use restitution::ensemble::{EnsembleError, RECORDS_FILE, RESULTS_FILE, SPEC_JSON, SPEC_TOML};
-use restitution::model::params::{ModelParams, UnitsReading};
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
@@ -18,20 +19,9 @@ use std::sync::OnceLock;
 /// Seed base of every test sweep (recorded in run.json and in each record).
 const SEED_BASE: u64 = 11;
 
-fn tiny_params() -> ModelParams {
-    ModelParams {
-        disk_points: 40,
-        wall_points: 200,
-        wall_width: 4.0,
-        wall_height: 1.0,
-        reading: UnitsReading::WallSound,
-        ..ModelParams::default()
-    }
-}
-
 fn spec(shard: Option<Shard>) -> RunSpec {
     RunSpec::new(
-        tiny_params(),
+        common::tiny(),
         vec![0.0, 1.0, 2.0],
         3,
         SEED_BASE,
@@ -206,7 +196,7 @@ fn resuming_with_other_parameters_is_refused() {
 fn merging_runs_of_different_sweeps_is_refused() {
     let root = tempdir();
     let other_dir = root.join("other");
-    let mut other = RunSpec::new(tiny_params(), vec![0.0], 1, SEED_BASE, None, None).unwrap();
+    let mut other = RunSpec::new(common::tiny(), vec![0.0], 1, SEED_BASE, None, None).unwrap();
     other.params.roughness = 0.0;
     // Only the spec matters for the refusal: write it without running anything.
     std::fs::create_dir_all(&other_dir).unwrap();
@@ -324,7 +314,7 @@ fn bad_sweep_input_exits_2_with_one_sentence_and_no_output() {
 fn a_real_kill_of_the_binary_resumes_to_the_identical_table() {
     let root = tempdir();
     let config = root.join("tiny.toml");
-    std::fs::write(&config, toml::to_string(&tiny_params()).unwrap()).unwrap();
+    std::fs::write(&config, toml::to_string(&common::tiny()).unwrap()).unwrap();
     let out = root.join("run");
     let args = [
         "sweep",
@@ -368,7 +358,7 @@ fn a_real_kill_of_the_binary_resumes_to_the_identical_table() {
 #[test]
 fn workers_take_disks_in_order_so_a_partial_run_holds_the_first_disks() {
     let disks = 12;
-    let spec = RunSpec::new(tiny_params(), vec![0.0], disks, SEED_BASE, None, None).unwrap();
+    let spec = RunSpec::new(common::tiny(), vec![0.0], disks, SEED_BASE, None, None).unwrap();
     let dir = tempdir().join("order");
     let threads = 2;
     sweep(&spec, &dir, &quiet(threads)).unwrap();

@@ -105,7 +105,11 @@ fn a_tiny_scan_runs_resumes_and_is_judged_cell_by_cell() {
 
     // The report: every cell, every angle, a verdict for every claim a sweep decides.
     let paper = root.join("paper");
-    let written = sensitivity::write_report(&out, &paper).unwrap();
+    // The quick validation's moduli convert each cell's k_a into E.
+    let validation =
+        restitution::claims::reproduce::read_validation(Path::new("paper/quick/validation.json"))
+            .unwrap();
+    let written = sensitivity::write_report(&out, &paper, Some(&validation)).unwrap();
     for f in &written.files {
         assert!(f.is_file(), "{} missing", f.display());
     }
@@ -159,6 +163,10 @@ fn a_tiny_scan_runs_resumes_and_is_judged_cell_by_cell() {
     // Every cell ran its whole design, so one of them is the best-matching cell.
     assert!(cells_json.iter().all(|c| c["complete"] == true));
     let best = json["best"].as_str().unwrap();
+    // One line for each of E, τc(0), e(0) and μ's peak, naming a cell of the scan.
+    let tensions = json["tensions"].as_array().unwrap();
+    assert_eq!(tensions.len(), 4, "{tensions:?}");
+    assert!(tensions[0].as_str().unwrap().starts_with("E = 9540"));
     assert!(cells_json.iter().any(|c| c["name"] == best), "{best}");
 }
 

@@ -168,6 +168,23 @@ pub fn departures(
     ]
 }
 
+/// [`tensions`] of the complete `cells`, each cell's E from its run's parameters and the
+/// validation's E per unit k_a.
+pub fn tensions_of(
+    cells: &[CellResult],
+    v: &ValidationReport,
+) -> Result<Vec<String>, SensitivityError> {
+    let with_e: Vec<(&CellResult, f64)> = cells
+        .iter()
+        .filter(|c| c.complete)
+        .map(|c| {
+            let e = RunSpec::load(Path::new(&c.dir)).map(|s| stiffness(&s.params, v).1);
+            e.map(|e| (c, e))
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(tensions(&with_e))
+}
+
 /// For each of the paper's numbers E, τc(0), e(0) and μ's peak value: the complete cell nearest
 /// to it, and the other three there. A number that can be met only where another is far off is
 /// a tension between the paper's stated numbers.
@@ -243,13 +260,6 @@ pub fn best_column(
         return Ok(None);
     };
     let spec = RunSpec::load(Path::new(&best.dir))?;
-    let with_e: Vec<(&CellResult, f64)> = complete
-        .iter()
-        .map(|c| {
-            let e = RunSpec::load(Path::new(&c.dir)).map(|s| stiffness(&s.params, v).1);
-            e.map(|e| (c, e))
-        })
-        .collect::<Result<_, _>>()?;
     Ok(Some(BestColumn {
         name: best.name.clone(),
         dir: best.dir.clone(),
@@ -264,7 +274,7 @@ pub fn best_column(
             .iter()
             .map(|s| format!("`{}`: {}", s.scan_dir, s.answer))
             .collect(),
-        tensions: tensions(&with_e),
+        tensions: tensions_of(&complete, v)?,
     }))
 }
 
@@ -300,6 +310,13 @@ pub fn markdown(b: &BestColumn) -> String {
             d.quantity, d.paper, d.default, d.best, d.best_by
         );
     }
+    let _ = writeln!(
+        s,
+        "\nThe default is not moved to the best cell: it keeps the numbers the paper states (σ, and \
+         the reading that makes c the main wall's sound speed), where a fitted cell departs from \
+         them, as listed, to meet numbers the paper derives (τc, μ's level). The reasoning, with \
+         the scan's numbers, is in `src/model/params.rs` (`UnitsReading`)."
+    );
     let _ = writeln!(
         s,
         "\n### Which of the paper's numbers hold together\n\n{}\n\nFor each of the paper's \

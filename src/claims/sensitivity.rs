@@ -240,6 +240,9 @@ pub struct Sensitivity {
     pub best: Option<String>,
     /// The answer in words.
     pub answer: String,
+    /// For each of the paper's E, τc(0), e(0) and μ's peak, the complete cell nearest to it and
+    /// the others there ([`crate::claims::best::tensions`]); empty without a validation report.
+    pub tensions: Vec<String>,
 }
 
 /// Every cell directory under `scan_dir` (sub-folders with `run.json`), sorted by name.
@@ -393,9 +396,35 @@ fn reproduced(c: &CellResult, id: &str) -> bool {
     c.verdicts.get(id).map(String::as_str) == Some(&Verdict::Reproduced.to_string()[..])
 }
 
+/// The order of cells in the report: the stiffness scale s of the reading (MODEL.md §6.1:
+/// literal ≈ 0.005, lattice-sound 1, wall-sound ≈ 100, scale:s), the roughness, the contact law.
+fn cell_order(p: &crate::model::params::ModelParams) -> (f64, f64, String) {
+    use crate::model::params::UnitsReading;
+    let s = match p.reading {
+        UnitsReading::Literal => 0.005,
+        UnitsReading::LatticeSound => 1.0,
+        UnitsReading::WallSound => 100.0,
+        UnitsReading::Scale(s) => s,
+    };
+    (s, p.roughness, format!("{:?}", p.contact_form))
+}
+
 /// Judges every cell of `scan_dir`.
 pub fn analyse(scan_dir: &Path) -> Result<Sensitivity, SensitivityError> {
-    let dirs = cell_dirs(scan_dir)?;
+    let mut dirs = cell_dirs(scan_dir)?;
+    // Softest to stiffest, then by roughness and contact law: the grid's own order.
+    let mut keyed = dirs
+        .drain(..)
+        .map(|d| crate::ensemble::spec::RunSpec::load(&d).map(|s| (cell_order(&s.params), d)))
+        .collect::<Result<Vec<_>, _>>()?;
+    keyed.sort_by(|a, b| {
+        a.0 .0
+            .total_cmp(&b.0 .0)
+            .then(a.0 .1.total_cmp(&b.0 .1))
+            .then(a.0 .2.cmp(&b.0 .2))
+            .then(a.1.cmp(&b.1))
+    });
+    let dirs: Vec<PathBuf> = keyed.into_iter().map(|(_, d)| d).collect();
     if dirs.is_empty() {
         return Err(SensitivityError::Empty(scan_dir.display().to_string()));
     }
@@ -457,6 +486,7 @@ pub fn analyse(scan_dir: &Path) -> Result<Sensitivity, SensitivityError> {
         co_holding,
         best,
         answer,
+        tensions: Vec::new(),
     })
 }
 
@@ -562,6 +592,17 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
         );
     }
     let _ = writeln!(s, "## The answer\n\n{}\n", r.answer);
+    if !r.tensions.is_empty() {
+        let _ = writeln!(
+            s,
+            "For each of the paper's numbers, the complete cell that comes nearest, and the \
+             others there (E from each cell's k_a and the validation's E per unit k_a):\n"
+        );
+        for t in &r.tensions {
+            let _ = writeln!(s, "- {t}");
+        }
+        let _ = writeln!(s);
+    }
     let complete = r.cells.iter().filter(|c| c.complete).count();
     match r
         .best
@@ -764,8 +805,17 @@ pub struct Written {
 
 /// Judges every cell of `scan_dir` and writes `sensitivity.json`, `SENSITIVITY.md` and the two
 /// figures into `out`.
-pub fn write_report(scan_dir: &Path, out: &Path) -> Result<Written, SensitivityError> {
-    let r = analyse(scan_dir)?;
+/// With `validation` (the report whose moduli convert each cell's k_a into E), the answer also
+/// names the cell nearest to each of the paper's stated numbers.
+pub fn write_report(
+    scan_dir: &Path,
+    out: &Path,
+    validation: Option<&crate::validation::validate::ValidationReport>,
+) -> Result<Written, SensitivityError> {
+    let mut r = analyse(scan_dir)?;
+    if let Some(v) = validation {
+        r.tensions = crate::claims::best::tensions_of(&r.cells, v)?;
+    }
     std::fs::create_dir_all(out).map_err(|source| SensitivityError::Write {
         path: out.display().to_string(),
         source,

@@ -42,6 +42,10 @@ pub struct SensitivityArgs {
     /// Folder of SENSITIVITY.md, sensitivity.json and the figures.
     #[arg(long, default_value = "paper")]
     pub out: PathBuf,
+    /// A validation report (`restitution validate --full`) whose moduli convert each cell's k_a
+    /// into E, for the cells nearest each of the paper's numbers; skipped if the file is missing.
+    #[arg(long, default_value = "paper/validation.json")]
+    pub validation: PathBuf,
 }
 
 /// Runs `scan`.

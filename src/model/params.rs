@@ -59,7 +59,18 @@ pub enum ParamsError {
 /// μ(3) and e(6) consistent within two standard errors), and its τc(0) = 11.1 R/c is the nearest
 /// to the formula's 6.0; `LatticeSound` gives τc ≈ 190 R/c and e ≈ 0.22 (the wall moves as fast
 /// as the impact) and `Literal` never completes an impact (supersonic in the disk; MODEL.md §6).
-/// At the paper's size it gives e rising past 1 and μ peaking near Ψ1 = 3 (paper/REPRODUCTION.md).
+/// At the paper's size it gives e rising past 1 (C3) but still rising at Ψ1 = 10, and μ flat at
+/// ≈ 0.3 from Ψ1 = 2 on (paper/REPRODUCTION.md).
+///
+/// Kept as the default after the sensitivity scan (paper/SENSITIVITY.md, 20 disks × 11 angles per
+/// cell, 0.2.0): no reading meets every number the paper states. E = 9540 m c²/R² (C2) needs
+/// s ≈ 43.5, where τc(0) = 15.2 R/c (+152% from the formula, C15) and e(0) = 0.72–0.78; τc(0) ≈ 6.0
+/// (C15) and e(0) ≈ 0.90 are met near s = 300 (6.33 R/c at σ = 0.01R), where E is ≈ 6.9 times
+/// the paper's; and μ's level (eq. 11) needs σ ≈ 0.01R, a third of the stated 0.03R. A default
+/// fitted to the clues would depart from stated numbers (σ, E) to meet derived ones (τc, μ);
+/// the default stays the reading tied to the text (c the main wall's sound speed) with the
+/// stated σ, and the best-matching scan cell is the report's second column
+/// (`crate::claims::best`, paper/REPRODUCTION.md).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "String", into = "String")]
 pub enum UnitsReading {
@@ -230,7 +241,9 @@ pub struct ModelParams {
     pub wall_spring_ratio: f64,
     /// k_b = k_a × `cubic_factor` / R² (paper: 10⁻³).
     pub cubic_factor: f64,
-    /// Standard deviation of the surface roughness in R (paper: 0.03).
+    /// Standard deviation of the surface roughness in R (paper: 0.03, the default). μ's level is
+    /// set by it: the scan's cells meet the paper's eq. (11) level of μ near σ = 0.01R and are about
+    /// 5 times above it at 0.03R (paper/SENSITIVITY.md); the default keeps the stated value.
     pub roughness: f64,
     pub roughness_direction: RoughnessDirection,
     pub placement: Placement,
