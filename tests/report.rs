@@ -20,6 +20,7 @@ fn row(psi1: f64, e: f64, mu: f64) -> AngleStats {
     AngleStats {
         psi1,
         n: 100,
+        n_failed: 0,
         e_mean: e,
         e_sd: 0.1,
         mu_mean: mu,
@@ -135,6 +136,51 @@ fn a_peak_is_placed_with_every_angle_it_is_compared_with() {
     let precise = c4(bump(0.03));
     assert_eq!(precise.verdict, Verdict::Reproduced, "{}", precise.reason);
     assert!(precise.reason.contains("Bonferroni"), "{}", precise.reason);
+}
+
+/// With v_n fixed, the disks slide off the 8R wall once v_t is large: a sweep whose finished
+/// angles stop short of the paper's range cannot decide C9, and the verdict says why, with the
+/// failures counted; a mean e significantly above 1 at a tested angle still refutes it.
+#[test]
+fn a_fixed_normal_sweep_that_slides_off_is_untestable_not_reproduced() {
+    let sliding: Vec<AngleStats> = (0..=20)
+        .map(|k| {
+            let p = 0.5 * k as f64;
+            let mut r = row(p, 0.85, 0.1);
+            if p >= 5.0 {
+                (r.n, r.n_failed) = (0, 100);
+            }
+            r
+        })
+        .collect();
+    let c9 = |rows: Vec<AngleStats>| {
+        let x = ClaimInputs {
+            fixed_vn: Some(rows),
+            ..ClaimInputs::default()
+        };
+        judge(&x)
+            .unwrap()
+            .into_iter()
+            .find(|r| r.id == "C9")
+            .unwrap()
+    };
+    let r = c9(sliding.clone());
+    assert_eq!(r.verdict, Verdict::Inconclusive, "{}", r.reason);
+    assert!(
+        r.reason.contains("untestable") && r.reason.contains("1100 impacts failed"),
+        "{}",
+        r.reason
+    );
+    let above: Vec<AngleStats> = sliding
+        .into_iter()
+        .map(|mut r| {
+            if r.psi1 == 4.0 {
+                r.e_mean = 1.2;
+            }
+            r
+        })
+        .collect();
+    assert_eq!(c9(above).verdict, Verdict::NotReproduced);
 }
 
 /// The quick configuration's committed validation report, read back typed.

@@ -130,6 +130,9 @@ pub struct AngleStats {
     pub psi1: f64,
     /// Impacts that ended normally.
     pub n: usize,
+    /// Impacts that failed (slid off the wall, captured, past the energy bound, ...).
+    #[serde(default)]
+    pub n_failed: usize,
     pub e_mean: f64,
     pub e_sd: f64,
     pub mu_mean: f64,

@@ -152,6 +152,7 @@ pub fn angle_stats(dir: &Path) -> Result<RunStats, EnsembleError> {
             AngleStats {
                 psi1: r.psi1,
                 n: r.n_ok,
+                n_failed: r.n_failed,
                 // An undefined statistic stays NaN here: it is `null` in reproduction.json and
                 // the judge skips angles with fewer than two impacts.
                 e_mean: r.e.checked_mean().unwrap_or(f64::NAN),

@@ -487,36 +487,64 @@ pub fn hard_wall_jump(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerE
 struct FixedVnNumbers {
     significance_se: f64,
     min_impacts: usize,
+    psi1_required: f64,
 }
 
-/// C9: with v_n fixed, no mean e above 1 significantly.
+/// C9: with v_n fixed, no mean e above 1 significantly, over the paper's range of Ψ1. An angle
+/// where too few impacts finish (the disk slides off the paper's 8R wall once v_t is large)
+/// cannot test the claim: if the tested angles stop short of `psi1_required`, the claim is
+/// untestable there, and the verdict says so with the failures counted.
 pub fn fixed_normal_speed(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: FixedVnNumbers = c.numbers()?;
-    let Some(rows) = ok_rows(x.fixed_vn.as_deref(), p.min_impacts) else {
+    let Some(all) = x.fixed_vn.as_deref() else {
+        return Ok(missing(c, "the fixed-v_n sweep"));
+    };
+    let Some(rows) = ok_rows(Some(all), p.min_impacts) else {
         return Ok(missing(c, "the fixed-v_n sweep"));
     };
     let Some(w) = rows.iter().max_by(|a, b| a.e_mean.total_cmp(&b.e_mean)) else {
         return Ok(missing(c, "the fixed-v_n sweep"));
     };
     let exceeds = w.e_mean - 1.0 > p.significance_se * w.e_sem();
-    Ok(result(
-        c,
-        paper_text(c),
-        format!(
-            "max e = {:.3} ± {:.3} at Ψ1 = {} (angles with at least {} finished impacts: Ψ1 ≤ {})",
-            w.e_mean,
-            w.e_sem(),
-            w.psi1,
-            p.min_impacts,
-            rows.iter().map(|r| r.psi1).fold(0.0, f64::max)
-        ),
-        if exceeds {
-            Verdict::NotReproduced
-        } else {
-            Verdict::Reproduced
-        },
-        format!("exceeds 1 by {} SE: {exceeds}", p.significance_se),
-    ))
+    let tested_to = rows.iter().map(|r| r.psi1).fold(0.0, f64::max);
+    // The angles beyond the tested range, and how their impacts ended.
+    let beyond: Vec<&AngleStats> = all.iter().filter(|r| r.psi1 > tested_to).collect();
+    let failed: usize = beyond.iter().map(|r| r.n_failed).sum();
+    let finished: usize = beyond.iter().map(|r| r.n).sum();
+    let short = tested_to + SAME_ANGLE < p.psi1_required;
+    let ours = format!(
+        "max e = {:.3} ± {:.3} at Ψ1 = {} (angles with at least {} finished impacts: Ψ1 ≤ {tested_to})",
+        w.e_mean,
+        w.e_sem(),
+        w.psi1,
+        p.min_impacts,
+    );
+    let (verdict, reason) = if exceeds {
+        (
+            Verdict::NotReproduced,
+            format!("exceeds 1 by {} SE at Ψ1 = {}", p.significance_se, w.psi1),
+        )
+    } else if short {
+        let first = beyond.first().map_or(p.psi1_required, |r| r.psi1);
+        (
+            Verdict::Inconclusive,
+            format!(
+                "untestable in the paper's geometry beyond Ψ1 = {tested_to}: at Ψ1 ≥ {first}, {failed} \
+                 impacts failed (slid off the wall or captured) and {finished} finished; up to \
+                 Ψ1 = {tested_to} e stays below 1 + {} SE",
+                p.significance_se
+            ),
+        )
+    } else {
+        (
+            Verdict::Reproduced,
+            format!(
+                "exceeds 1 by {} SE: false, over Ψ1 ≤ {tested_to}",
+                p.significance_se
+            ),
+        )
+    };
+    Ok(result(c, paper_text(c), ours, verdict, reason))
 }
 
 /// The numbers of C10.
