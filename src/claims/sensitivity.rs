@@ -232,9 +232,9 @@ pub struct Sensitivity {
     pub scan_dir: String,
     pub claims: Vec<String>,
     pub cells: Vec<CellResult>,
-    /// Cells where every claim of [`TOGETHER`] is reproduced.
+    /// Complete cells where every claim of [`TOGETHER`] is reproduced.
     pub together: Vec<String>,
-    /// For each pair of [`TOGETHER`], the cells where both are reproduced.
+    /// For each pair of [`TOGETHER`], the complete cells where both are reproduced.
     pub co_holding: BTreeMap<String, BTreeMap<String, usize>>,
     /// The best-matching complete cell ([`best_cell`]), if any cell is complete.
     pub best: Option<String>,
@@ -455,7 +455,9 @@ pub fn analyse(scan_dir: &Path) -> Result<Sensitivity, SensitivityError> {
             }
         }
     }
-    let together: Vec<String> = cells
+    // The answer speaks of complete cells only: a partial cell's verdicts may still move.
+    let complete: Vec<CellResult> = cells.iter().filter(|c| c.complete).cloned().collect();
+    let together: Vec<String> = complete
         .iter()
         .filter(|c| TOGETHER.iter().all(|id| reproduced(c, id)))
         .map(|c| c.name.clone())
@@ -465,7 +467,7 @@ pub fn analyse(scan_dir: &Path) -> Result<Sensitivity, SensitivityError> {
         let row: BTreeMap<String, usize> = TOGETHER
             .iter()
             .map(|b| {
-                let n = cells
+                let n = complete
                     .iter()
                     .filter(|c| reproduced(c, a) && reproduced(c, b))
                     .count();
@@ -474,7 +476,7 @@ pub fn analyse(scan_dir: &Path) -> Result<Sensitivity, SensitivityError> {
             .collect();
         co_holding.insert(a.to_string(), row);
     }
-    let answer = answer_text(&cells, &together, &co_holding);
+    let answer = answer_text(&complete, &together, &co_holding);
     let best = best_cell(&cells).map(|c| c.name.clone());
     Ok(Sensitivity {
         program: env!("CARGO_PKG_NAME").into(),
@@ -498,14 +500,14 @@ fn answer_text(
     let list = TOGETHER.join(", ");
     if !together.is_empty() {
         return format!(
-            "{} of {} cells make {list} hold together: {}.",
+            "{} of {} complete cells make {list} hold together: {}.",
             together.len(),
             cells.len(),
             together.join(", ")
         );
     }
     let mut s = format!(
-        "No cell of the {} makes {list} hold together. ",
+        "No complete cell of the {} makes {list} hold together. ",
         cells.len()
     );
     let holds: Vec<String> = TOGETHER
@@ -513,6 +515,27 @@ fn answer_text(
         .map(|id| format!("{id} in {}", co[*id][*id]))
         .collect();
     let _ = write!(s, "Each claim alone holds in: {}. ", holds.join(", "));
+    // The most of them any one cell makes hold at once.
+    let held = |c: &CellResult| -> Vec<&str> {
+        TOGETHER
+            .iter()
+            .copied()
+            .filter(|id| reproduced(c, id))
+            .collect()
+    };
+    if let Some(most) = cells.iter().map(|c| held(c).len()).max().filter(|n| *n > 0) {
+        let at: Vec<String> = cells
+            .iter()
+            .filter(|c| held(c).len() == most)
+            .map(|c| format!("{} in `{}`", held(c).join(", "), c.name))
+            .collect();
+        let _ = write!(
+            s,
+            "At most {most} of the {} hold in one cell: {}. ",
+            TOGETHER.len(),
+            at.join("; ")
+        );
+    }
     let mut against = Vec::new();
     for (i, a) in TOGETHER.iter().enumerate() {
         for b in &TOGETHER[i + 1..] {
@@ -685,7 +708,7 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
         "\n✅ reproduced, ❌ not reproduced, ❔ inconclusive. What each verdict measured is in \
          `sensitivity.json` (`ours`).\n"
     );
-    let _ = writeln!(s, "## Claims holding together\n\nCells where both claims of a pair are reproduced (the diagonal: where the claim holds at all):\n");
+    let _ = writeln!(s, "## Claims holding together\n\nComplete cells where both claims of a pair are reproduced (the diagonal: where the claim holds at all):\n");
     let _ = write!(s, "| |");
     for b in TOGETHER {
         let _ = write!(s, " {b} |");
