@@ -287,8 +287,18 @@ fn a_second_writer_is_refused_while_the_first_holds_the_directory() {
         assert!(stdout.is_empty());
         assert!(!out.join("impacts.jsonl").exists());
     }
-    // Released (as by the end of a process, killed or not): the sweep runs.
-    let (code, _, stderr) = tiny_sweep(&out, &[]);
+    // Released (as by the end of a process, killed or not): the sweep runs. A child that another
+    // test thread forked while the lock was held shares the locked file until it execs (a few
+    // milliseconds, longer on a loaded machine), so a refusal here is retried briefly.
+    let mut attempt = 0;
+    let (code, stderr) = loop {
+        let (code, _, stderr) = tiny_sweep(&out, &[]);
+        attempt += 1;
+        if code == 0 || attempt == 10 || !stderr.contains("is being written by another sweep") {
+            break (code, stderr);
+        }
+        std::thread::sleep(std::time::Duration::from_millis(200));
+    };
     assert_eq!(code, 0, "{stderr}");
 
     // Two writers started together into a fresh directory: one runs, the other is refused.
