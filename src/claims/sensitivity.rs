@@ -149,6 +149,20 @@ pub struct Distances {
     pub e_peak_psi: Option<Distance>,
 }
 
+impl Distances {
+    /// The six measures in the order of [`DISTANCE_COLUMNS`].
+    pub fn all(&self) -> [Option<Distance>; 6] {
+        [
+            self.tau_c0,
+            self.e0,
+            self.mu_peak_value,
+            self.mu_peak_psi,
+            self.e_peak_value,
+            self.e_peak_psi,
+        ]
+    }
+}
+
 /// One judged cell.
 #[derive(Clone, Debug, Serialize)]
 pub struct CellResult {
@@ -195,14 +209,7 @@ pub fn match_score(verdicts: &BTreeMap<String, String>, d: &Distances) -> MatchS
         .iter()
         .filter(|id| verdicts.get(**id) == Some(&reproduced))
         .count();
-    let all = [
-        d.tau_c0,
-        d.e0,
-        d.mu_peak_value,
-        d.mu_peak_psi,
-        d.e_peak_value,
-        d.e_peak_psi,
-    ];
+    let all = d.all();
     let sum: f64 = all
         .iter()
         .map(|m| m.map_or(DISTANCE_CAP, |m| m.relative.abs().min(DISTANCE_CAP)))
@@ -854,17 +861,7 @@ pub fn write_report(
             let d = &c.distance;
             HeatRow {
                 label: c.name.clone(),
-                values: [
-                    d.tau_c0,
-                    d.e0,
-                    d.mu_peak_value,
-                    d.mu_peak_psi,
-                    d.e_peak_value,
-                    d.e_peak_psi,
-                ]
-                .iter()
-                .map(|m| m.map(|m| m.relative))
-                .collect(),
+                values: d.all().iter().map(|m| m.map(|m| m.relative)).collect(),
             }
         })
         .collect();
