@@ -644,6 +644,12 @@ pub struct Contact {
     bin_start: Vec<u32>,
     bin_items: Vec<u32>,
     bin_count: Vec<u32>,
+    /// How far (R, in x) a surface point may move before the bins are rebuilt: each segment is
+    /// listed as if l_th + `bin_skin` wide, so until then every segment within l_th of a point
+    /// is still among its bin's, in the same order, and the forces keep their bits.
+    bin_skin: f64,
+    /// The surface points' abscissae at the last rebuild (empty: no bins yet).
+    bin_x: Vec<f64>,
     /// Contact forces of the last [`Contact::evaluate`], one per point of the system: zero but at
     /// the disk's contact points and the wall's surface points.
     force_x: Vec<f64>,
@@ -700,6 +706,8 @@ impl Contact {
             bin_start: vec![0; n_bins + 1],
             bin_items: Vec::with_capacity(4 * segments + 16),
             bin_count: vec![0; n_bins],
+            bin_skin: 0.5 * cutoff,
+            bin_x: Vec::new(),
             force_x: Vec::new(),
             force_y: Vec::new(),
             force_dirty: false,
@@ -745,20 +753,38 @@ impl Contact {
         (&self.force_x, &self.force_y)
     }
 
+    /// The bin of abscissa x: ⌊(x − origin)/width⌋, clamped to the bins. Truncation after the
+    /// clamp at 0 is the floor there, without a call to the library's `floor`.
+    #[inline]
     fn bin_of(&self, x: f64) -> usize {
-        let b = ((x - self.bin_origin) / self.bin_width).floor();
+        let b = (x - self.bin_origin) / self.bin_width;
         (b.max(0.0) as usize).min(self.bin_count.len() - 1)
     }
 
-    /// Rebuilds the bins: segment k is listed in every bin its x-range, widened by l_th, touches.
+    /// Rebuilds the bins, unless no surface point has moved more than the skin in x since the
+    /// last rebuild: segment k is listed, in order of k, in every bin its x-range, widened by
+    /// l_th + skin, touches. Which segments lie within l_th of a point, and the order in which
+    /// they are met, does not depend on when the bins were built.
     fn rebuild_bins(&mut self, x: &[f64]) {
-        self.bin_count.iter_mut().for_each(|c| *c = 0);
         let w = &self.wall_surface;
+        if self.bin_x.len() == w.len() {
+            let moved = w
+                .iter()
+                .zip(&self.bin_x)
+                .fold(0.0f64, |m, (&k, &x0)| m.max((x[k as usize] - x0).abs()));
+            if moved <= self.bin_skin {
+                return;
+            }
+        }
+        self.bin_x.clear();
+        self.bin_x.extend(w.iter().map(|&k| x[k as usize]));
+        self.bin_count.iter_mut().for_each(|c| *c = 0);
+        let reach = self.cutoff + self.bin_skin;
         for k in 0..w.len().saturating_sub(1) {
             let (xa, xb) = (x[w[k] as usize], x[w[k + 1] as usize]);
             let (lo, hi) = (
-                self.bin_of(xa.min(xb) - self.cutoff),
-                self.bin_of(xa.max(xb) + self.cutoff),
+                self.bin_of(xa.min(xb) - reach),
+                self.bin_of(xa.max(xb) + reach),
             );
             for b in lo..=hi {
                 self.bin_count[b] += 1;
@@ -777,8 +803,8 @@ impl Contact {
         for k in 0..w.len().saturating_sub(1) {
             let (xa, xb) = (x[w[k] as usize], x[w[k + 1] as usize]);
             let (lo, hi) = (
-                self.bin_of(xa.min(xb) - self.cutoff),
-                self.bin_of(xa.max(xb) + self.cutoff),
+                self.bin_of(xa.min(xb) - reach),
+                self.bin_of(xa.max(xb) + reach),
             );
             for b in lo..=hi {
                 let slot = self.bin_start[b] + self.bin_count[b];

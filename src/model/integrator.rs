@@ -184,9 +184,10 @@ impl Scheme {
                 Op::Drift(d) => {
                     let h = d * dt / m as f64;
                     for _ in 0..m {
-                        kick_drift(sys, 0.5 * h, h);
+                        sys.fast_kick_drift(0.5 * h, h);
                         sys.fast_forces_and_kick(0.5 * h);
                     }
+                    sys.drift_slow_points(h, m);
                     slow_current = false;
                 }
             }

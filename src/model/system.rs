@@ -35,6 +35,13 @@ pub struct System {
     /// The wall springs' forces of the last [`System::slow_forces`] (empty until the first).
     pub slow_fx: Vec<f64>,
     pub slow_fy: Vec<f64>,
+    /// The wall's surface points (global indices): with the disk's, the only points a fast
+    /// force of `respa-forest-ruth` reaches.
+    pub surface_points: Vec<u32>,
+    /// Every other wall point, which only the slow part (the wall's springs) moves; empty when
+    /// the disk's springs reach beyond the disk or a surface point lies among the disk's, and
+    /// then every inner step visits every point.
+    pub slow_points: Vec<u32>,
     /// Force evaluations so far.
     pub force_evaluations: u64,
     /// What the last force evaluation found at the contact.
@@ -125,6 +132,8 @@ impl System {
             params.contact_form,
             (-params.wall_width / 2.0, params.wall_width / 2.0),
         );
+        let surface_points = contact.wall_surface.clone();
+        let slow_points = slow_points(n, nd, &disk_springs, &surface_points);
         Self {
             x,
             y,
@@ -141,6 +150,8 @@ impl System {
             split_forces: false,
             slow_fx: Vec::new(),
             slow_fy: Vec::new(),
+            surface_points,
+            slow_points,
             force_evaluations: 0,
             last_contact: ContactStats::default(),
         }
@@ -280,6 +291,10 @@ impl System {
         let n = self.x.len();
         self.disk_springs.evaluate(&self.x, &self.y);
         self.last_contact = self.contact.evaluate(&self.x, &self.y);
+        // After the first fast evaluation only the points a fast force reaches are visited:
+        // every other wall point's fast force is zero, already in (fx, fy), and a kick by zero
+        // leaves its velocity as it is, so the bits are those of a visit to every point.
+        let reached_only = self.split_forces && !self.slow_points.is_empty();
         let System {
             vx,
             vy,
@@ -288,6 +303,8 @@ impl System {
             inv_mass,
             disk_springs,
             contact,
+            surface_points,
+            n_disk,
             ..
         } = self;
         let (cx, cy) = contact.forces();
@@ -300,21 +317,90 @@ impl System {
         );
         let (cx, cy) = (&cx[..n], &cy[..n]);
         let mut visit = |p: usize, sx: f64, sy: f64| {
-            let f = sx + cx[p];
-            let g = sy + cy[p];
-            fx[p] = f;
-            fy[p] = g;
-            vx[p] += h * f * inv_mass[p];
-            vy[p] += h * g * inv_mass[p];
+            // SAFETY: p < n (the disk set's range lies in its n_points = n, the surface points
+            // are wall points, the rest below is in 0..n), and every array here has length n.
+            unsafe {
+                let f = sx + *cx.get_unchecked(p);
+                let g = sy + *cy.get_unchecked(p);
+                *fx.get_unchecked_mut(p) = f;
+                *fy.get_unchecked_mut(p) = g;
+                let w = *inv_mass.get_unchecked(p);
+                *vx.get_unchecked_mut(p) += h * f * w;
+                *vy.get_unchecked_mut(p) += h * g * w;
+            }
         };
         let r = disk_springs.point_range();
-        for p in (0..r.start).chain(r.end.max(r.start)..n) {
-            visit(p, 0.0, 0.0);
+        assert!(r.end <= n && surface_points.iter().all(|&p| (p as usize) < n));
+        if reached_only {
+            let nd = *n_disk;
+            for p in (0..r.start.min(nd)).chain(r.end.max(r.start)..nd) {
+                visit(p, 0.0, 0.0);
+            }
+            for &p in surface_points.iter() {
+                visit(p as usize, 0.0, 0.0);
+            }
+        } else {
+            for p in (0..r.start).chain(r.end.max(r.start)..n) {
+                visit(p, 0.0, 0.0);
+            }
         }
         disk_springs.for_each_point(&mut visit);
         self.forces_current = true;
         self.split_forces = true;
         self.force_evaluations += 1;
+    }
+
+    /// The inner kick–drift of `respa-forest-ruth` under the fast forces in (fx, fy): v += h_k
+    /// F/m, then r += h_d v. On the points a fast force reaches only, when
+    /// [`System::slow_points`] lists the others: their part of the drift is left to
+    /// [`System::drift_slow_points`].
+    pub fn fast_kick_drift(&mut self, h_k: f64, h_d: f64) {
+        let n = self.x.len();
+        let nd = if self.slow_points.is_empty() { n } else { self.n_disk };
+        let (x, y, vx, vy, fx, fy, w) = (
+            &mut self.x[..n],
+            &mut self.y[..n],
+            &mut self.vx[..n],
+            &mut self.vy[..n],
+            &self.fx[..n],
+            &self.fy[..n],
+            &self.inv_mass[..n],
+        );
+        for k in 0..nd {
+            vx[k] += h_k * fx[k] * w[k];
+            x[k] += h_d * vx[k];
+        }
+        for k in 0..nd {
+            vy[k] += h_k * fy[k] * w[k];
+            y[k] += h_d * vy[k];
+        }
+        if nd < n {
+            for &p in &self.surface_points {
+                let k = p as usize;
+                vx[k] += h_k * fx[k] * w[k];
+                x[k] += h_d * vx[k];
+                vy[k] += h_k * fy[k] * w[k];
+                y[k] += h_d * vy[k];
+            }
+        }
+        self.forces_current = false;
+    }
+
+    /// The drift of [`System::slow_points`] through `substeps` inner steps of h: r += h v, that
+    /// many times, as the inner steps would have done (no fast force moves them, so v stays).
+    pub fn drift_slow_points(&mut self, h: f64, substeps: usize) {
+        let (x, y, vx, vy) = (&mut self.x, &mut self.y, &self.vx, &self.vy);
+        for &p in &self.slow_points {
+            let k = p as usize;
+            let (mut px, mut py) = (x[k], y[k]);
+            let (hx, hy) = (h * vx[k], h * vy[k]);
+            for _ in 0..substeps {
+                px += hx;
+                py += hy;
+            }
+            x[k] = px;
+            y[k] = py;
+        }
     }
 
     /// The slow part of the forces for multiple time stepping, into (slow_fx, slow_fy): the
@@ -381,4 +467,19 @@ impl System {
             rotational: 0.5 * inertia * omega * omega,
         }
     }
+}
+
+/// The wall points that only the slow forces move: those of nd..n not in `surface`. Empty (every
+/// inner step then visits every point) unless the disk's springs stay within 0..nd and every
+/// surface point is a wall point.
+fn slow_points(n: usize, nd: usize, disk_springs: &SpringSet, surface: &[u32]) -> Vec<u32> {
+    let r = disk_springs.point_range();
+    if r.end > nd || surface.iter().any(|&p| (p as usize) < nd || p as usize >= n) {
+        return Vec::new();
+    }
+    let mut on_surface = vec![false; n];
+    for &p in surface {
+        on_surface[p as usize] = true;
+    }
+    (nd..n).filter(|&p| !on_surface[p]).map(|p| p as u32).collect()
 }

@@ -77,6 +77,8 @@ pub fn free_disk_system(lattice: &Lattice, params: &ModelParams) -> System {
         split_forces: false,
         slow_fx: Vec::new(),
         slow_fy: Vec::new(),
+        surface_points: Vec::new(),
+        slow_points: Vec::new(),
         force_evaluations: 0,
         last_contact: Default::default(),
     }
