@@ -1,6 +1,7 @@
-//! A golden digest of a short paper-size trajectory (800/4000 points, Ψ1 = 1, seed 1, 2000
-//! steps of the fourth-order scheme, through the first contact): any change in the floating
-//! point operations of the simulator changes it. Bitwise determinism is what lets every number in
+//! Golden digests of short paper-size trajectories (800/4000 points, Ψ1 = 1, seed 1, 2 R/c
+//! through the first contact) under `forest-ruth` (2000 steps; its digest is unchanged since
+//! 0.2.0) and under the default `respa-forest-ruth` (500 outer steps): any change in the
+//! floating point operations of the simulator changes them. Bitwise determinism is what lets every number in
 //! the report be traced to a command; a deliberate change of the physics regenerates this
 //! snapshot (`INSTA_UPDATE=always cargo test --test golden`) and the report.
 
@@ -12,12 +13,27 @@ use sha2::{Digest, Sha256};
 
 #[test]
 fn a_short_paper_size_trajectory_is_bitwise_reproducible() {
-    let params = ModelParams::default();
-    let (_, mut sys) = prepare(&params, 1.0, 1).unwrap();
-    let scheme = Scheme::new(params.integrator);
+    let reference = ModelParams {
+        integrator: IntegratorKind::ForestRuth,
+        ..ModelParams::default()
+    };
+    insta::with_settings!({snapshot_path => "../snapshots", prepend_module_to_snapshot => false}, {
+        insta::assert_snapshot!("golden_trajectory_digest", digest_after(&reference, 2.0));
+        insta::assert_snapshot!(
+            "golden_trajectory_digest_respa",
+            digest_after(&ModelParams::default(), 2.0)
+        );
+    });
+}
+
+/// SHA-256 of positions and velocities after `time` (R/c) of the impact at Ψ1 = 1, seed 1.
+fn digest_after(params: &ModelParams, time: f64) -> String {
+    let (_, mut sys) = prepare(params, 1.0, 1).unwrap();
+    let scheme = Scheme::for_params(params);
+    let dt = scheme.step_length(params.time_step);
     let mut contacts = 0;
-    for _ in 0..2000 {
-        scheme.step(&mut sys, params.time_step);
+    for _ in 0..(time / dt).round() as usize {
+        scheme.step(&mut sys, dt);
         contacts += sys.last_contact.points_in_contact;
     }
     assert!(contacts > 0, "the trajectory must reach the contact");
@@ -27,10 +43,35 @@ fn a_short_paper_size_trajectory_is_bitwise_reproducible() {
             h.update(x.to_bits().to_le_bytes());
         }
     }
-    let digest: String = h.finalize().iter().map(|b| format!("{b:02x}")).collect();
-    insta::with_settings!({snapshot_path => "../snapshots", prepend_module_to_snapshot => false}, {
-        insta::assert_snapshot!("golden_trajectory_digest", digest);
-    });
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Multiple time stepping's inner steps visit only the disk and the wall's surface; visiting
+/// every point, as before 0.3.0, gives the same bits.
+#[test]
+fn the_inner_steps_skip_only_points_no_fast_force_reaches() {
+    let params = ModelParams::default();
+    let scheme = Scheme::for_params(&params);
+    let dt = scheme.step_length(params.time_step);
+    let (_, mut restricted) = prepare(&params, 1.0, 1).unwrap();
+    let mut every_point = restricted.clone();
+    assert!(!restricted.slow_points.is_empty());
+    every_point.slow_points.clear();
+    let mut contacts = 0;
+    for _ in 0..750 {
+        scheme.step(&mut restricted, dt);
+        scheme.step(&mut every_point, dt);
+        contacts += restricted.last_contact.points_in_contact;
+    }
+    assert!(contacts > 0, "the steps must reach the contact");
+    for (a, b) in [
+        (&restricted.x, &every_point.x),
+        (&restricted.y, &every_point.y),
+        (&restricted.vx, &every_point.vx),
+        (&restricted.vy, &every_point.vy),
+    ] {
+        assert!(a.iter().zip(b).all(|(p, q)| p.to_bits() == q.to_bits()));
+    }
 }
 
 /// The vectorised spring kernel (AVX-512 or AVX2, chosen at run time) and the portable one give
@@ -67,10 +108,15 @@ fn vector_and_portable_spring_kernels_agree_bit_for_bit() {
         }
         let (_, mut sys) = prepare(&params, 1.0, 1).unwrap();
         let mut contacts = 0;
-        for kind in [IntegratorKind::Verlet, params.integrator] {
+        for kind in [
+            IntegratorKind::Verlet,
+            IntegratorKind::ForestRuth,
+            IntegratorKind::RespaForestRuth,
+        ] {
             let scheme = Scheme::new(kind);
-            for _ in 0..1000 {
-                scheme.step(&mut sys, params.time_step);
+            let dt = scheme.step_length(params.time_step);
+            for _ in 0..(1.0 / dt).round() as usize {
+                scheme.step(&mut sys, dt);
                 contacts += sys.last_contact.points_in_contact;
             }
         }

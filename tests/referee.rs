@@ -16,7 +16,7 @@ use restitution::model::params::{ContactForm, ModelParams};
 use restitution::model::system::System;
 use restitution::validation::conservation::contact_order;
 use restitution::validation::referee::{
-    dt_convergence, paired_contact_laws, paired_runs, respa_params, DT_TOLERANCE,
+    dt_convergence, paired_contact_laws, paired_runs, reference_params, respa_params, DT_TOLERANCE,
     RESPA_MAX_ENERGY_ERROR,
 };
 
@@ -167,14 +167,14 @@ fn default_and_nearest_segment_contact_laws_paired() {
     }
 }
 
-/// Largest |Δe| + sd and |Δμ| + sd between the default integrator and multiple time stepping
+/// Largest |Δe| + sd and |Δμ| + sd between `forest-ruth` and multiple time stepping
 /// on the same lattices: a hundredth of [`DT_TOLERANCE`]; at 200/1000 points the two differ by
 /// ~10⁻⁸, the floor the contact's cutoff jumps set for any two schemes.
 const RESPA_TOLERANCE: f64 = 1e-5;
 
 #[test]
 fn multiple_time_stepping_gives_the_reference_impact() {
-    let params = reduced(ModelParams::default());
+    let params = reference_params(&reduced(ModelParams::default()));
     let respa = respa_params(&params, 4);
     for c in paired_runs(&params, &respa, &[0.0, 4.0], &[1, 2, 3]) {
         assert!(c.failed.is_empty(), "{c:?}");

@@ -181,8 +181,8 @@ fn a_recorded_trajectory_reads_back_as_the_run_bit_for_bit() {
     }
 
     // An independent integration of the same system passes through every frame's state.
-    let scheme = Scheme::new(params.integrator);
-    let dt = params.time_step;
+    let scheme = Scheme::for_params(&params);
+    let dt = scheme.step_length(params.time_step);
     let mut step = 0;
     for f in &frames {
         let at: u64 = f.info["step"].parse().unwrap();
@@ -223,7 +223,7 @@ fn a_paper_size_trajectory_has_4800_points_a_frame() {
             &lattice,
             psi,
             seed,
-            params.time_step,
+            Scheme::for_params(&params).step_length(params.time_step),
         ),
         StopAt(300),
     );
@@ -235,16 +235,17 @@ fn a_paper_size_trajectory_has_4800_points_a_frame() {
     let bytes = observers.0.finish().unwrap();
     let frames = read_xyz(std::str::from_utf8(&bytes).unwrap());
     assert_eq!(frames.len(), 4, "steps 0, 100, 200, 300");
-    let scheme = Scheme::new(params.integrator);
+    let scheme = Scheme::for_params(&params);
+    let dt = scheme.step_length(params.time_step);
     let mut step = 0;
     for f in &frames {
         assert_eq!(f.columns.len(), 4800);
         let at: u64 = f.info["step"].parse().unwrap();
         while step < at {
-            scheme.step(&mut sys, params.time_step);
+            scheme.step(&mut sys, dt);
             step += 1;
         }
-        assert_frame_is(f, &mut sys, at, params.time_step);
+        assert_frame_is(f, &mut sys, at, dt);
     }
 }
 

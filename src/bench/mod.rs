@@ -53,7 +53,7 @@ pub struct BenchReport {
 pub fn run(opts: &BenchOptions) -> Result<BenchReport, ImpactError> {
     let mut sys = network(&opts.params, opts.psi1, opts.seed)?;
     let scheme = Scheme::with_substeps(opts.integrator, opts.params.respa_substeps);
-    let dt = opts.params.time_step;
+    let dt = scheme.step_length(opts.params.time_step);
     let warm = opts.steps.clamp(1, 200);
     let mut copy = sys.clone();
     for _ in 0..warm {

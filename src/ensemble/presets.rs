@@ -11,14 +11,14 @@
 //! | preset | change from the paper's main run | claim |
 //! |---|---|---|
 //! | `main` | none: 800/4000 points, \|v(0)\| = 0.1c, Ψ1 = 0, 0.5, …, 10, 100 disks (Figs. 2, 4) | C3–C7 |
-//! | `hard-wall` | k_a^(w) = 10 k_a^(d) | C8 |
+//! | `hard-wall` | k_a^(w) = 10 k_a^(d), integrated with `forest-ruth` (the wall is no slow part) | C8 |
 //! | `fixed-vn` | v_n = 0.1c fixed, Ψ1 raised through v_t | C9 |
 //! | `slow` | \|v(0)\| = 0.01c | C10 |
 //! | `small` | 400/2000 points | C11 |
 //! | `smooth` | roughness σ = 0 (no spin expected) | C12 |
 //! | `quick` | 200/1000 points, Ψ1 ∈ {0, 2, 4, 6}, 3 disks: a smoke test, not a result | — |
 
-use crate::model::params::{Incidence, ModelParams};
+use crate::model::params::{Incidence, IntegratorKind, ModelParams};
 
 /// The paper's number of disk points (text above eq. 2).
 pub const PAPER_DISK_POINTS: usize = 800;
@@ -130,6 +130,8 @@ pub fn preset(name: &str) -> Result<Preset, UnknownPreset> {
         "hard-wall" => paper("hard-wall", "hard wall, k_a^(w) = 10 k_a^(d) (C8)", |p| {
             main_changes(p);
             p.wall_spring_ratio = HARD_WALL_RATIO;
+            // A wall stiffer than the disk is no slow part: multiple time stepping does not apply.
+            p.integrator = IntegratorKind::ForestRuth;
         }),
         "fixed-vn" => paper(
             "fixed-vn",

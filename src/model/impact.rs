@@ -311,7 +311,7 @@ fn run_prepared<O: Observer + ?Sized>(
     observer: &mut O,
 ) -> Result<(ImpactOutcome, Option<Snapshot>), ImpactError> {
     let scheme = Scheme::for_params(params);
-    let dt = params.time_step;
+    let dt = scheme.step_length(params.time_step);
     let cutoff = sys.contact.cutoff;
     let half_width = params.wall_width / 2.0;
     let initial = sys.disk_motion();

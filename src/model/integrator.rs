@@ -122,7 +122,18 @@ impl Scheme {
             .count()
     }
 
-    /// Advances `sys` by one step Δτ.
+    /// The time one [`Scheme::step`] advances when the model's time step is `time_step`: Δτ
+    /// itself, but M Δτ for `respa-forest-ruth`, whose outer step carries the wall's springs
+    /// while its inner steps move the disk by Δτ (so Δτ is the disk's step in every scheme).
+    pub fn step_length(&self, time_step: f64) -> f64 {
+        match self.kind {
+            IntegratorKind::RespaForestRuth => time_step * self.substeps as f64,
+            _ => time_step,
+        }
+    }
+
+    /// Advances `sys` by one step of length `dt` (for `respa-forest-ruth` the outer step; see
+    /// [`Scheme::step_length`]).
     pub fn step(&self, sys: &mut System, dt: f64) {
         if self.kind == IntegratorKind::RespaForestRuth {
             return self.respa_step(sys, dt);

@@ -190,12 +190,13 @@ pub enum IntegratorKind {
     /// Velocity Verlet, second order, 1 evaluation a step.
     Verlet,
     /// Multiple time stepping (r-RESPA; Tuckerman, Berne & Martyna, J. Chem. Phys. 97, 1990
-    /// (1992)) inside the triple jump: the wall's springs, the slow part (their stiffest mode is
-    /// ≈ 1/10 of the disk's under the default reading), kick on the outer step Δτ with the
-    /// Forest–Ruth coefficients; every Forest–Ruth drift is replaced by
-    /// [`ModelParams::respa_substeps`] velocity-Verlet steps of the fast part (the disk's
-    /// springs and the contact). Each stage is symmetric, so the triple jump keeps it fourth
-    /// order in Δτ; a step costs 3 evaluations of the wall and 3M of disk and contact.
+    /// (1992)) inside the triple jump, the default since 0.3.0: the wall's springs, the slow
+    /// part (their stiffest mode is ≈ 1/10 of the disk's under the default reading), kick on the
+    /// outer step M Δτ with the Forest–Ruth coefficients; every Forest–Ruth drift is replaced by
+    /// M = [`ModelParams::respa_substeps`] velocity-Verlet steps of the fast part (the disk's
+    /// springs and the contact), so the disk moves on drifts of Δτ as under `forest-ruth`. Each
+    /// stage is symmetric, so the triple jump keeps it fourth order; a step of M Δτ costs 3
+    /// evaluations of the wall and 3M of disk and contact (paper/MODEL.md §4).
     RespaForestRuth,
 }
 
@@ -260,20 +261,29 @@ pub struct ModelParams {
     /// Impact speed in c (paper: 0.1); |v(0)| or v_n, see `incidence`.
     pub speed: f64,
     pub incidence: Incidence,
-    /// Time step in R/c (paper: 10⁻³).
+    /// Time step Δτ in R/c (paper: 10⁻³): the disk's step in every scheme. Under
+    /// `respa-forest-ruth` the wall's springs move on the outer step M Δτ
+    /// ([`crate::model::integrator::Scheme::step_length`]).
     pub time_step: f64,
+    /// The integrator (default `respa-forest-ruth` since 0.3.0; `forest-ruth` before). It
+    /// passed the rule of issue 10, item 6 against `forest-ruth` at paper size (10 disks × Ψ1 ∈
+    /// {0, 2, 4, 6, 8} on the same lattices: mean e and μ shifted by ≤ 10⁻⁴ of the sampling SE,
+    /// energy error ≤ 1.2×10⁻⁶; `paper/VALIDATION.md`) and takes about a third of its time.
+    /// It needs a wall softer than the disk (see [`ModelParams::validate`]); the `hard-wall`
+    /// variant keeps `forest-ruth`.
     pub integrator: IntegratorKind,
-    /// Inner velocity-Verlet steps per Forest–Ruth drift of `respa-forest-ruth` (default 4);
-    /// the other integrators ignore it. With this integrator `time_step` is the outer step, so
-    /// the disk's inner steps are `time_step`/M. Written to run files only when it differs from
-    /// the default, so the identity of runs made before it existed is unchanged.
+    /// Inner velocity-Verlet steps M per Forest–Ruth drift of `respa-forest-ruth` (default 4);
+    /// the other integrators ignore it. The disk's inner steps are Δτ = `time_step` (times the
+    /// drift's coefficient), the wall's outer step M Δτ. Written to run files only when it
+    /// differs from the default, so the identity of runs made before it existed is unchanged.
     #[serde(skip_serializing_if = "is_default_respa_substeps")]
     pub respa_substeps: usize,
     /// Largest allowed relative error of the total energy before the run is stopped (default
     /// 10⁻³: the segment-sum contact conserves energy to ~10⁻⁶, set by the jumps V0 e^{-a l_th}
     /// at the cutoff; a run past 10⁻³ has a real integration problem or a blow-up).
     pub energy_bound: f64,
-    /// Steps between two checks of the total energy and of the disk's position.
+    /// Steps between two checks of the total energy and of the disk's position (outer steps
+    /// of M Δτ under `respa-forest-ruth`).
     pub check_interval: usize,
     /// Clearance (in R, beyond l_th) between the disk's lowest point and the wall's highest
     /// surface point, with the disk receding, at which the collision is declared over (default
@@ -306,7 +316,7 @@ impl Default for ModelParams {
             speed: 0.1,
             incidence: Incidence::FixedSpeed,
             time_step: 1e-3,
-            integrator: IntegratorKind::ForestRuth,
+            integrator: IntegratorKind::RespaForestRuth,
             respa_substeps: DEFAULT_RESPA_SUBSTEPS,
             energy_bound: 1e-3,
             check_interval: 50,
@@ -439,6 +449,19 @@ impl ModelParams {
                 "respa_substeps",
                 self.respa_substeps,
                 "must be between 1 and 1000 inner steps",
+            ));
+        }
+        // The wall's fastest mode scales as √k_a^(w), so on the outer step M Δτ it turns
+        // through √(wall_spring_ratio)·M times the disk's angle per Δτ: at most the disk's.
+        let m = self.respa_substeps as f64;
+        if self.integrator == IntegratorKind::RespaForestRuth && self.wall_spring_ratio * m * m > 1.0
+        {
+            return Err(invalid(
+                "integrator",
+                "respa-forest-ruth",
+                "moves the wall's springs on the outer step respa_substeps × time_step, so it needs \
+                 a wall softer than the disk: wall_spring_ratio × respa_substeps² ≤ 1; set \
+                 integrator = \"forest-ruth\" for a stiff wall",
             ));
         }
         if self.check_interval == 0 {

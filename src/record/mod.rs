@@ -12,6 +12,7 @@ pub mod trajectory;
 use crate::model::impact::{
     prepare, run_impact_observed, ImpactError, ImpactOutcome, RunOptions, Snapshot,
 };
+use crate::model::integrator::Scheme;
 use crate::model::params::ModelParams;
 use crate::plot::movie::{Movie, MovieError};
 use std::path::PathBuf;
@@ -74,7 +75,7 @@ pub fn run_recorded(
                 &lattice,
                 psi1,
                 seed,
-                params.time_step,
+                Scheme::for_params(params).step_length(params.time_step),
             )?)
         }
         None => None,

@@ -13,7 +13,8 @@
 //! - `Time` (τ), `step`, and the energies `kinetic_energy`, `spring_energy`, `contact_energy` and
 //!   `total_energy` (the parts of eq. (2)'s Hamiltonian; their sum is conserved up to the
 //!   integrator's error);
-//! - the run's `psi1`, `seed` and `time_step`, and `units`.
+//! - the run's `psi1`, `seed` and `time_step` (the time between two steps, so that
+//!   `Time` = `step` × `time_step`: M Δτ under `respa-forest-ruth`), and `units`.
 //!
 //! Each point's line: a species placeholder for readers that need a chemical element
 //! ([`species`]), x, y, 0, v_x, v_y, 0, its body (`disk`, `wall`, or `fixed` for a wall point

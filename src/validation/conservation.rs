@@ -360,7 +360,7 @@ pub fn impact_energy(
     let (lattice, mut sys) = prepare(params, psi1, seed)?;
     let omega = disk_omega_max(&lattice, params);
     let scheme = Scheme::for_params(params);
-    let dt = params.time_step;
+    let dt = scheme.step_length(params.time_step);
     let cutoff = sys.contact.cutoff;
     let half = params.wall_width / 2.0;
     let e0 = sys.energy().total();

@@ -240,12 +240,21 @@ pub const RESPA_MAX_SHIFT_SE: f64 = 0.25;
 pub const RESPA_MAX_ENERGY_ERROR: f64 = 1e-5;
 
 /// The multiple-time-step parameters paired with `params`: `respa-forest-ruth` with `substeps`
-/// inner steps at the outer step `substeps` × Δτ, so the disk's inner step stays Δτ.
+/// inner steps, the disk's step Δτ of `params` and the wall's outer step `substeps` × Δτ.
 pub fn respa_params(params: &ModelParams, substeps: usize) -> ModelParams {
     ModelParams {
         integrator: IntegratorKind::RespaForestRuth,
         respa_substeps: substeps,
-        ..with_time_step(params, params.time_step * substeps as f64)
+        ..params.clone()
+    }
+}
+
+/// The reference that multiple time stepping is judged against: `params` with every spring on
+/// the step Δτ (`forest-ruth`).
+pub fn reference_params(params: &ModelParams) -> ModelParams {
+    ModelParams {
+        integrator: IntegratorKind::ForestRuth,
+        ..params.clone()
     }
 }
 
@@ -300,7 +309,7 @@ pub struct RefereeSection {
     /// (variant, pairs) for the default model (`main`) and `hard-wall`.
     pub dt: Vec<(String, Vec<DtPair>)>,
     pub paired: Vec<PairedRuns>,
-    /// The default integrator against `respa-forest-ruth` (reference − multiple time step).
+    /// `forest-ruth` against `respa-forest-ruth` (reference − multiple time step).
     #[serde(default)]
     pub integrators: Vec<PairedRuns>,
 }
@@ -334,7 +343,7 @@ pub fn run_referee(
     );
     let integrators = if plan.respa_substeps > 0 {
         paired_runs(
-            params,
+            &reference_params(params),
             &respa_params(params, plan.respa_substeps),
             &plan.paired_psi,
             &plan.paired_seeds,
@@ -422,17 +431,18 @@ fn time_steps(p: &PairedRuns) -> String {
     }
 }
 
-/// The table of the paired integrators: default − `respa-forest-ruth`.
+/// The table of the paired integrators: `forest-ruth` − `respa-forest-ruth`.
 pub fn integrators_markdown(pairs: &[PairedRuns]) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "\n**Multiple time stepping** (`respa-forest-ruth`, outer Δτ = {:.1e}): the default \
-         integrator − it on the same lattices, mean ± SE over disks, and the shift in units of the \
-         default's sampling SE (it may replace the default only if every shift is below \
-         {RESPA_MAX_SHIFT_SE} and its energy error below {RESPA_MAX_ENERGY_ERROR:.0e}).\n\n\
-         | Ψ1 | disks | e difference | shift/SE(e) | μ difference | shift/SE(μ) | largest energy error | wall time, default/MTS | failed |\n\
+        "\n**Multiple time stepping** (`respa-forest-ruth`, the disk's Δτ = {:.1e}, the wall's \
+         springs on M Δτ): `forest-ruth` − it on the same lattices, mean ± SE over disks, and the \
+         shift in units of `forest-ruth`'s sampling SE (it may be the default only if every shift \
+         is below {RESPA_MAX_SHIFT_SE} and its energy error below \
+         {RESPA_MAX_ENERGY_ERROR:.0e}).\n\n\
+         | Ψ1 | disks | e difference | shift/SE(e) | μ difference | shift/SE(μ) | largest energy error | wall time, forest-ruth/MTS | failed |\n\
          |---|---|---|---|---|---|---|---|---|",
         pairs.first().map_or(f64::NAN, |p| p.other_time_step)
     );
@@ -458,11 +468,12 @@ pub fn integrators_markdown(pairs: &[PairedRuns]) -> String {
     }
     let _ = writeln!(
         s,
-        "\nVerdict: multiple time stepping {} replace the default integrator by this rule.",
-        if respa_passes(pairs) {
-            "may"
+        "\nVerdict: multiple time stepping {} be the default integrator by this rule{}.",
+        if respa_passes(pairs) { "may" } else { "may not" },
+        if ModelParams::default().integrator == IntegratorKind::RespaForestRuth {
+            " (it is, since 0.3.0)"
         } else {
-            "may not"
+            ""
         }
     );
     s
