@@ -186,11 +186,12 @@ impl Scheme {
         for &op in &self.ops {
             match op {
                 Op::Kick(c) => {
-                    if !slow_current {
-                        sys.slow_forces();
+                    if slow_current {
+                        sys.slow_kick(c * dt);
+                    } else {
+                        sys.slow_forces_and_kick(c * dt);
                         slow_current = true;
                     }
-                    slow_kick(sys, c * dt);
                 }
                 Op::Drift(d) => {
                     let h = d * dt / m as f64;
@@ -203,17 +204,6 @@ impl Scheme {
                 }
             }
         }
-    }
-}
-
-/// v += h F_slow/m with the wall springs' forces of the last [`System::slow_forces`].
-fn slow_kick(sys: &mut System, h: f64) {
-    let n = sys.x.len();
-    let (w, fx, fy) = (&sys.inv_mass[..n], &sys.slow_fx[..n], &sys.slow_fy[..n]);
-    let (vx, vy) = (&mut sys.vx[..n], &mut sys.vy[..n]);
-    for k in 0..n {
-        vx[k] += h * fx[k] * w[k];
-        vy[k] += h * fy[k] * w[k];
     }
 }
 

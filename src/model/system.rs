@@ -404,8 +404,9 @@ impl System {
     }
 
     /// The slow part of the forces for multiple time stepping, into (slow_fx, slow_fy): the
-    /// wall's spring sums, zero on every other point.
-    pub fn slow_forces(&mut self) {
+    /// wall's spring sums, zero on every other point; then the kick v += h F_slow/m in the same
+    /// pass over the points (the operations of [`System::slow_kick`], so the same bits).
+    pub fn slow_forces_and_kick(&mut self, h: f64) {
         let n = self.x.len();
         if self.slow_fx.len() != n {
             self.slow_fx = vec![0.0; n];
@@ -414,14 +415,35 @@ impl System {
         self.wall_springs.evaluate(&self.x, &self.y);
         let r = self.wall_springs.point_range();
         let (sx, sy) = (&mut self.slow_fx[..n], &mut self.slow_fy[..n]);
+        let (vx, vy, w) = (&mut self.vx[..n], &mut self.vy[..n], &self.inv_mass[..n]);
         for p in (0..r.start).chain(r.end.max(r.start)..n) {
             sx[p] = 0.0;
             sy[p] = 0.0;
+            vx[p] += h * sx[p] * w[p];
+            vy[p] += h * sy[p] * w[p];
         }
         self.wall_springs.for_each_point(|p, gx, gy| {
-            sx[p] = gx;
-            sy[p] = gy;
+            // SAFETY: p lies in the wall set's range, inside 0..n, the arrays' length.
+            unsafe {
+                *sx.get_unchecked_mut(p) = gx;
+                *sy.get_unchecked_mut(p) = gy;
+                let m = *w.get_unchecked(p);
+                *vx.get_unchecked_mut(p) += h * gx * m;
+                *vy.get_unchecked_mut(p) += h * gy * m;
+            }
         });
+    }
+
+    /// v += h F_slow/m with the wall springs' forces of the last
+    /// [`System::slow_forces_and_kick`].
+    pub fn slow_kick(&mut self, h: f64) {
+        let n = self.x.len();
+        let (w, fx, fy) = (&self.inv_mass[..n], &self.slow_fx[..n], &self.slow_fy[..n]);
+        let (vx, vy) = (&mut self.vx[..n], &mut self.vy[..n]);
+        for k in 0..n {
+            vx[k] += h * fx[k] * w[k];
+            vy[k] += h * fy[k] * w[k];
+        }
     }
 
     /// The parts of the total energy at the current state.
