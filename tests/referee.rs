@@ -12,7 +12,7 @@
 
 use restitution::ensemble::presets::preset;
 use restitution::model::impact::{prepare, run_system, RunOptions};
-use restitution::model::params::{ContactForm, ModelParams};
+use restitution::model::params::{ContactForm, ModelParams, DEFAULT_RESPA_SUBSTEPS};
 use restitution::model::system::System;
 use restitution::validation::conservation::contact_order;
 use restitution::validation::referee::{
@@ -175,7 +175,7 @@ const RESPA_TOLERANCE: f64 = 1e-5;
 #[test]
 fn multiple_time_stepping_gives_the_reference_impact() {
     let params = reference_params(&reduced(ModelParams::default()));
-    let respa = respa_params(&params, 4);
+    let respa = respa_params(&params, DEFAULT_RESPA_SUBSTEPS);
     for c in paired_runs(&params, &respa, &[0.0, 4.0], &[1, 2, 3]) {
         assert!(c.failed.is_empty(), "{c:?}");
         assert!(c.other_energy_error < RESPA_MAX_ENERGY_ERROR, "{c:?}");

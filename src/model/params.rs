@@ -272,7 +272,8 @@ pub struct ModelParams {
     /// It needs a wall softer than the disk (see [`ModelParams::validate`]); the `hard-wall`
     /// variant keeps `forest-ruth`.
     pub integrator: IntegratorKind,
-    /// Inner velocity-Verlet steps M per Forest–Ruth drift of `respa-forest-ruth` (default 4);
+    /// Inner velocity-Verlet steps M per Forest–Ruth drift of `respa-forest-ruth` (default 3,
+    /// [`DEFAULT_RESPA_SUBSTEPS`]);
     /// the other integrators ignore it. The disk's inner steps are Δτ = `time_step` (times the
     /// drift's coefficient), the wall's outer step M Δτ. Written to run files only when it
     /// differs from the default, so the identity of runs made before it existed is unchanged.
@@ -326,8 +327,13 @@ impl Default for ModelParams {
     }
 }
 
-/// Inner steps per drift of `respa-forest-ruth` unless `respa_substeps` says otherwise.
-pub const DEFAULT_RESPA_SUBSTEPS: usize = 4;
+/// Inner steps per drift of `respa-forest-ruth` unless `respa_substeps` says otherwise: 3 since
+/// 0.3.1 (0.3.0 had 4). The largest energy error of an impact grows steeply with M: on the
+/// worst impact of 0.3.0's main sweep (Ψ1 = 4.5, seed 15) it is 2.6×10⁻⁷ (M = 2), 3.0×10⁻⁶
+/// (3), 1.5×10⁻⁵ (4) and 5.3×10⁻⁵ (6), against 3.2×10⁻⁷ under `forest-ruth`, with e and μ within
+/// 10⁻⁵ of it throughout; M = 4 passed the rule's 50 paired impacts but put this one of the
+/// main sweep's 2100 past the 10⁻⁵ that C14 and issue 10's rule allow. M = 3 keeps it 3× below.
+pub const DEFAULT_RESPA_SUBSTEPS: usize = 3;
 
 fn is_default_respa_substeps(m: &usize) -> bool {
     *m == DEFAULT_RESPA_SUBSTEPS
