@@ -437,8 +437,9 @@ pub fn integrators_markdown(pairs: &[PairedRuns]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "\n**Multiple time stepping** (`respa-forest-ruth`, the disk's Δτ = {:.1e}, the wall's \
-         springs on M Δτ): `forest-ruth` − it on the same lattices, mean ± SE over disks, and the \
+        "\n**Multiple time stepping** (`respa-forest-ruth`, `time_step` = {:.1e}: the outer step \
+         up to 0.2.0, the disk's Δτ since 0.3.0, the wall's springs on M Δτ): `forest-ruth` − it \
+         on the same lattices, mean ± SE over disks, and the \
          shift in units of `forest-ruth`'s sampling SE (it may be the default only if every shift \
          is below {RESPA_MAX_SHIFT_SE} and its energy error below \
          {RESPA_MAX_ENERGY_ERROR:.0e}).\n\n\
