@@ -429,7 +429,8 @@ pub fn cells(
 pub struct CostEstimate {
     /// Impacts of the cell's share.
     pub impacts: usize,
-    /// Force evaluations of those impacts ([`SIM_TIME_PER_IMPACT`] / Δτ steps each).
+    /// Force evaluations of those impacts ([`SIM_TIME_PER_IMPACT`] over the scheme's step
+    /// length, M Δτ under `respa-forest-ruth`, steps each).
     pub force_evaluations: f64,
     /// Seconds per force evaluation of the cell's system on this machine, one thread (a whole
     /// step of the scheme divided by its evaluations).
@@ -452,12 +453,13 @@ pub fn estimate_cost(cell: &Cell) -> Result<CostEstimate, ScanError> {
     // the fastest of a few batches, since other work on the machine only slows a batch down.
     let scheme = Scheme::for_params(&spec.params);
     let per_step_evals = scheme.evaluations_per_step() as f64;
+    let step_length = scheme.step_length(spec.params.time_step);
     sys.compute_forces();
     let per_eval = (0..TIMED_BATCHES)
         .map(|_| {
             let started = Instant::now();
             for _ in 0..TIMED_STEPS {
-                scheme.step(&mut sys, spec.params.time_step);
+                scheme.step(&mut sys, step_length);
             }
             started.elapsed().as_secs_f64() / (TIMED_STEPS as f64 * per_step_evals)
         })
@@ -468,7 +470,7 @@ pub fn estimate_cost(cell: &Cell) -> Result<CostEstimate, ScanError> {
         .iter()
         .map(|&p| {
             let psi = spec.pair(p).psi1;
-            (SIM_TIME_PER_IMPACT.0 + SIM_TIME_PER_IMPACT.1 * psi) / spec.params.time_step * per_step
+            (SIM_TIME_PER_IMPACT.0 + SIM_TIME_PER_IMPACT.1 * psi) / step_length * per_step
         })
         .sum();
     Ok(CostEstimate {
