@@ -460,7 +460,8 @@ impl ModelParams {
         // The wall's fastest mode scales as √k_a^(w), so on the outer step M Δτ it turns
         // through √(wall_spring_ratio)·M times the disk's angle per Δτ: at most the disk's.
         let m = self.respa_substeps as f64;
-        if self.integrator == IntegratorKind::RespaForestRuth && self.wall_spring_ratio * m * m > 1.0
+        if self.integrator == IntegratorKind::RespaForestRuth
+            && self.wall_spring_ratio * m * m > 1.0
         {
             return Err(invalid(
                 "integrator",

@@ -356,7 +356,11 @@ impl System {
     /// [`System::drift_slow_points`].
     pub fn fast_kick_drift(&mut self, h_k: f64, h_d: f64) {
         let n = self.x.len();
-        let nd = if self.slow_points.is_empty() { n } else { self.n_disk };
+        let nd = if self.slow_points.is_empty() {
+            n
+        } else {
+            self.n_disk
+        };
         let (x, y, vx, vy, fx, fy, w) = (
             &mut self.x[..n],
             &mut self.y[..n],
@@ -496,12 +500,19 @@ impl System {
 /// surface point is a wall point.
 fn slow_points(n: usize, nd: usize, disk_springs: &SpringSet, surface: &[u32]) -> Vec<u32> {
     let r = disk_springs.point_range();
-    if r.end > nd || surface.iter().any(|&p| (p as usize) < nd || p as usize >= n) {
+    if r.end > nd
+        || surface
+            .iter()
+            .any(|&p| (p as usize) < nd || p as usize >= n)
+    {
         return Vec::new();
     }
     let mut on_surface = vec![false; n];
     for &p in surface {
         on_surface[p as usize] = true;
     }
-    (nd..n).filter(|&p| !on_surface[p]).map(|p| p as u32).collect()
+    (nd..n)
+        .filter(|&p| !on_surface[p])
+        .map(|p| p as u32)
+        .collect()
 }

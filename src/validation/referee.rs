@@ -470,7 +470,11 @@ pub fn integrators_markdown(pairs: &[PairedRuns]) -> String {
     let _ = writeln!(
         s,
         "\nVerdict: multiple time stepping {} be the default integrator by this rule{}.",
-        if respa_passes(pairs) { "may" } else { "may not" },
+        if respa_passes(pairs) {
+            "may"
+        } else {
+            "may not"
+        },
         if ModelParams::default().integrator == IntegratorKind::RespaForestRuth {
             " (it is, since 0.3.0)"
         } else {
