@@ -300,7 +300,7 @@ fn a_tolerance_changed_in_the_ledger_changes_the_verdict() {
         verdict_of(&judge_with(&moved, &inputs).unwrap(), "C4"),
         Verdict::NotReproduced
     );
-    // And for C14 on the quick validation: its nearest-segment error (2.3e-4) passes 1e-3 and
+    // And for C14 on the quick validation: its nearest-segment error (8.8e-4 at 0.3.1) passes 1e-3 and
     // fails a bound of 1e-4.
     let x = ClaimInputs {
         validation: Some(Box::new(quick_validation())),

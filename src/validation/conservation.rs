@@ -439,8 +439,9 @@ pub fn impact_energy(
         reading: params.reading,
         contact_form: params.contact_form,
         integrator: params.integrator,
-        time_step: dt,
-        omega_dt: omega * dt,
+        // Δτ, the disk's step (the scheme's own step is M Δτ under `respa-forest-ruth`).
+        time_step: params.time_step,
+        omega_dt: omega * params.time_step,
         end,
         simulated_time: step as f64 * dt,
         max_error: worst,
