@@ -250,12 +250,8 @@ pub fn best_column(
             scans.push(sensitivity::analyse(dir)?);
         }
     }
-    let cells: Vec<&CellResult> = scans.iter().flat_map(|s| s.cells.iter()).collect();
-    let complete: Vec<CellResult> = cells
-        .iter()
-        .filter(|c| c.complete)
-        .map(|c| (*c).clone())
-        .collect();
+    // A cell the refinement repeats with more disks stands for the scan's copy.
+    let complete = sensitivity::most_disks_of_each(scans.iter().flat_map(|s| s.cells.iter()));
     let Some(best) = sensitivity::best_cell(&complete) else {
         return Ok(None);
     };

@@ -220,6 +220,23 @@ pub fn match_score(verdicts: &BTreeMap<String, String>, d: &Distances) -> MatchS
     }
 }
 
+/// The complete cells of several scans, one per name (the same axis values): where a
+/// refinement repeats a cell, the copy with the most disks, then the most angles, stands for it;
+/// on a full tie the first. Ordered by name.
+pub fn most_disks_of_each<'a>(cells: impl IntoIterator<Item = &'a CellResult>) -> Vec<CellResult> {
+    let mut by_name: BTreeMap<&str, &CellResult> = BTreeMap::new();
+    for c in cells.into_iter().filter(|c| c.complete) {
+        let size = |c: &CellResult| (c.disks, c.per_angle.len());
+        match by_name.get(c.name.as_str()) {
+            Some(kept) if size(kept) >= size(c) => {}
+            _ => {
+                by_name.insert(&c.name, c);
+            }
+        }
+    }
+    by_name.into_values().cloned().collect()
+}
+
 /// The best-matching complete cell: the most claims of [`TOGETHER`] reproduced, ties broken by
 /// the smallest mean distance from the paper. Partial cells (a scan still running) take no part.
 pub fn best_cell(cells: &[CellResult]) -> Option<&CellResult> {
@@ -940,5 +957,19 @@ mod tests {
         assert_eq!(best_cell(&cells).unwrap().name, "more-claims-nearer");
         assert_eq!(best_cell(&cells[..1]).unwrap().name, "near");
         assert!(best_cell(&cells[3..]).is_none());
+    }
+
+    #[test]
+    fn a_refined_cell_stands_for_the_same_cell_with_fewer_disks() {
+        let scan = cell("s300", &["C3"], 6.3, true);
+        let mut refined = cell("s300", &["C3"], 6.4, true);
+        refined.disks = 50;
+        let mut partial = cell("s450", &["C3"], 6.0, false);
+        partial.disks = 50;
+        let kept = most_disks_of_each([&scan, &refined, &partial, &cell("s200", &[], 7.0, true)]);
+        let names: Vec<(&str, usize)> = kept.iter().map(|c| (c.name.as_str(), c.disks)).collect();
+        assert_eq!(names, [("s200", 20), ("s300", 50)]);
+        // The order of the scans does not matter.
+        assert_eq!(most_disks_of_each([&refined, &scan])[0].disks, 50);
     }
 }
