@@ -1,5 +1,7 @@
 //! Throughput of the paper-size system: one force evaluation (springs and contact) and one
-//! fourth-order step. Run: `cargo bench --bench forces`. Springs per second = springs / time.
+//! step of each scheme. Run: `cargo bench --bench forces`. In `paper_size`, springs per second =
+//! springs / time; in `paper_size_per_dt`, elements are disk steps Δτ (one a step for
+//! `forest-ruth`, M for `respa-forest-ruth`), so the rates of the two schemes compare directly.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use restitution::model::impact::prepare;
@@ -43,6 +45,20 @@ fn bench_forces(c: &mut Criterion) {
         group.bench_function(format!("step_{kind:?}"), |b| {
             b.iter(|| {
                 scheme.step(&mut s, 1e-4);
+                black_box(s.x[0]);
+            })
+        });
+    }
+    group.finish();
+    let mut group = c.benchmark_group("paper_size_per_dt");
+    for kind in [IntegratorKind::ForestRuth, IntegratorKind::RespaForestRuth] {
+        let scheme = Scheme::new(kind);
+        let mut s = paper_system();
+        let dt = scheme.step_length(1e-4);
+        group.throughput(Throughput::Elements(scheme.substeps as u64));
+        group.bench_function(format!("step_{kind:?}"), |b| {
+            b.iter(|| {
+                scheme.step(&mut s, dt);
                 black_box(s.x[0]);
             })
         });

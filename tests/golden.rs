@@ -56,6 +56,12 @@ fn the_inner_steps_skip_only_points_no_fast_force_reaches() {
     let (_, mut restricted) = prepare(&params, 1.0, 1).unwrap();
     let mut every_point = restricted.clone();
     assert!(!restricted.slow_points.is_empty());
+    // Every wall point is either on the surface or in one of the slow runs, once.
+    let slow: usize = restricted.slow_points.iter().map(|r| r.len()).sum();
+    assert_eq!(
+        slow + restricted.surface_points.len(),
+        restricted.len() - restricted.n_disk
+    );
     every_point.slow_points.clear();
     let mut contacts = 0;
     for _ in 0..750 {

@@ -194,11 +194,14 @@ impl Scheme {
                     }
                 }
                 Op::Drift(d) => {
+                    // M velocity-Verlet steps: kick–drift, then forces and kick, each force
+                    // pass but the last fused with the next step's kick–drift.
                     let h = d * dt / m as f64;
-                    for _ in 0..m {
-                        sys.fast_kick_drift(0.5 * h, h);
-                        sys.fast_forces_and_kick(0.5 * h);
+                    sys.fast_kick_drift(0.5 * h, h);
+                    for _ in 1..m {
+                        sys.fast_forces_kick_drift(0.5 * h, 0.5 * h, h);
                     }
+                    sys.fast_forces_and_kick(0.5 * h);
                     sys.drift_slow_points(h, m);
                     slow_current = false;
                 }

@@ -38,10 +38,12 @@ pub struct System {
     /// The wall's surface points (global indices): with the disk's, the only points a fast
     /// force of `respa-forest-ruth` reaches.
     pub surface_points: Vec<u32>,
-    /// Every other wall point, which only the slow part (the wall's springs) moves; empty when
-    /// the disk's springs reach beyond the disk or a surface point lies among the disk's, and
-    /// then every inner step visits every point.
-    pub slow_points: Vec<u32>,
+    /// Every other wall point, which only the slow part (the wall's springs) moves, as runs of
+    /// consecutive indices in increasing order (the lattice numbers the wall in horizontal
+    /// strips, so its top surface comes last and the runs are few: one at the paper's values);
+    /// empty when the disk's springs reach beyond the disk or a surface point lies among the
+    /// disk's, and then every inner step visits every point.
+    pub slow_points: Vec<std::ops::Range<usize>>,
     /// Force evaluations so far.
     pub force_evaluations: u64,
     /// What the last force evaluation found at the contact.
@@ -288,6 +290,19 @@ impl System {
     /// sums plus the contact force on every point (a wall point gets its contact force only),
     /// followed by the kick v += h F_fast/m in the same pass.
     pub fn fast_forces_and_kick(&mut self, h: f64) {
+        self.fast_pass::<false>(h, 0.0, 0.0);
+    }
+
+    /// [`System::fast_forces_and_kick`] with h, the end of one inner step, then the start of the
+    /// next, v += h_k F_fast/m and r += h_d v, in the same pass over the points: the operations
+    /// of [`System::fast_forces_and_kick`] followed by [`System::fast_kick_drift`], in their
+    /// order for each point (positions are read only before the pass), so the same bits.
+    pub fn fast_forces_kick_drift(&mut self, h: f64, h_k: f64, h_d: f64) {
+        self.fast_pass::<true>(h, h_k, h_d);
+    }
+
+    #[inline(always)]
+    fn fast_pass<const DRIFT: bool>(&mut self, h: f64, h_k: f64, h_d: f64) {
         let n = self.x.len();
         self.disk_springs.evaluate(&self.x, &self.y);
         self.last_contact = self.contact.evaluate(&self.x, &self.y);
@@ -295,7 +310,15 @@ impl System {
         // every other wall point's fast force is zero, already in (fx, fy), and a kick by zero
         // leaves its velocity as it is, so the bits are those of a visit to every point.
         let reached_only = self.split_forces && !self.slow_points.is_empty();
+        // The fused drift of the next inner step moves the points this pass visits: with the
+        // restriction, those of the next [`System::fast_kick_drift`]; without it, every point.
+        assert!(
+            !DRIFT || self.split_forces,
+            "a fused inner step follows a fast evaluation"
+        );
         let System {
+            x,
+            y,
             vx,
             vy,
             fx,
@@ -308,7 +331,9 @@ impl System {
             ..
         } = self;
         let (cx, cy) = contact.forces();
-        let (vx, vy, fx, fy, inv_mass) = (
+        let (x, y, vx, vy, fx, fy, inv_mass) = (
+            &mut x[..n],
+            &mut y[..n],
             &mut vx[..n],
             &mut vy[..n],
             &mut fx[..n],
@@ -327,6 +352,12 @@ impl System {
                 let w = *inv_mass.get_unchecked(p);
                 *vx.get_unchecked_mut(p) += h * f * w;
                 *vy.get_unchecked_mut(p) += h * g * w;
+                if DRIFT {
+                    *vx.get_unchecked_mut(p) += h_k * f * w;
+                    *x.get_unchecked_mut(p) += h_d * *vx.get_unchecked(p);
+                    *vy.get_unchecked_mut(p) += h_k * g * w;
+                    *y.get_unchecked_mut(p) += h_d * *vy.get_unchecked(p);
+                }
             }
         };
         let r = disk_springs.point_range();
@@ -345,7 +376,7 @@ impl System {
             }
         }
         disk_springs.for_each_point(&mut visit);
-        self.forces_current = true;
+        self.forces_current = !DRIFT;
         self.split_forces = true;
         self.force_evaluations += 1;
     }
@@ -392,18 +423,20 @@ impl System {
 
     /// The drift of [`System::slow_points`] through `substeps` inner steps of h: r += h v, that
     /// many times, as the inner steps would have done (no fast force moves them, so v stays).
+    /// Each run of consecutive points is one contiguous loop per inner step, which vectorises;
+    /// the operations are those of the inner steps, so the bits are theirs.
     pub fn drift_slow_points(&mut self, h: f64, substeps: usize) {
-        let (x, y, vx, vy) = (&mut self.x, &mut self.y, &self.vx, &self.vy);
-        for &p in &self.slow_points {
-            let k = p as usize;
-            let (mut px, mut py) = (x[k], y[k]);
-            let (hx, hy) = (h * vx[k], h * vy[k]);
+        for run in &self.slow_points {
+            let (x, y) = (&mut self.x[run.clone()], &mut self.y[run.clone()]);
+            let (vx, vy) = (&self.vx[run.clone()], &self.vy[run.clone()]);
             for _ in 0..substeps {
-                px += hx;
-                py += hy;
+                for (p, v) in x.iter_mut().zip(vx) {
+                    *p += h * v;
+                }
+                for (p, v) in y.iter_mut().zip(vy) {
+                    *p += h * v;
+                }
             }
-            x[k] = px;
-            y[k] = py;
         }
     }
 
@@ -495,10 +528,15 @@ impl System {
     }
 }
 
-/// The wall points that only the slow forces move: those of nd..n not in `surface`. Empty (every
-/// inner step then visits every point) unless the disk's springs stay within 0..nd and every
-/// surface point is a wall point.
-fn slow_points(n: usize, nd: usize, disk_springs: &SpringSet, surface: &[u32]) -> Vec<u32> {
+/// The wall points that only the slow forces move: those of nd..n not in `surface`, as runs of
+/// consecutive indices. Empty (every inner step then visits every point) unless the disk's
+/// springs stay within 0..nd and every surface point is a wall point.
+fn slow_points(
+    n: usize,
+    nd: usize,
+    disk_springs: &SpringSet,
+    surface: &[u32],
+) -> Vec<std::ops::Range<usize>> {
     let r = disk_springs.point_range();
     if r.end > nd
         || surface
@@ -511,8 +549,12 @@ fn slow_points(n: usize, nd: usize, disk_springs: &SpringSet, surface: &[u32]) -
     for &p in surface {
         on_surface[p as usize] = true;
     }
-    (nd..n)
-        .filter(|&p| !on_surface[p])
-        .map(|p| p as u32)
-        .collect()
+    let mut runs: Vec<std::ops::Range<usize>> = Vec::new();
+    for p in (nd..n).filter(|&p| !on_surface[p]) {
+        match runs.last_mut() {
+            Some(run) if run.end == p => run.end = p + 1,
+            _ => runs.push(p..p + 1),
+        }
+    }
+    runs
 }

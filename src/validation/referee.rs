@@ -196,7 +196,11 @@ pub const GRADIENT_MAX_HALVINGS: u32 = 4;
 /// Default contact law (`params`) against [`ContactForm::Gradient`] on the same seeds, at every
 /// Ψ1: each nearest-segment run starts at Δτ = `gradient_dt` and is repeated at half the step
 /// while its energy error is at least [`GRADIENT_ENERGY_TARGET`] (or passes the energy bound),
-/// at most [`GRADIENT_MAX_HALVINGS`] times; the Δτ each pair used is recorded.
+/// at most [`GRADIENT_MAX_HALVINGS`] times; the Δτ each pair used is recorded. The nearest-segment
+/// runs use `forest-ruth` whatever `params` names: the kinks of that law at every valley of the
+/// wall cost the inner velocity-Verlet steps of `respa-forest-ruth` more accuracy than the
+/// fourth-order scheme (at 0.3.1 under multiple time stepping the largest error at Ψ1 = 0 stayed
+/// at 1.9e-4 after four halvings, against 7.1e-5 under `forest-ruth`).
 pub fn paired_contact_laws(
     params: &ModelParams,
     psi: &[f64],
@@ -205,7 +209,7 @@ pub fn paired_contact_laws(
 ) -> Vec<PairedRuns> {
     let gradient_at = |dt: f64| ModelParams {
         contact_form: ContactForm::Gradient,
-        ..with_time_step(params, dt)
+        ..with_time_step(&reference_params(params), dt)
     };
     psi.iter()
         .map(|&p| {
@@ -382,8 +386,8 @@ pub fn markdown(r: &RefereeSection) -> String {
     }
     let _ = writeln!(
         s,
-        "\n**Paired contact laws**: default (segment sum) − nearest segment (`gradient`, from \
-         Δτ = {:.1e}, halved up to {GRADIENT_MAX_HALVINGS} times per disk until its energy error is \
+        "\n**Paired contact laws**: default (segment sum, default integrator) − nearest segment \
+         (`gradient` under `forest-ruth`, from Δτ = {:.1e}, halved up to {GRADIENT_MAX_HALVINGS} times per disk until its energy error is \
          below {GRADIENT_ENERGY_TARGET:.0e}) on the same lattices; mean ± SE over disks.\n\n\
          | Ψ1 | disks | e difference | μ difference | largest energy error, nearest segment | its Δτ | failed |\n|---|---|---|---|---|---|---|",
         r.paired.first().map_or(f64::NAN, |p| p.other_time_step)
