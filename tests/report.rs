@@ -171,6 +171,25 @@ fn a_fixed_normal_sweep_that_slides_off_is_untestable_not_reproduced() {
         "{}",
         r.reason
     );
+    // A few survivors at the sliding angles (those that left the wall soonest) bouncing high
+    // are a selected sample: they do not refute the claim.
+    let survivors: Vec<AngleStats> = sliding
+        .iter()
+        .map(|&r| {
+            let mut r = r;
+            if r.psi1 >= 5.0 {
+                (r.n, r.n_failed, r.e_mean) = (2, 98, 2.4);
+            }
+            r
+        })
+        .collect();
+    let r = c9(survivors);
+    assert_eq!(r.verdict, Verdict::Inconclusive, "{}", r.reason);
+    assert!(
+        r.reason.contains("1078 impacts failed") && r.reason.contains("survivors"),
+        "{}",
+        r.reason
+    );
     let above: Vec<AngleStats> = sliding
         .into_iter()
         .map(|mut r| {

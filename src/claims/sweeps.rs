@@ -3,7 +3,8 @@
 //!
 //! Shared tools: the running mean of an observable over neighbouring angles and the peak of that
 //! curve ([`peak`]), and the weighted least-squares slope with its standard error ([`slope`]).
-//! An angle enters a rule only with at least the rule's `min_impacts` finished impacts.
+//! An angle enters a rule only with at least the rule's `min_impacts` finished impacts (C9 also
+//! asks that they be a share of the impacts run, so that a few survivors do not decide it).
 
 use crate::claims::judge::{holds, missing, paper_text, result};
 use crate::claims::ledger::{AngleStats, Claim, ClaimInputs, ClaimResult, LedgerError, Verdict};
@@ -487,37 +488,58 @@ pub fn hard_wall_jump(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerE
 struct FixedVnNumbers {
     significance_se: f64,
     min_impacts: usize,
+    min_finished_share: f64,
     psi1_required: f64,
 }
 
 /// C9: with v_n fixed, no mean e above 1 significantly, over the paper's range of Ψ1. An angle
-/// where too few impacts finish (the disk slides off the paper's 8R wall once v_t is large)
-/// cannot test the claim: if the tested angles stop short of `psi1_required`, the claim is
-/// untestable there, and the verdict says so with the failures counted.
+/// tests the claim only if at least `min_impacts` of its impacts finished and they are at least
+/// `min_finished_share` of those run: where most disks slide off the paper's 8R wall (once v_t
+/// is large), the few that finish are the ones that left the wall soonest, a selected sample
+/// whose mean e says nothing about the ensemble. The tested range runs from the first angle up
+/// to the first that fails this; if it stops short of `psi1_required`, the claim is untestable
+/// there, and the verdict says so with the failures counted and the survivors' e named.
 pub fn fixed_normal_speed(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: FixedVnNumbers = c.numbers()?;
+    if !(0.0..=1.0).contains(&p.min_finished_share) {
+        return Err(LedgerError::Numbers {
+            id: c.id.clone(),
+            message: format!(
+                "min_finished_share = {} must lie in [0, 1]",
+                p.min_finished_share
+            ),
+        });
+    }
     let Some(all) = x.fixed_vn.as_deref() else {
         return Ok(missing(c, "the fixed-v_n sweep"));
     };
-    let Some(rows) = ok_rows(Some(all), p.min_impacts) else {
-        return Ok(missing(c, "the fixed-v_n sweep"));
+    let testable = |r: &AngleStats| {
+        r.n >= p.min_impacts && r.n as f64 >= p.min_finished_share * (r.n + r.n_failed) as f64
     };
+    let rows: Vec<AngleStats> = all.iter().copied().take_while(testable).collect();
     let Some(w) = rows.iter().max_by(|a, b| a.e_mean.total_cmp(&b.e_mean)) else {
         return Ok(missing(c, "the fixed-v_n sweep"));
     };
     let exceeds = w.e_mean - 1.0 > p.significance_se * w.e_sem();
     let tested_to = rows.iter().map(|r| r.psi1).fold(0.0, f64::max);
-    // The angles beyond the tested range, and how their impacts ended.
+    // The angles beyond the tested range, how their impacts ended, and the survivors' e.
     let beyond: Vec<&AngleStats> = all.iter().filter(|r| r.psi1 > tested_to).collect();
     let failed: usize = beyond.iter().map(|r| r.n_failed).sum();
     let finished: usize = beyond.iter().map(|r| r.n).sum();
+    let survivors_e = beyond
+        .iter()
+        .filter(|r| r.n > 0)
+        .map(|r| r.e_mean)
+        .fold(None, |m: Option<f64>, e| Some(m.map_or(e, |m| m.max(e))));
     let short = tested_to + SAME_ANGLE < p.psi1_required;
     let ours = format!(
-        "max e = {:.3} ± {:.3} at Ψ1 = {} (angles with at least {} finished impacts: Ψ1 ≤ {tested_to})",
+        "max e = {:.3} ± {:.3} at Ψ1 = {} (angles where at least {} impacts and a share {} of \
+         them finished: Ψ1 ≤ {tested_to})",
         w.e_mean,
         w.e_sem(),
         w.psi1,
         p.min_impacts,
+        p.min_finished_share,
     );
     let (verdict, reason) = if exceeds {
         (
@@ -526,12 +548,17 @@ pub fn fixed_normal_speed(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Led
         )
     } else if short {
         let first = beyond.first().map_or(p.psi1_required, |r| r.psi1);
+        let survivors = survivors_e.map_or(String::new(), |e| {
+            format!(
+                " (the survivors, a selected few, average e up to {e:.2} at an angle: not a test)"
+            )
+        });
         (
             Verdict::Inconclusive,
             format!(
                 "untestable in the paper's geometry beyond Ψ1 = {tested_to}: at Ψ1 ≥ {first}, {failed} \
-                 impacts failed (slid off the wall or captured) and {finished} finished; up to \
-                 Ψ1 = {tested_to} e stays below 1 + {} SE",
+                 impacts failed (slid off the wall or captured) and {finished} finished{survivors}; up \
+                 to Ψ1 = {tested_to} e stays below 1 + {} SE",
                 p.significance_se
             ),
         )
