@@ -530,7 +530,7 @@ pub fn fixed_normal_speed(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Led
         .iter()
         .filter(|r| r.n > 0)
         .map(|r| r.e_mean)
-        .fold(None, |m: Option<f64>, e| Some(m.map_or(e, |m| m.max(e))));
+        .reduce(f64::max);
     let short = tested_to + SAME_ANGLE < p.psi1_required;
     let ours = format!(
         "max e = {:.3} ± {:.3} at Ψ1 = {} (angles where at least {} impacts and a share {} of \
