@@ -112,6 +112,7 @@ fn vector_and_portable_spring_kernels_agree_bit_for_bit() {
             println!("{name}: not on this CPU, skipped");
             continue;
         }
+        odd_sized_sets_agree_with_portable(name);
         let (_, mut sys) = prepare(&params, 1.0, 1).unwrap();
         let mut contacts = 0;
         for kind in [
@@ -140,5 +141,50 @@ fn vector_and_portable_spring_kernels_agree_bit_for_bit() {
     assert!(!digests.is_empty());
     for (name, d) in &digests[1..] {
         assert_eq!(*d, digests[0].1, "{name} and portable differ");
+    }
+}
+
+/// Spring sets whose point counts are not multiples of the vector widths (8, 4), starting at a
+/// point other than 0, so that the vector copies' remainder loops run: the copy in use gives the
+/// portable reference's bits.
+fn odd_sized_sets_agree_with_portable(name: &str) {
+    for (lo, count) in [(3usize, 29usize), (0, 13), (5, 6), (1, 2)] {
+        let n_points = lo + count + 4;
+        // A ring with chords: every point has two to four springs.
+        let mut pairs = Vec::new();
+        for k in 0..count {
+            pairs.push([lo + k, lo + (k + 1) % count]);
+            if k % 3 == 0 && count > 4 {
+                pairs.push([lo + k, lo + (k + count / 2) % count]);
+            }
+        }
+        let pairs: Vec<[u32; 2]> = pairs
+            .into_iter()
+            .filter(|[a, b]| a != b)
+            .map(|[a, b]| [a.min(b) as u32, a.max(b) as u32])
+            .collect();
+        let angle = |k: usize| 2.0 * std::f64::consts::PI * k as f64 / count as f64;
+        let x: Vec<f64> = (0..n_points)
+            .map(|k| angle(k).cos() + 0.01 * (k as f64 * 1.7).sin())
+            .collect();
+        let y: Vec<f64> = (0..n_points)
+            .map(|k| angle(k).sin() + 0.01 * (k as f64 * 2.3).cos())
+            .collect();
+        let rest: Vec<f64> = pairs.iter().map(|_| 0.9).collect();
+        let mut springs =
+            restitution::model::forces::SpringSet::new(&pairs, &rest, n_points, 3.0, 50.0);
+        let (mut fa, mut ga) = (vec![0.0; n_points], vec![0.0; n_points]);
+        let (mut fb, mut gb) = (vec![0.0; n_points], vec![0.0; n_points]);
+        springs.add_forces(&x, &y, &mut fa, &mut ga);
+        springs.add_forces_portable(&x, &y, &mut fb, &mut gb);
+        let same = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(a, b)| a.to_bits() == b.to_bits());
+        assert!(
+            same(&fa, &fb) && same(&ga, &gb),
+            "{name}: {count} points from {lo}"
+        );
+        assert!(fa.iter().any(|f| *f != 0.0));
+        // Newton's third law: the forces of a set sum to zero (to rounding).
+        let total: f64 = fa.iter().sum();
+        assert!(total.abs() < 1e-9, "{name}: net force {total}");
     }
 }

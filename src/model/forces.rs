@@ -71,14 +71,15 @@ const INCOMING: usize = 4;
 /// touches; an empty slot is a spring of rest length 0 from p to itself, whose force is exactly
 /// zero.
 ///
-/// Forces are computed in two passes, both over consecutive points and vectorised by the
-/// compiler (an AVX-512 or AVX2 copy is chosen at run time). The spring pass computes the force
-/// of each of a point's K slots on it, (k_a d + k_b d³)(r_j − r_i)/|r_j − r_i| with
-/// 1/|r_j − r_i| from [`inv_sqrt`], and their sum: the point's own coordinates are contiguous
+/// Forces are computed in two passes, both over consecutive points and vectorised (an AVX-512
+/// or AVX2 copy is chosen at run time): the spring pass by the compiler, the point pass by hand
+/// with gather intrinsics, since the compiler leaves a loop of gathers and subtractions scalar.
+/// The spring pass computes the force of each of a point's K slots on it,
+/// (k_a d + k_b d³)(r_j − r_i)/|r_j − r_i| with 1/|r_j − r_i| from [`inv_sqrt`], and their sum: the point's own coordinates are contiguous
 /// loads, only the second points' are gathered. The point pass subtracts from that sum the
 /// [`INCOMING`] slots whose second point it is (padded with a zero slot; beyond four, their sum
-/// is formed first), and hands the total to a visitor at once, which the integrator uses to fuse
-/// the kick: no scatter, no pass that only adds. Every copy does the same IEEE operations in the
+/// is formed first) and hands the totals to a visitor, which the integrator uses to fuse the
+/// kick: no scatter, no pass that only adds. Every copy does the same IEEE operations in the
 /// same order, so the results are bitwise identical whichever runs.
 #[derive(Clone, Debug)]
 pub struct SpringSet {
@@ -107,6 +108,9 @@ pub struct SpringSet {
     /// Sum of each point's own slots (N).
     own_x: Vec<f64>,
     own_y: Vec<f64>,
+    /// Each point's total, own slots minus incoming ones (N).
+    sum_x: Vec<f64>,
+    sum_y: Vec<f64>,
     /// Incoming slot t of point q at t·N + q (into gx, gy; the zero slot where there is none).
     incoming: Vec<u32>,
     /// Overflow sums: for each, the position it is written to and its incoming slots.
@@ -217,7 +221,7 @@ impl SpringSet {
             outs[first as usize - lo].push(s);
         }
         let slots = outs.iter().map(Vec::len).max().unwrap_or(0);
-        assert!((slots + 2) * n < u32::MAX as usize);
+        assert!((slots + 2) * n < i32::MAX as usize);
         let mut slot_j: Vec<u32> = (0..slots).flat_map(|_| lo as u32..hi as u32).collect();
         let mut slot_rest = vec![0.0; slots * n];
         let mut ins: Vec<Vec<u32>> = vec![Vec::new(); n];
@@ -269,6 +273,8 @@ impl SpringSet {
             gy: vec![0.0; g_len],
             own_x: vec![0.0; n],
             own_y: vec![0.0; n],
+            sum_x: vec![0.0; n],
+            sum_y: vec![0.0; n],
             incoming,
             overflow_at,
             overflow_start,
@@ -336,7 +342,8 @@ impl SpringSet {
         let (fx, fy) = (&mut fx[r.clone()], &mut fy[r.clone()]);
         self.check_positions(x, y);
         self.spring_pass(x, y);
-        self.point_pass(&mut |p, gx, gy| {
+        self.point_sums(0);
+        self.visit_sums(&mut |p, gx, gy| {
             fx[p - r.start] += gx;
             fy[p - r.start] += gy;
         });
@@ -471,57 +478,110 @@ impl SpringSet {
     /// The point pass: calls `visit(p, fx, fy)` once for every point p in
     /// [`SpringSet::point_range`], in order, with the sum of its springs' forces from the last
     /// [`SpringSet::evaluate`]: its own slots' sum minus its incoming slots, in a fixed order.
-    /// The visitor is compiled into the vector copy of the pass, so a simple one (a kick, a
-    /// drift) vectorises with it.
+    /// The sums are formed first (vectorised by hand, the incoming slots gathered), then the
+    /// visitor runs over them in a loop of its own, compiled into the same vector copy, so a
+    /// simple visitor (a kick, a drift) vectorises too.
     #[inline(always)]
-    pub fn for_each_point(&self, mut visit: impl FnMut(usize, f64, f64)) {
+    pub fn for_each_point(&mut self, mut visit: impl FnMut(usize, f64, f64)) {
         match kernel() {
             // SAFETY: `kernel` found the CPU features these copies are compiled for.
             #[cfg(target_arch = "x86_64")]
             Kernel::Avx512 => unsafe { self.point_pass_avx512(&mut visit) },
             #[cfg(target_arch = "x86_64")]
             Kernel::Avx2 => unsafe { self.point_pass_avx2(&mut visit) },
-            _ => self.point_pass(&mut visit),
+            _ => {
+                self.point_sums(0);
+                self.visit_sums(&mut visit);
+            }
         }
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,fma")]
-    unsafe fn point_pass_avx512(&self, visit: &mut impl FnMut(usize, f64, f64)) {
-        self.point_pass(visit)
+    unsafe fn point_pass_avx512(&mut self, visit: &mut impl FnMut(usize, f64, f64)) {
+        use std::arch::x86_64::*;
+        let n = self.hi - self.lo;
+        let whole = n - n % 8;
+        let (gx, gy) = (self.gx.as_ptr(), self.gy.as_ptr());
+        for q in (0..whole).step_by(8) {
+            // SAFETY: q + 8 ≤ n, the length of the own and sum arrays and of each incoming
+            // list; every incoming position is below the length of gx and gy (built in `new`)
+            // and below 2³¹ (asserted there), so the signed 32-bit gather offsets hold it.
+            unsafe {
+                let mut sx = _mm512_loadu_pd(self.own_x.as_ptr().add(q));
+                let mut sy = _mm512_loadu_pd(self.own_y.as_ptr().add(q));
+                for t in 0..INCOMING {
+                    let at = self.incoming.as_ptr().add(t * n + q).cast::<__m256i>();
+                    let at = _mm256_loadu_si256(at);
+                    sx = _mm512_sub_pd(sx, _mm512_i32gather_pd::<8>(at, gx));
+                    sy = _mm512_sub_pd(sy, _mm512_i32gather_pd::<8>(at, gy));
+                }
+                _mm512_storeu_pd(self.sum_x.as_mut_ptr().add(q), sx);
+                _mm512_storeu_pd(self.sum_y.as_mut_ptr().add(q), sy);
+            }
+        }
+        self.point_sums(whole);
+        self.visit_sums(visit);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn point_pass_avx2(&self, visit: &mut impl FnMut(usize, f64, f64)) {
-        self.point_pass(visit)
+    unsafe fn point_pass_avx2(&mut self, visit: &mut impl FnMut(usize, f64, f64)) {
+        use std::arch::x86_64::*;
+        let n = self.hi - self.lo;
+        let whole = n - n % 4;
+        let (gx, gy) = (self.gx.as_ptr(), self.gy.as_ptr());
+        for q in (0..whole).step_by(4) {
+            // SAFETY: as in `point_pass_avx512`, with q + 4 ≤ n.
+            unsafe {
+                let mut sx = _mm256_loadu_pd(self.own_x.as_ptr().add(q));
+                let mut sy = _mm256_loadu_pd(self.own_y.as_ptr().add(q));
+                for t in 0..INCOMING {
+                    let at = self.incoming.as_ptr().add(t * n + q).cast::<__m128i>();
+                    let at = _mm_loadu_si128(at);
+                    sx = _mm256_sub_pd(sx, _mm256_i32gather_pd::<8>(gx, at));
+                    sy = _mm256_sub_pd(sy, _mm256_i32gather_pd::<8>(gy, at));
+                }
+                _mm256_storeu_pd(self.sum_x.as_mut_ptr().add(q), sx);
+                _mm256_storeu_pd(self.sum_y.as_mut_ptr().add(q), sy);
+            }
+        }
+        self.point_sums(whole);
+        self.visit_sums(visit);
     }
 
+    /// The sums of points lo + from .. hi, one by one: own slots' sum minus the incoming slots
+    /// in their order (the vector copies do the same operations, lane by lane).
     #[inline(always)]
-    fn point_pass(&self, visit: &mut impl FnMut(usize, f64, f64)) {
-        let (lo, n) = (self.lo, self.hi - self.lo);
+    fn point_sums(&mut self, from: usize) {
+        let n = self.hi - self.lo;
         let (gx, gy) = (&self.gx[..], &self.gy[..]);
-        let (own_x, own_y) = (&self.own_x[..n], &self.own_y[..n]);
-        let inc: [&[u32]; INCOMING] = std::array::from_fn(|t| &self.incoming[t * n..(t + 1) * n]);
-        for q in 0..n {
-            let (mut sx, mut sy) = (own_x[q], own_y[q]);
-            for list in &inc {
-                let at = list[q] as usize;
-                // SAFETY: every incoming position is below the length of gx and gy (built in
-                // `new`).
-                unsafe {
-                    sx -= *gx.get_unchecked(at);
-                    sy -= *gy.get_unchecked(at);
-                }
+        for q in from..n {
+            let (mut sx, mut sy) = (self.own_x[q], self.own_y[q]);
+            for t in 0..INCOMING {
+                let at = self.incoming[t * n + q] as usize;
+                sx -= gx[at];
+                sy -= gy[at];
             }
-            visit(lo + q, sx, sy);
+            self.sum_x[q] = sx;
+            self.sum_y[q] = sy;
+        }
+    }
+
+    /// Hands every point's sum to `visit`, in order.
+    #[inline(always)]
+    fn visit_sums(&self, visit: &mut impl FnMut(usize, f64, f64)) {
+        let n = self.hi - self.lo;
+        let (sum_x, sum_y) = (&self.sum_x[..n], &self.sum_y[..n]);
+        for q in 0..n {
+            visit(self.lo + q, sum_x[q], sum_y[q]);
         }
     }
 }
 
 /// The copies of the kernel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Kernel {
+pub(crate) enum Kernel {
     #[cfg(target_arch = "x86_64")]
     Avx512,
     #[cfg(target_arch = "x86_64")]
@@ -560,7 +620,7 @@ pub fn use_kernel(name: Option<&str>) -> bool {
 
 /// The copy [`use_kernel`] chose, else the fastest this CPU runs.
 #[inline]
-fn kernel() -> Kernel {
+pub(crate) fn kernel() -> Kernel {
     match KERNEL_CHOICE.load(std::sync::atomic::Ordering::Relaxed) {
         1 => return Kernel::Portable,
         #[cfg(target_arch = "x86_64")]

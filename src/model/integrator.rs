@@ -11,6 +11,7 @@
 //! the contact (multiple time stepping; [`IntegratorKind::RespaForestRuth`]).
 //! Fixed points (inverse mass 0, velocity 0) never move.
 
+use crate::model::forces::{kernel, Kernel};
 use crate::model::params::{IntegratorKind, ModelParams, DEFAULT_RESPA_SUBSTEPS};
 use crate::model::system::System;
 
@@ -134,7 +135,37 @@ impl Scheme {
 
     /// Advances `sys` by one step of length `dt` (for `respa-forest-ruth` the outer step; see
     /// [`Scheme::step_length`]).
+    ///
+    /// Compiled three times, like the spring kernel: for AVX-512 and for AVX2 (with FMA), and
+    /// for the baseline, and run in the copy the kernel runs in, so that the kicks and drifts
+    /// inlined here use the wide registers too. Only the register width differs: Rust never
+    /// fuses a multiplication and an addition on its own, so every copy does the same IEEE
+    /// operations and gives the same bits.
     pub fn step(&self, sys: &mut System, dt: f64) {
+        match kernel() {
+            // SAFETY: `kernel` found the CPU features these copies are compiled for.
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512 => unsafe { self.step_avx512(sys, dt) },
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2 => unsafe { self.step_avx2(sys, dt) },
+            Kernel::Portable => self.step_inline(sys, dt),
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,fma")]
+    unsafe fn step_avx512(&self, sys: &mut System, dt: f64) {
+        self.step_inline(sys, dt)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn step_avx2(&self, sys: &mut System, dt: f64) {
+        self.step_inline(sys, dt)
+    }
+
+    #[inline(always)]
+    fn step_inline(&self, sys: &mut System, dt: f64) {
         if self.kind == IntegratorKind::RespaForestRuth {
             return self.respa_step(sys, dt);
         }
@@ -177,6 +208,7 @@ impl Scheme {
     /// springs (v += c Δτ F_slow/m), each drift d Δτ is M velocity-Verlet steps of d Δτ/M under
     /// the fast forces. The fast forces of the last inner step and the slow ones of the last
     /// kick are reused by the next step.
+    #[inline(always)]
     fn respa_step(&self, sys: &mut System, dt: f64) {
         let mut slow_current = sys.forces_current && sys.split_forces;
         if !slow_current {
@@ -210,26 +242,12 @@ impl Scheme {
     }
 }
 
+#[inline(always)]
 fn kick_drift(sys: &mut System, hk: f64, hd: f64) {
-    let n = sys.x.len();
-    let (x, v, f, w) = (
-        &mut sys.x[..n],
-        &mut sys.vx[..n],
-        &sys.fx[..n],
-        &sys.inv_mass[..n],
-    );
-    for k in 0..n {
-        v[k] += hk * f[k] * w[k];
-        x[k] += hd * v[k];
-    }
-    let (y, v, f) = (&mut sys.y[..n], &mut sys.vy[..n], &sys.fy[..n]);
-    for k in 0..n {
-        v[k] += hk * f[k] * w[k];
-        y[k] += hd * v[k];
-    }
-    sys.forces_current = false;
+    sys.kick_drift_first(sys.len(), hk, hd);
 }
 
+#[inline(always)]
 fn drift(sys: &mut System, h: f64) {
     for (x, v) in sys.x.iter_mut().zip(&sys.vx) {
         *x += h * v;
@@ -240,6 +258,7 @@ fn drift(sys: &mut System, h: f64) {
     sys.forces_current = false;
 }
 
+#[inline(always)]
 fn kick(sys: &mut System, h: f64) {
     for ((v, f), w) in sys.vx.iter_mut().zip(&sys.fx).zip(&sys.inv_mass) {
         *v += h * f * w;

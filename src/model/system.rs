@@ -10,6 +10,10 @@ use crate::model::lattice::Lattice;
 use crate::model::params::ModelParams;
 use serde::Serialize;
 
+/// Points per block of [`System::drift_slow_points`]: its four arrays take 4 × 256 × 8 bytes =
+/// 8 KiB of a block, well inside any first-level data cache.
+const DRIFT_BLOCK: usize = 256;
+
 /// Disk and wall, ready to integrate.
 #[derive(Clone, Debug)]
 pub struct System {
@@ -182,6 +186,7 @@ impl System {
     /// [`System::compute_forces`], then the kick v += h_k F/m and, if `h_d` is given, the drift
     /// r += h_d v, all in the same pass over the points as the spring sums: the same operations
     /// as the three done one after the other, so the same bits.
+    #[inline(always)]
     pub fn compute_forces_and_kick(&mut self, h_k: f64, h_d: Option<f64>) {
         match h_d {
             Some(h_d) => self.force_pass::<true, true>(h_k, h_d),
@@ -262,7 +267,7 @@ impl System {
             // Overlapping sets (never a system of `new`): both sums onto zero first.
             fx.iter_mut().for_each(|f| *f = 0.0);
             fy.iter_mut().for_each(|f| *f = 0.0);
-            for set in [&*disk_springs, &*wall_springs] {
+            for set in [&mut *disk_springs, &mut *wall_springs] {
                 set.for_each_point(|p, gx, gy| {
                     fx[p] += gx;
                     fy[p] += gy;
@@ -289,6 +294,7 @@ impl System {
     /// The fast part of the forces for multiple time stepping, into (fx, fy): the disk's spring
     /// sums plus the contact force on every point (a wall point gets its contact force only),
     /// followed by the kick v += h F_fast/m in the same pass.
+    #[inline(always)]
     pub fn fast_forces_and_kick(&mut self, h: f64) {
         self.fast_pass::<false>(h, 0.0, 0.0);
     }
@@ -297,6 +303,7 @@ impl System {
     /// next, v += h_k F_fast/m and r += h_d v, in the same pass over the points: the operations
     /// of [`System::fast_forces_and_kick`] followed by [`System::fast_kick_drift`], in their
     /// order for each point (positions are read only before the pass), so the same bits.
+    #[inline(always)]
     pub fn fast_forces_kick_drift(&mut self, h: f64, h_k: f64, h_d: f64) {
         self.fast_pass::<true>(h, h_k, h_d);
     }
@@ -381,10 +388,35 @@ impl System {
         self.force_evaluations += 1;
     }
 
+    /// v += h_k F/m, then r += h_d v, on points 0..count with the forces in (fx, fy): the
+    /// kick–drift of every scheme (all points) and of the inner steps (the disk's).
+    #[inline(always)]
+    pub fn kick_drift_first(&mut self, count: usize, h_k: f64, h_d: f64) {
+        let (x, y, vx, vy, fx, fy, w) = (
+            &mut self.x[..count],
+            &mut self.y[..count],
+            &mut self.vx[..count],
+            &mut self.vy[..count],
+            &self.fx[..count],
+            &self.fy[..count],
+            &self.inv_mass[..count],
+        );
+        for k in 0..count {
+            vx[k] += h_k * fx[k] * w[k];
+            x[k] += h_d * vx[k];
+        }
+        for k in 0..count {
+            vy[k] += h_k * fy[k] * w[k];
+            y[k] += h_d * vy[k];
+        }
+        self.forces_current = false;
+    }
+
     /// The inner kick–drift of `respa-forest-ruth` under the fast forces in (fx, fy): v += h_k
     /// F/m, then r += h_d v. On the points a fast force reaches only, when
     /// [`System::slow_points`] lists the others: their part of the drift is left to
     /// [`System::drift_slow_points`].
+    #[inline(always)]
     pub fn fast_kick_drift(&mut self, h_k: f64, h_d: f64) {
         let n = self.x.len();
         let nd = if self.slow_points.is_empty() {
@@ -392,6 +424,7 @@ impl System {
         } else {
             self.n_disk
         };
+        self.kick_drift_first(nd, h_k, h_d);
         let (x, y, vx, vy, fx, fy, w) = (
             &mut self.x[..n],
             &mut self.y[..n],
@@ -401,14 +434,6 @@ impl System {
             &self.fy[..n],
             &self.inv_mass[..n],
         );
-        for k in 0..nd {
-            vx[k] += h_k * fx[k] * w[k];
-            x[k] += h_d * vx[k];
-        }
-        for k in 0..nd {
-            vy[k] += h_k * fy[k] * w[k];
-            y[k] += h_d * vy[k];
-        }
         if nd < n {
             for &p in &self.surface_points {
                 let k = p as usize;
@@ -423,18 +448,28 @@ impl System {
 
     /// The drift of [`System::slow_points`] through `substeps` inner steps of h: r += h v, that
     /// many times, as the inner steps would have done (no fast force moves them, so v stays).
-    /// Each run of consecutive points is one contiguous loop per inner step, which vectorises;
-    /// the operations are those of the inner steps, so the bits are theirs.
+    /// Each run of consecutive points is cut into blocks of [`DRIFT_BLOCK`], small enough to stay
+    /// in the first-level cache while every inner step's drift sweeps them in a contiguous loop,
+    /// which vectorises (one sweep of the wall from the second-level cache instead of M). The
+    /// operations on each point are those of the inner steps, in their order, so the bits are
+    /// theirs.
+    #[inline(always)]
     pub fn drift_slow_points(&mut self, h: f64, substeps: usize) {
         for run in &self.slow_points {
             let (x, y) = (&mut self.x[run.clone()], &mut self.y[run.clone()]);
             let (vx, vy) = (&self.vx[run.clone()], &self.vy[run.clone()]);
-            for _ in 0..substeps {
-                for (p, v) in x.iter_mut().zip(vx) {
-                    *p += h * v;
-                }
-                for (p, v) in y.iter_mut().zip(vy) {
-                    *p += h * v;
+            let blocks = x
+                .chunks_mut(DRIFT_BLOCK)
+                .zip(y.chunks_mut(DRIFT_BLOCK))
+                .zip(vx.chunks(DRIFT_BLOCK).zip(vy.chunks(DRIFT_BLOCK)));
+            for ((x, y), (vx, vy)) in blocks {
+                for _ in 0..substeps {
+                    for (p, v) in x.iter_mut().zip(vx) {
+                        *p += h * v;
+                    }
+                    for (p, v) in y.iter_mut().zip(vy) {
+                        *p += h * v;
+                    }
                 }
             }
         }
@@ -443,6 +478,7 @@ impl System {
     /// The slow part of the forces for multiple time stepping, into (slow_fx, slow_fy): the
     /// wall's spring sums, zero on every other point; then the kick v += h F_slow/m in the same
     /// pass over the points (the operations of [`System::slow_kick`], so the same bits).
+    #[inline(always)]
     pub fn slow_forces_and_kick(&mut self, h: f64) {
         let n = self.x.len();
         if self.slow_fx.len() != n {
@@ -473,6 +509,7 @@ impl System {
 
     /// v += h F_slow/m with the wall springs' forces of the last
     /// [`System::slow_forces_and_kick`].
+    #[inline(always)]
     pub fn slow_kick(&mut self, h: f64) {
         let n = self.x.len();
         let (w, fx, fy) = (&self.inv_mass[..n], &self.slow_fx[..n], &self.slow_fy[..n]);
