@@ -69,3 +69,55 @@ fn the_readme_shows_the_reports_claims_table() {
         "the README's claims block is not paper/REPRODUCTION.md's table; copy it over"
     );
 }
+
+/// The distance tables of the committed sensitivity reports name the peaks the verdicts judge:
+/// in every cell, the Ψ1 and value of e's and μ's peak are those of C4's and C5's running-mean
+/// maximum, as the judge's own text gives them.
+#[test]
+fn the_sensitivity_distances_use_the_judges_peaks() {
+    for path in ["paper/sensitivity.json", "paper/refine/sensitivity.json"] {
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let cells = json["cells"].as_array().unwrap();
+        assert!(!cells.is_empty(), "{path}");
+        for c in cells {
+            for (id, psi_key, value_key) in [
+                ("C4", "e_peak_psi", "e_peak_value"),
+                ("C5", "mu_peak_psi", "mu_peak_value"),
+            ] {
+                let ours = c["ours"][id].as_str().unwrap();
+                // "maximum of the running mean of μ: 0.046 ± 0.002 at Ψ1 = 9; ..."
+                let value: f64 = ours
+                    .split(": ")
+                    .nth(1)
+                    .unwrap()
+                    .split(' ')
+                    .next()
+                    .unwrap()
+                    .parse()
+                    .unwrap();
+                let psi: f64 = ours
+                    .split("at Ψ1 = ")
+                    .nth(1)
+                    .unwrap()
+                    .split(';')
+                    .next()
+                    .unwrap()
+                    .parse()
+                    .unwrap();
+                let d = &c["distance"];
+                let name = &c["name"];
+                assert_eq!(
+                    d[psi_key]["ours"].as_f64().unwrap(),
+                    psi,
+                    "{path} {name} {id}"
+                );
+                let v = d[value_key]["ours"].as_f64().unwrap();
+                assert!(
+                    (v - value).abs() <= 5e-4,
+                    "{path} {name} {id}: {v} vs {value}"
+                );
+            }
+        }
+    }
+}

@@ -1,4 +1,4 @@
-//! The sensitivity scan end to end on a tiny grid (2 × 2 cells, 2 angles, 2 disks, 40/200
+//! The sensitivity scan end to end on a tiny grid (2 × 2 cells, 3 angles, 2 disks, 40/200
 //! points), `--set`, one writer per run directory, and messages that name the failed write.
 
 use restitution::claims::sensitivity;
@@ -33,7 +33,7 @@ fn tiny_grid(root: &Path) -> PathBuf {
     std::fs::write(
         &path,
         format!(
-            "[cell]\npsi = \"0,2\"\ndisks = 2\nseed = 11\n\n[params]\n{TINY_PARAMS}\n\
+            "[cell]\npsi = \"0,0.5,1\"\ndisks = 2\nseed = 11\n\n[params]\n{TINY_PARAMS}\n\
              [[grid]]\nreading = [\"wall-sound\", \"scale:300\"]\nroughness = [0.01, 0.03]\n\n\
              [[grid]]\nreading = [\"wall-sound\"]\nroughness = [0.03]\ncontact_form = [\"gradient\"]\n"
         ),
@@ -79,7 +79,7 @@ fn a_tiny_scan_runs_resumes_and_is_judged_cell_by_cell() {
     let mut seen = Vec::new();
     let report = scan::run_scan(cells, &out, &options, |r| seen.push(r.clone())).unwrap();
     assert_eq!(report.cells.len(), 4);
-    assert!(seen.iter().all(|r| r.pairs == 4 && r.wall_seconds > 0.0));
+    assert!(seen.iter().all(|r| r.pairs == 6 && r.wall_seconds > 0.0));
     let cell_json: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(out.join(&cells[0].name).join(scan::CELL_FILE)).unwrap(),
     )
@@ -93,7 +93,7 @@ fn a_tiny_scan_runs_resumes_and_is_judged_cell_by_cell() {
     assert!(again
         .cells
         .iter()
-        .all(|(_, r)| r.ran == 0 && r.already_done == 4));
+        .all(|(_, r)| r.ran == 0 && r.already_done == 6));
     let one = root.join("one-thread");
     let single = ScanOptions {
         threads: Some(1),
@@ -125,7 +125,7 @@ fn a_tiny_scan_runs_resumes_and_is_judged_cell_by_cell() {
         }
         assert_eq!(c["disks"], 2);
         let per_angle = c["per_angle"].as_array().unwrap();
-        assert_eq!(per_angle.len(), 2);
+        assert_eq!(per_angle.len(), 3);
         for key in [
             "psi1",
             "e_mean",

@@ -6,7 +6,8 @@
 //! through one adapter ([`judge_sweep`]), and measures the cell's distance from the paper on
 //! τc(0) (eq. 10's π √ln(4c/v_n) R/c, C15), e(0) (e_α = 0.95, C16), the peak of μ (position
 //! against C5's Ψ1 = 3, value against the paper's eq. (11) curve) and the peak of e (position
-//! against C4's Ψ1 = 6, value against eqs. (4)–(9) fed with eq. (11)'s μ). It writes
+//! against C4's Ψ1 = 6, value against eqs. (4)–(9) fed with eq. (11)'s μ), each peak the one
+//! C4's and C5's rules judge (the maximum of the running mean). It writes
 //! `sensitivity.json`, `SENSITIVITY.md` (the verdict matrix claims × cells, the distance table,
 //! the small multiples of e(Ψ1) and μ(Ψ1) with the paper's theory, and the answer in words: which
 //! cells make [`TOGETHER`] hold at once, or which of those claims pull against each other).
@@ -15,6 +16,7 @@ use crate::claims::judge::judge;
 use crate::claims::ledger::{claims, AngleStats, ClaimInputs, ClaimResult, LedgerError, Verdict};
 use crate::claims::mechanism::{alpha_rows, AlphaRow, C17Rule};
 use crate::claims::reproduce::angle_stats;
+use crate::claims::sweeps::{self, PeakOf};
 use crate::ensemble::summary;
 use crate::ensemble::EnsembleError;
 use crate::files::write_atomic;
@@ -325,15 +327,24 @@ fn paper_e(psi: f64, mu: f64) -> f64 {
     )
 }
 
-/// Peak (Ψ1, value) of a cell's per-angle means (largest mean).
-fn data_peak(rows: &[AngleStats], get: fn(&AngleStats) -> f64) -> Option<(f64, f64)> {
-    rows.iter()
-        .filter(|r| r.n >= 1 && get(r).is_finite())
-        .map(|r| (r.psi1, get(r)))
-        .fold(None, |a: Option<(f64, f64)>, b| match a {
-            Some(a) if a.1 >= b.1 => Some(a),
-            _ => Some(b),
-        })
+/// The peaks of e and μ in a cell as the judge of C4 and C5 finds them
+/// ([`sweeps::running_mean_peak`]: the maximum of the running mean, with those entries' numbers
+/// from the ledger).
+fn judged_peaks(rows: &[AngleStats]) -> Result<[Option<(f64, f64)>; 2], LedgerError> {
+    let claims = claims();
+    let find = |id: &str| {
+        claims
+            .iter()
+            .find(|c| c.id == id)
+            .ok_or_else(|| LedgerError::Numbers {
+                id: id.into(),
+                message: "the ledger has no such claim".into(),
+            })
+    };
+    Ok([
+        sweeps::running_mean_peak(find("C4")?, rows, PeakOf::E)?,
+        sweeps::running_mean_peak(find("C5")?, rows, PeakOf::Mu)?,
+    ])
 }
 
 fn judge_cell(dir: &Path, ids: &[String]) -> Result<CellResult, SensitivityError> {
@@ -370,8 +381,7 @@ fn judge_cell(dir: &Path, ids: &[String]) -> Result<CellResult, SensitivityError
     let at0 = rows.iter().find(|r| r.psi1 == 0.0 && r.n > 0);
     let (_, mu_peak_paper) = curve_peak(|p| paper_mu(p, speed));
     let (_, e_peak_paper) = curve_peak(|p| paper_e(p, paper_mu(p, speed)));
-    let mu_peak = data_peak(&rows, |r| r.mu_mean);
-    let e_peak = data_peak(&rows, |r| r.e_mean);
+    let [e_peak, mu_peak] = judged_peaks(&rows)?;
     let distance = Distances {
         tau_c0: at0.and_then(|r| distance(r.tau_c_mean, theory::contact_duration(speed))),
         e0: at0.and_then(|r| distance(r.e_mean, PAPER_E0)),
@@ -753,7 +763,8 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
          τc(0) = π √ln(4c/v_n) R/c (eq. 10; {speed_note:.2} at 0.1c, C15); e(0) = 0.95 (C16); the \
          peak of μ at Ψ1 = 3 (C5) with the value of the paper's eq. (11) curve (η0ρR = 0.18, \
          β = 0.21, e = 1); the peak of e at Ψ1 = 6 (C4) with the value of eqs. (4)–(9) \
-         (e_α = 0.95) fed with that μ. Peaks here are the largest per-angle mean.\n",
+         (e_α = 0.95) fed with that μ. A peak here is the one the verdicts judge: the \
+         maximum of the running mean of C4's (e) or C5's (μ) rule.\n",
         100.0 * CLOSE,
         100.0 * FAR
     );

@@ -310,6 +310,39 @@ fn peak_in_window(
     Ok(result(c, paper_text(c), ours, verdict, reason))
 }
 
+/// Which observable's peak [`running_mean_peak`] finds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PeakOf {
+    /// e, by C4's rule.
+    E,
+    /// μ, by C5's rule.
+    Mu,
+}
+
+/// The maximum (Ψ1, value) of the running mean of e or μ that the rule of C4 or C5 (the entry
+/// `c`, with its `running_mean_points` and `min_impacts`) finds on `rows`; `None` with too few
+/// angles. The sensitivity report's distances use it, so that they name the peak the verdicts
+/// judge.
+pub fn running_mean_peak(
+    c: &Claim,
+    rows: &[AngleStats],
+    of: PeakOf,
+) -> Result<Option<(f64, f64)>, LedgerError> {
+    let p = PeakNumbers::read(c)?;
+    let Some(rows) = ok_rows(Some(rows), p.min_impacts) else {
+        return Ok(None);
+    };
+    let spec = PeakSpec {
+        running_mean_points: p.running_mean_points,
+        family_alpha: p.family_alpha,
+    };
+    let get = match of {
+        PeakOf::E => e_of,
+        PeakOf::Mu => mu_of,
+    };
+    Ok(peak(&rows, spec, get).map(|pk| (pk.psi1, pk.value)))
+}
+
 /// C4: the peak of e.
 pub fn e_peak(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     peak_in_window(c, x, e_of, "e")
