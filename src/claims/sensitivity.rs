@@ -684,7 +684,13 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
             let _ = writeln!(s, "No cell is complete yet: no best-matching cell.\n");
         }
     }
-    let _ = writeln!(s, "## Cells\n\n| cell | reading | σ/R | contact | Δτ (R/c) | points | disks | impacts ok / failed | complete | wall time (s) | impact time (core-h) |\n|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "## Cells\n\nWall time: the scan runs that finished the cell, from `cell.json` (a run stopped \
+         part-way records none, so a resumed cell shows less than it took); impact time: every \
+         impact's own time added up, however many runs the cell took.\n"
+    );
+    let _ = writeln!(s, "| cell | reading | σ/R | contact | Δτ (R/c) | points | disks | impacts ok / failed | complete | wall time (s) | impact time (core-h) |\n|---|---|---|---|---|---|---|---|---|---|---|");
     for c in &r.cells {
         let v = |k: &str| {
             c.params.get(k).map_or("–".into(), |v| {
