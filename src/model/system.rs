@@ -425,16 +425,9 @@ impl System {
             self.n_disk
         };
         self.kick_drift_first(nd, h_k, h_d);
-        let (x, y, vx, vy, fx, fy, w) = (
-            &mut self.x[..n],
-            &mut self.y[..n],
-            &mut self.vx[..n],
-            &mut self.vy[..n],
-            &self.fx[..n],
-            &self.fy[..n],
-            &self.inv_mass[..n],
-        );
         if nd < n {
+            let (x, y, vx, vy) = (&mut self.x, &mut self.y, &mut self.vx, &mut self.vy);
+            let (fx, fy, w) = (&self.fx, &self.fy, &self.inv_mass);
             for &p in &self.surface_points {
                 let k = p as usize;
                 vx[k] += h_k * fx[k] * w[k];
@@ -443,7 +436,6 @@ impl System {
                 y[k] += h_d * vy[k];
             }
         }
-        self.forces_current = false;
     }
 
     /// The drift of [`System::slow_points`] through `substeps` inner steps of h: r += h v, that
