@@ -2,8 +2,9 @@
 //! judges the measured tilt of the wall against eq. (5), prints the REPRODUCTION.md section and
 //! draws `fig_alpha.{svg,png}` into the output directory (ν defaults to the ledger's).
 
-use restitution::claims::ledger::ClaimInputs;
-use restitution::claims::mechanism::{evaluate, ledger_claim, markdown, rotated_normal};
+use restitution::claims::evidence::ClaimInputs;
+use restitution::claims::mechanism::{ledger_claim, rotated_normal};
+use restitution::claims::mechanism_report::{evaluate, markdown};
 use std::path::PathBuf;
 
 fn main() {

@@ -256,7 +256,8 @@ fn run_fit(args: FitArgs) -> Result<(), Failure> {
             "--speed {speed} must be in (0, 1) c"
         )));
     }
-    let fitted = refit::refit(&points, samples.as_deref(), args.nu, speed)
+    let resampling = restitution::claims::ledger::evidence_plan().resampling();
+    let fitted = refit::refit(&points, samples.as_deref(), args.nu, speed, &resampling)
         .map_err(|e| Failure::Input(e.to_string()))?;
     let rows = refit::curves(&points, &fitted).map_err(|e| Failure::Run(e.to_string()))?;
     let out = args.out.unwrap_or(default_out);
@@ -369,7 +370,10 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let rep = reproduce::reproduce(&opts).map_err(|e| Failure::Run(e.to_string()))?;
             print!(
                 "{}",
-                restitution::claims::report::markdown_table(&rep.claims, rep.best.as_ref())
+                restitution::claims::report::markdown_table(
+                    &rep.claims,
+                    rep.best.as_ref().map(|b| b.column()).as_ref()
+                )
             );
             println!("report: {}", opts.out.join("REPRODUCTION.md").display());
             Ok(())

@@ -71,8 +71,8 @@ fn the_readme_shows_the_reports_claims_table() {
 }
 
 /// The distance tables of the committed sensitivity reports name the peaks the verdicts judge:
-/// in every cell, the Ψ1 and value of e's and μ's peak are those of C4's and C5's running-mean
-/// maximum, as the judge's own text gives them.
+/// in every cell, the Ψ1 and value of e's and μ's peak are those of the cell's `peaks` (C4's and
+/// C5's whole-disk rule), whose interval holds the point estimate, as the judge's text gives it.
 #[test]
 fn the_sensitivity_distances_use_the_judges_peaks() {
     for path in ["paper/sensitivity.json", "paper/refine/sensitivity.json"] {
@@ -81,14 +81,20 @@ fn the_sensitivity_distances_use_the_judges_peaks() {
         let cells = json["cells"].as_array().unwrap();
         assert!(!cells.is_empty(), "{path}");
         for c in cells {
-            for (id, psi_key, value_key) in [
-                ("C4", "e_peak_psi", "e_peak_value"),
-                ("C5", "mu_peak_psi", "mu_peak_value"),
+            for (id, of, psi_key, value_key) in [
+                ("C4", "e", "e_peak_psi", "e_peak_value"),
+                ("C5", "mu", "mu_peak_psi", "mu_peak_value"),
             ] {
+                let name = &c["name"];
+                let peak = &c["peaks"][of];
+                let num = |k: &str| peak[k].as_f64().unwrap();
+                let (psi, lo, hi, p) = (num("psi1"), num("lo"), num("hi"), num("p_in_window"));
+                assert!(lo <= psi + 1e-9 && psi <= hi + 1e-9, "{path} {name} {id}: {peak}");
+                assert!((0.0..=1.0).contains(&p), "{path} {name} {id}: {peak}");
+                // The verdict's text names the same peak ("… Ψ1 = 9.5 with 95% interval …").
                 let ours = c["ours"][id].as_str().unwrap();
-                // "maximum of the running mean of μ: 0.046 ± 0.002 at Ψ1 = 9; ..."
-                let value: f64 = ours
-                    .split(": ")
+                let named: f64 = ours
+                    .split("Ψ1 = ")
                     .nth(1)
                     .unwrap()
                     .split(' ')
@@ -96,27 +102,10 @@ fn the_sensitivity_distances_use_the_judges_peaks() {
                     .unwrap()
                     .parse()
                     .unwrap();
-                let psi: f64 = ours
-                    .split("at Ψ1 = ")
-                    .nth(1)
-                    .unwrap()
-                    .split(';')
-                    .next()
-                    .unwrap()
-                    .parse()
-                    .unwrap();
+                assert!((named - psi).abs() < 5e-3, "{path} {name} {id}: {ours}");
                 let d = &c["distance"];
-                let name = &c["name"];
-                assert_eq!(
-                    d[psi_key]["ours"].as_f64().unwrap(),
-                    psi,
-                    "{path} {name} {id}"
-                );
-                let v = d[value_key]["ours"].as_f64().unwrap();
-                assert!(
-                    (v - value).abs() <= 5e-4,
-                    "{path} {name} {id}: {v} vs {value}"
-                );
+                assert_eq!(d[psi_key]["ours"].as_f64().unwrap(), psi, "{path} {name} {id}");
+                assert_eq!(d[value_key]["ours"].as_f64().unwrap(), num("value"), "{path} {name} {id}");
             }
         }
     }

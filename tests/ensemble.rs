@@ -164,6 +164,36 @@ fn merged_shards_equal_the_unsharded_run() {
     assert_eq!(results(&again), results(reference()));
 }
 
+/// A run directory grows: the 3-disk sweep run at 2 disks first, then asked for 3, runs only the
+/// third disk's pairs and ends with the reference's table byte for byte (disk k keeps seed
+/// base + k at every angle). Asking a grown run for fewer disks is refused.
+#[test]
+fn a_run_grows_to_more_disks_without_running_an_impact_twice() {
+    let dir = tempdir().join("grown");
+    let mut small = spec(None);
+    small.disks = 2;
+    let first = sweep(&small, &dir, &quiet(2)).unwrap();
+    assert_eq!((first.share, first.ran), (6, 6));
+    let before = read_records(&dir, &small).unwrap().records;
+    let grown = sweep(&spec(None), &dir, &quiet(2)).unwrap();
+    assert_eq!((grown.share, grown.already_done, grown.ran), (9, 6, 3));
+    assert_eq!(results(&dir), results(reference()));
+    // The first two disks' records are the very ones recorded before the growth.
+    let after = read_records(&dir, &spec(None)).unwrap().records;
+    for old in &before {
+        let kept = after
+            .iter()
+            .find(|r| r.psi_index == old.psi_index && r.disk == old.disk)
+            .unwrap();
+        assert_eq!(kept.observables, old.observables);
+        assert_eq!(kept.wall_seconds.to_bits(), old.wall_seconds.to_bits(), "not rerun");
+    }
+    assert!(matches!(
+        sweep(&small, &dir, &quiet(1)),
+        Err(EnsembleError::Mismatch { .. })
+    ));
+}
+
 #[test]
 fn resuming_with_other_parameters_is_refused() {
     let mut other = spec(None);

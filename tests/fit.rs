@@ -231,8 +231,9 @@ fn disk_samples(seed: u64) -> Vec<DiskSample> {
     for psi in (1..=12).map(|k| 0.8 * k as f64) {
         let mu = toy_friction(psi, 1.0, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER);
         let e = theory_restitution(psi, mu, NU_PAPER, 0.95, XC_XA_PAPER, TanAlphaSign::Derived);
-        for _ in 0..30 {
+        for disk in 0..30 {
             out.push(DiskSample {
+                seed: disk,
                 psi1: psi,
                 e: e + 0.05 * gaussian(&mut rng),
                 mu: mu * (1.0 + 0.2 * gaussian(&mut rng)),
@@ -282,7 +283,12 @@ fn bootstrap_matches_stderr_and_is_reproducible() {
 /// Disks group by Ψ1; means and standard errors of the mean per angle.
 #[test]
 fn angle_points_are_means_and_sems() {
-    let s = |psi1, e, mu| DiskSample { psi1, e, mu };
+    let s = |psi1, e, mu| DiskSample {
+        seed: 0,
+        psi1,
+        e,
+        mu,
+    };
     let pts = angle_points_from_samples(&[
         s(2.0, 1.0, 0.1),
         s(1.0, 0.8, 0.0),

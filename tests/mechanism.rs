@@ -3,9 +3,8 @@
 //! the judge says so), and the judge's verdicts follow the ledger's numbers on synthetic rows.
 
 use restitution::claims::ledger::Verdict;
-use restitution::claims::mechanism::{
-    alpha_rows, judge_c17, ledger_claim, sign_finding, C17Rule, SignFinding,
-};
+use restitution::claims::evidence::alpha_rows;
+use restitution::claims::mechanism::{judge_c17, ledger_claim, sign_finding, C17Rule, SignFinding};
 use restitution::ensemble::records::{ImpactRecord, Observables};
 use restitution::ensemble::spec::RunSpec;
 use restitution::ensemble::summary::summarize_records;
@@ -70,7 +69,7 @@ fn records(spec: &RunSpec, tilt: impl Fn(f64, usize) -> Option<f64>) -> Vec<Impa
 
 fn verdict(spec: &RunSpec, rule: &C17Rule, tilt: impl Fn(f64, usize) -> Option<f64>) -> Verdict {
     let s = summarize_records(spec, &records(spec, tilt));
-    let rows = alpha_rows(&s.rows, rule.nu_lattice, rule);
+    let rows = alpha_rows(&s.rows, rule.nu_lattice, rule.sign_se);
     judge_c17(&rows, &ledger_claim().unwrap(), rule).verdict
 }
 
@@ -106,12 +105,12 @@ fn c17_follows_the_ledgers_numbers() {
     let rows = alpha_rows(
         &summarize_records(&s, &records(&s, |_, d| Some(-eq5 + noise(d)))).rows,
         rule.nu_lattice,
-        &rule,
+        rule.sign_se,
     );
     assert_eq!(sign_finding(&rows, &rule), SignFinding::Ramp);
     // Records without the tilt fields: inconclusive, saying why.
     let old = summarize_records(&s, &records(&s, |_, _| None));
-    let rows = alpha_rows(&old.rows, rule.nu_lattice, &rule);
+    let rows = alpha_rows(&old.rows, rule.nu_lattice, rule.sign_se);
     let r = judge_c17(&rows, &ledger_claim().unwrap(), &rule);
     assert_eq!(r.verdict, Verdict::Inconclusive);
     assert!(r.reason.contains("no α columns"), "{}", r.reason);

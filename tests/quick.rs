@@ -72,6 +72,7 @@ fn quick_preset_summary_and_figures() {
         None,
         restitution::theory::NU_PAPER,
         input.speed,
+        &restitution::claims::ledger::evidence_plan().resampling(),
     )
     .unwrap();
     assert!(
@@ -79,8 +80,8 @@ fn quick_preset_summary_and_figures() {
         "{}",
         fit.mu_fit.termination
     );
-    let (_, stats, _) = restitution::claims::reproduce::angle_stats(&run).unwrap();
-    let verdicts = restitution::claims::judge::judge(&restitution::claims::ledger::ClaimInputs {
+    let (_, stats, _) = restitution::claims::evidence::read_sweep(&run).unwrap();
+    let verdicts = restitution::claims::judge::judge(&restitution::claims::evidence::ClaimInputs {
         main: Some(stats),
         speed: spec.params.speed,
         ..Default::default()

@@ -4,17 +4,26 @@
 //! follows; drop one, the judge says which); and `REPRODUCTION.md` and `VALIDATION.md` rule alike
 //! on C1, C2 and C14 because both carry the same judged rows.
 
+mod synthetic;
+
+use synthetic::{sweep, Pairing};
+use restitution::claims::evidence::{read_sweep, AngleStats, ClaimInputs, Sweep};
 use restitution::claims::judge::{judge, judge_with, JUDGES};
 use restitution::claims::ledger::{
-    claims, parse, AngleStats, ClaimInputs, ClaimResult, LedgerError, Verdict, CLAIMS_TOML,
+    claims, parse, ClaimResult, LedgerError, Verdict, CLAIMS_TOML,
 };
-use restitution::claims::report::markdown_table;
-use restitution::claims::reproduce::{angle_stats, read_validation};
-use restitution::claims::suite::{validation_verdicts_md, VALIDATION_CLAIMS};
+use restitution::claims::report::{markdown_table, validation_verdicts_md};
+use restitution::claims::reproduce::read_validation;
+use restitution::claims::suite::VALIDATION_CLAIMS;
 use restitution::validation::elastic::Protocol;
 use restitution::validation::validate::{ValidationReport, PAPER_E, PAPER_NU};
 use std::collections::BTreeSet;
 use std::path::Path;
+
+/// A sweep of per-disk offsets (each disk the same quantile of the spread at every angle).
+fn paired(rows: Vec<AngleStats>) -> Sweep {
+    sweep(&rows, Pairing::Offsets)
+}
 
 fn row(psi1: f64, e: f64, mu: f64) -> AngleStats {
     AngleStats {
@@ -64,7 +73,7 @@ fn the_ledger_lists_c1_to_c17_each_with_a_rule() {
 #[test]
 fn a_paper_like_sweep_reproduces_the_shape_claims() {
     let inputs = ClaimInputs {
-        main: Some(paper_like()),
+        main: Some(paired(paper_like())),
         speed: 0.1,
         ..ClaimInputs::default()
     };
@@ -80,9 +89,10 @@ fn a_paper_like_sweep_reproduces_the_shape_claims() {
 
 #[test]
 fn a_flat_sweep_does_not_reproduce_them() {
+    // The disks scatter independently from angle to angle: the largest mean falls anywhere.
     let flat: Vec<AngleStats> = (0..=20).map(|k| row(0.5 * k as f64, 0.8, 0.05)).collect();
     let inputs = ClaimInputs {
-        main: Some(flat),
+        main: Some(sweep(&flat, Pairing::Scrambled)),
         speed: 0.1,
         ..ClaimInputs::default()
     };
@@ -93,30 +103,25 @@ fn a_flat_sweep_does_not_reproduce_them() {
     assert_eq!(verdict("C16"), Verdict::NotReproduced);
 }
 
-/// A peak is located only as well as the comparisons with every other angle allow: a bump of
-/// about one standard error over a plateau leaves its position open (the angles tied with the
-/// maximum at family-wise 5% reach the end of the sweep), where a lone 2-SE test at the best angle
-/// would have called it; the same bump, measured ten times more precisely, is a peak near 6.
+/// A peak is located by resampling whole disks: the same per-angle means and spreads place a
+/// small bump near 6 when each disk is the same offset at every angle (the differences between
+/// angles are then exact), and leave it open when the disks do not pair (each angle's scatter
+/// then hides a bump of about one standard error).
 #[test]
-fn a_peak_is_placed_with_every_angle_it_is_compared_with() {
-    // One-sided Bonferroni quantile for 20 comparisons at 5%: Φ⁻¹(1 − 0.0025).
-    let z = restitution::claims::sweeps::bonferroni_z(0.05, 20);
-    assert!((z - 2.807).abs() < 1e-3, "{z}");
-    let bump = |sd: f64| -> Vec<AngleStats> {
-        (0..=20)
-            .map(|k| {
-                let p = 0.5 * k as f64;
-                let e = 0.9 + 0.1 * p.min(3.0) / 3.0 + 0.03 * (-(p - 6.0).powi(2) / 2.0).exp();
-                AngleStats {
-                    e_sd: sd,
-                    ..row(p, e, 0.05)
-                }
-            })
-            .collect()
-    };
-    let c4 = |rows| {
+fn a_peak_is_placed_by_the_pairing_of_the_disks() {
+    let bump: Vec<AngleStats> = (0..=20)
+        .map(|k| {
+            let p = 0.5 * k as f64;
+            let e = 0.9 + 0.1 * p.min(3.0) / 3.0 + 0.03 * (-(p - 6.0).powi(2) / 2.0).exp();
+            AngleStats {
+                e_sd: 0.3,
+                ..row(p, e, 0.05)
+            }
+        })
+        .collect();
+    let c4 = |s: Sweep| {
         let inputs = ClaimInputs {
-            main: Some(rows),
+            main: Some(s),
             speed: 0.1,
             ..ClaimInputs::default()
         };
@@ -126,16 +131,12 @@ fn a_peak_is_placed_with_every_angle_it_is_compared_with() {
             .find(|r| r.id == "C4")
             .unwrap()
     };
-    let noisy = c4(bump(0.3));
-    assert_eq!(noisy.verdict, Verdict::Inconclusive, "{}", noisy.reason);
-    assert!(
-        noisy.ours.contains("Ψ1 = 10") || noisy.ours.contains("–10"),
-        "{}",
-        noisy.ours
-    );
-    let precise = c4(bump(0.03));
-    assert_eq!(precise.verdict, Verdict::Reproduced, "{}", precise.reason);
-    assert!(precise.reason.contains("Bonferroni"), "{}", precise.reason);
+    let scrambled = c4(sweep(&bump, Pairing::Scrambled));
+    assert_eq!(scrambled.verdict, Verdict::Inconclusive, "{}", scrambled.reason);
+    assert!(scrambled.ours.contains("P(peak in [5, 7])"), "{}", scrambled.ours);
+    let offsets = c4(sweep(&bump, Pairing::Offsets));
+    assert_eq!(offsets.verdict, Verdict::Reproduced, "{}", offsets.reason);
+    assert!(offsets.ours.contains("Ψ1 = 6 "), "{}", offsets.ours);
 }
 
 /// With v_n fixed, the disks slide off the 8R wall once v_t is large: a sweep whose finished
@@ -155,7 +156,7 @@ fn a_fixed_normal_sweep_that_slides_off_is_untestable_not_reproduced() {
         .collect();
     let c9 = |rows: Vec<AngleStats>| {
         let x = ClaimInputs {
-            fixed_vn: Some(rows),
+            fixed_vn: Some(paired(rows)),
             ..ClaimInputs::default()
         };
         judge(&x)
@@ -300,7 +301,7 @@ fn a_tolerance_changed_in_the_ledger_changes_the_verdict() {
     rows[0].e_mean = 0.842;
     rows[0].e_sd = 0.04;
     let inputs = ClaimInputs {
-        main: Some(rows),
+        main: Some(paired(rows)),
         speed: 0.1,
         ..ClaimInputs::default()
     };
@@ -323,7 +324,7 @@ fn a_tolerance_changed_in_the_ledger_changes_the_verdict() {
     // fails a bound of 1e-4.
     let x = ClaimInputs {
         validation: Some(Box::new(quick_validation())),
-        main: Some(paper_like()),
+        main: Some(paired(paper_like())),
         speed: 0.1,
         ..ClaimInputs::default()
     };
@@ -396,7 +397,7 @@ fn rows_of(markdown: &str, ids: &[&str]) -> Vec<String> {
 /// rules today on the committed inputs (the validation report and the main sweep).
 fn reports_agree(dir: &str, main: &str) {
     let validation = read_validation(&Path::new(dir).join("validation.json")).unwrap();
-    let (_, rows, _) = angle_stats(Path::new(main)).unwrap();
+    let (_, rows, _) = read_sweep(Path::new(main)).unwrap();
     let inputs = ClaimInputs {
         validation: Some(Box::new(validation)),
         main: Some(rows),
@@ -483,13 +484,13 @@ fn the_variant_claims_follow_their_rules() {
             .find(|r| r.id == id)
             .unwrap()
     };
-    let with = |f: fn(&mut ClaimInputs, Vec<AngleStats>), v: Vec<AngleStats>| {
+    let with = |f: fn(&mut ClaimInputs, Sweep), v: Vec<AngleStats>| {
         let mut x = ClaimInputs {
-            main: Some(peaked_at(6.0)),
+            main: Some(paired(peaked_at(6.0))),
             speed: 0.1,
             ..ClaimInputs::default()
         };
-        f(&mut x, v);
+        f(&mut x, paired(v));
         x
     };
     let hard_wall = |x: &mut ClaimInputs, v| x.hard_wall = Some(v);
@@ -523,7 +524,8 @@ fn the_variant_claims_follow_their_rules() {
         judged(with(fixed_vn, climbing), "C9").verdict,
         Verdict::NotReproduced
     );
-    // C10: a peak at 8 at 0.01c against one at 6 moved; one at 6 did not.
+    // C10: a peak at 8 at 0.01c against one at 6 moved; one at 6 did not (the disks' offsets
+    // are the same in both sweeps: the shift is exact).
     assert_eq!(
         judged(with(slow, peaked_at(8.0)), "C10").verdict,
         Verdict::Reproduced
@@ -532,16 +534,14 @@ fn the_variant_claims_follow_their_rules() {
         judged(with(slow, peaked_at(6.0)), "C10").verdict,
         Verdict::NotReproduced
     );
-    // A main run that only rises has no peak to move: undecidable, and the report says why.
-    let mut x = with(slow, peaked_at(8.0));
-    x.main = Some(rising_line(0.8, 0.02));
+    // Main and slow runs that only rise have no peak to move: undecidable, and the report says
+    // why. (A main run that only rises and a slow one peaking at 8 is not reproduced: the main
+    // peak lies at 10 or beyond.)
+    let mut x = with(slow, rising_line(0.8, 0.03));
+    x.main = Some(paired(rising_line(0.8, 0.02)));
     let c10 = judged(x, "C10");
     assert_eq!(c10.verdict, Verdict::Inconclusive);
-    assert!(
-        c10.ours.contains("0.1c: no significant peak"),
-        "{}",
-        c10.ours
-    );
+    assert!(c10.reason.contains("censored"), "{}", c10.reason);
     assert_eq!(
         judged(with(smooth, spin(0.05)), "C12").verdict,
         Verdict::Reproduced

@@ -3,8 +3,9 @@
 //! computed, and a smoke run of the whole report.
 
 use restitution::claims::judge::judge;
-use restitution::claims::ledger::{ClaimInputs, Verdict};
-use restitution::claims::suite::validation_verdicts_md;
+use restitution::claims::evidence::ClaimInputs;
+use restitution::claims::ledger::Verdict;
+use restitution::claims::report::validation_verdicts_md;
 use restitution::model::params::{ContactForm, ModelParams, UnitsReading};
 use restitution::validation::audit::{
     pulse_sound_speed, run_audit, sound_speed, tau_c_formula, AuditSpec, Variant,

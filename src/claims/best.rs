@@ -1,14 +1,15 @@
 //! The report's second column (issue 11): every claim a sweep can decide, judged again on the
-//! scan cell that matches the paper best ([`sensitivity::best_cell`]), beside the paper's stated
+//! scan cell that matches the paper best ([`cells::best_cell`]), beside the paper's stated
 //! numbers this cell departs from and by how much, and which stated numbers cannot hold at once.
 //!
 //! The default reading stays the first column: it is the one closest to the paper's text
 //! (MODEL.md §6). The best cell is chosen from the complete cells of the scan folders
-//! ([`SCAN_DIRS`]) by the rule of [`sensitivity::best_cell`], decided before the cells were
-//! judged: the most claims of [`sensitivity::TOGETHER`] reproduced, then the smallest mean
+//! ([`SCAN_DIRS`]) by the rule of [`cells::best_cell`], decided before the cells were
+//! judged: the most claims of [`cells::TOGETHER`] reproduced, then the smallest mean
 //! distance from the paper's τc(0), e(0) and peaks.
 
-use crate::claims::sensitivity::{self, CellResult, MatchScore, SensitivityError};
+use crate::claims::cells::{self, CellResult, MatchScore, SensitivityError};
+use crate::claims::report::SecondColumn;
 use crate::ensemble::spec::RunSpec;
 use crate::model::params::{ContactForm, ModelParams};
 use crate::theory;
@@ -56,6 +57,19 @@ pub struct BestColumn {
     pub answers: Vec<String>,
     /// For each stated number, the cell nearest to it and what the others are there.
     pub tensions: Vec<String>,
+    /// Per scan folder, the C4/C5 verdicts the paired rule changed (cells::pairing_changes).
+    pub pairing_changes: Vec<String>,
+}
+
+impl BestColumn {
+    /// The verdict table's second column.
+    pub fn column(&self) -> SecondColumn {
+        SecondColumn {
+            name: self.name.clone(),
+            verdicts: self.verdicts.clone(),
+            ours: self.ours.clone(),
+        }
+    }
 }
 
 /// E of the disk (m c²/R², the headline elastic case) and k_a^(d) under `params`.
@@ -190,12 +204,12 @@ pub fn tensions_of(
 /// a tension between the paper's stated numbers.
 pub fn tensions(cells: &[(&CellResult, f64)]) -> Vec<String> {
     let tau_paper = theory::contact_duration(theory::V0_PAPER);
-    let (_, mu_paper) = sensitivity::paper_mu_peak(theory::V0_PAPER);
+    let (_, mu_paper) = theory::paper_mu_peak(theory::V0_PAPER);
     type Get = fn(&(&CellResult, f64)) -> Option<f64>;
     let measures: [(&str, f64, Get); 4] = [
         ("E", PAPER_E.0, |c| Some(c.1)),
         ("τc(0)", tau_paper, |c| c.0.distance.tau_c0.map(|d| d.ours)),
-        ("e(0)", sensitivity::PAPER_E0, |c| {
+        ("e(0)", cells::PAPER_E0, |c| {
             c.0.distance.e0.map(|d| d.ours)
         }),
         ("μ's peak", mu_paper, |c| {
@@ -246,13 +260,13 @@ pub fn best_column(
     let mut scans = Vec::new();
     for d in SCAN_DIRS {
         let dir = Path::new(d);
-        if dir.is_dir() && !sensitivity::cell_dirs(dir)?.is_empty() {
-            scans.push(sensitivity::analyse(dir)?);
+        if dir.is_dir() && !cells::cell_dirs(dir)?.is_empty() {
+            scans.push(cells::analyse(dir)?);
         }
     }
     // A cell the refinement repeats with more disks stands for the scan's copy.
-    let complete = sensitivity::most_disks_of_each(scans.iter().flat_map(|s| s.cells.iter()));
-    let Some(best) = sensitivity::best_cell(&complete) else {
+    let complete = cells::most_disks_of_each(scans.iter().flat_map(|s| s.cells.iter()));
+    let Some(best) = cells::best_cell(&complete) else {
         return Ok(None);
     };
     let spec = RunSpec::load(Path::new(&best.dir))?;
@@ -271,6 +285,22 @@ pub fn best_column(
             .map(|s| format!("`{}`: {}", s.scan_dir, s.answer))
             .collect(),
         tensions: tensions_of(&complete, v)?,
+        pairing_changes: scans
+            .iter()
+            .map(|s| {
+                let n = s.cells.len();
+                if s.pairing_changes.is_empty() {
+                    format!("`{}` ({n} cells): none", s.scan_dir)
+                } else {
+                    format!(
+                        "`{}` ({n} cells, {} changed): {}",
+                        s.scan_dir,
+                        s.pairing_changes.len(),
+                        s.pairing_changes.join("; ")
+                    )
+                }
+            })
+            .collect(),
     }))
 }
 
@@ -290,8 +320,8 @@ pub fn markdown(b: &BestColumn) -> String {
         b.dir,
         b.complete_cells,
         b.score.together_reproduced,
-        sensitivity::TOGETHER.len(),
-        sensitivity::TOGETHER.join(", "),
+        cells::TOGETHER.len(),
+        cells::TOGETHER.join(", "),
         b.score.mean_distance
     );
     let _ = writeln!(

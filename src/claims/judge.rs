@@ -1,14 +1,17 @@
 //! The judge: each claim of the ledger ([`crate::claims::ledger`]) against its rule, on the
-//! [`ClaimInputs`]; a verdict with the paper's value, ours and the reason.
+//! evidence ([`ClaimInputs`], [`crate::claims::evidence`]); a verdict with the paper's value, ours
+//! and the reason. The stage after the rules in the claims flow.
 //!
 //! One function per claim, registered by ledger id in [`JUDGES`]; each reads the numbers of its
 //! rule from the claim's `numbers` table in `paper/claims.toml` into its own typed struct, so a
 //! tolerance lives in one place. The claims of the validation suite (C1, C2, C14) are judged in
-//! [`crate::claims::suite`], those of the sweeps in [`crate::claims::sweeps`]. A new claim is
+//! [`crate::claims::suite`], the peaks (C4, C5, C10) in [`crate::claims::peaks`], the other
+//! sweeps' claims in [`crate::claims::sweeps`], C17 in [`crate::claims::mechanism`]. A new claim is
 //! its function, its ledger entry and one line of [`JUDGES`].
 
-use crate::claims::ledger::{claims, Claim, ClaimInputs, ClaimResult, LedgerError, Verdict};
-use crate::claims::{mechanism, suite, sweeps};
+use crate::claims::evidence::ClaimInputs;
+use crate::claims::ledger::{claims, Claim, ClaimResult, LedgerError};
+use crate::claims::{mechanism, peaks, suite, sweeps};
 
 /// One claim's rule: its ledger entry (statement, paper value, numbers) and the evidence in,
 /// the judged claim out; an error only when the ledger entry cannot be applied as written.
@@ -20,13 +23,13 @@ pub const JUDGES: &[(&str, Rule)] = &[
     ("C1", suite::poisson_ratio),
     ("C2", suite::youngs_modulus),
     ("C3", sweeps::e_rises_past_one),
-    ("C4", sweeps::e_peak),
-    ("C5", sweeps::mu_peak),
+    ("C4", peaks::e_peak),
+    ("C5", peaks::mu_peak),
     ("C6", sweeps::rotated_normal_theory),
     ("C7", sweeps::asperity_friction),
     ("C8", sweeps::hard_wall_jump),
     ("C9", sweeps::fixed_normal_speed),
-    ("C10", sweeps::slow_peak_moves),
+    ("C10", peaks::slow_peak_moves),
     ("C11", sweeps::small_system),
     ("C12", sweeps::smooth_no_spin),
     ("C13", sweeps::rear_extent),
@@ -55,56 +58,4 @@ pub fn judge_with(ledger: &[Claim], inputs: &ClaimInputs) -> Result<Vec<ClaimRes
             rule(c, inputs)
         })
         .collect()
-}
-
-/// Reproduced when the rule's condition holds, not reproduced otherwise.
-pub fn holds(condition: bool) -> Verdict {
-    if condition {
-        Verdict::Reproduced
-    } else {
-        Verdict::NotReproduced
-    }
-}
-
-/// A judged claim with the ledger's id and statement.
-pub fn result(
-    c: &Claim,
-    paper: String,
-    ours: String,
-    verdict: Verdict,
-    reason: String,
-) -> ClaimResult {
-    ClaimResult {
-        id: c.id.clone(),
-        statement: c.statement.clone(),
-        paper,
-        ours,
-        verdict,
-        reason,
-    }
-}
-
-/// Inconclusive because the stage `what` has not been run.
-pub fn missing(c: &Claim, what: &str) -> ClaimResult {
-    result(
-        c,
-        paper_text(c),
-        "not measured".into(),
-        Verdict::Inconclusive,
-        format!("{what} has not been run; see `{}`", c.command),
-    )
-}
-
-/// The paper's value as the report shows it, with its uncertainty where the ledger gives one.
-pub fn paper_text(c: &Claim) -> String {
-    let v = match &c.paper_value {
-        toml::Value::String(s) => s.clone(),
-        toml::Value::Float(f) => format!("{f}"),
-        toml::Value::Integer(i) => format!("{i}"),
-        other => other.to_string(),
-    };
-    match c.paper_uncertainty {
-        Some(u) => format!("{v} ± {u}"),
-        None => v,
-    }
 }

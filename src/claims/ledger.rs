@@ -1,13 +1,13 @@
-//! The ledger of the paper's claims (C1–C16 of `paper/claims.toml`, compiled in) and the types a
-//! verdict is made of: each claim's rule is judged in [`crate::claims::judge`] on the products of
-//! the other stages ([`ClaimInputs`]: per-angle ensemble statistics of each sweep
-//! ([`AngleStats`]), the typed validation report (elastic constants, integrator orders, energy
-//! errors), the fits of the theory). Every number a rule uses is in the entry's `numbers` table;
-//! the judge reads it there, typed. A claim whose input is missing, or whose sample cannot
-//! decide, is [`Verdict::Inconclusive`] with the reason.
+//! The ledger of the paper's claims (C1–C17 of `paper/claims.toml`, compiled in) and the types a
+//! verdict is made of: the first stage of the claims flow (ledger → evidence → rules → judge →
+//! cells → reports → reproduce; no module imports from a later one). Each claim's rule is judged
+//! in [`crate::claims::judge`] on the evidence of the other stages
+//! ([`crate::claims::evidence::ClaimInputs`]). Every number a rule uses is in the entry's
+//! `numbers` table, and the whole-disk bootstrap's plan in the ledger's `[evidence]` table
+//! ([`EvidencePlan`]); the judge reads them there, typed. A claim whose input is missing, or whose
+//! sample cannot decide, is [`Verdict::Inconclusive`] with the reason.
 
-use crate::stats::Stat;
-use crate::validation::validate::ValidationReport;
+use crate::stats::paired::{Bootstrap, PeakEstimator};
 use serde::{Deserialize, Serialize};
 
 /// The ledger, compiled in so that the binary needs no file to judge.
@@ -26,6 +26,10 @@ pub enum LedgerError {
     NoJudge(String),
     #[error("claim {0} stands twice in the ledger")]
     Duplicate(String),
+    #[error("the ledger has no claim {0}")]
+    NoClaim(String),
+    #[error("the ledger's [evidence] table is invalid: {0}")]
+    Evidence(String),
 }
 
 /// One entry of `paper/claims.toml`.
@@ -44,6 +48,47 @@ pub struct Claim {
     /// claim's judge into its own typed struct ([`Claim::numbers`]).
     #[serde(default)]
     pub numbers: toml::Table,
+    /// The ledger's `[evidence]` table, set on every claim when the ledger is read ([`parse`]).
+    #[serde(skip)]
+    pub evidence: Option<EvidencePlan>,
+}
+
+/// How every rule that compares angles or sweeps weighs its evidence (the ledger's
+/// `[evidence]` table; MODEL.md §9): the whole-disk bootstrap (B resamples, level, seed),
+/// the fewest disks per angle it is trusted with, and how a peak is located.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvidencePlan {
+    pub resamples: usize,
+    pub level: f64,
+    pub seed: u64,
+    /// Fewer disks than this at an angle: a resampled statistic there is not trusted and the
+    /// rule is inconclusive ("too few disks").
+    pub min_disks: usize,
+    /// The estimator whose interval decides C4, C5 and C10; the other is reported beside it.
+    pub peak_estimator: PeakEstimator,
+    /// Angles on each side of the largest mean that the quadratic vertex is fitted to.
+    pub quadratic_half_width: usize,
+}
+
+impl EvidencePlan {
+    /// The refit's resampling under this plan (the fits of eq. (11) and eqs. (4)–(9)).
+    pub fn resampling(&self) -> crate::theory::refit::Resampling {
+        crate::theory::refit::Resampling {
+            resamples: self.resamples,
+            seed: self.seed,
+            min_disks: self.min_disks,
+        }
+    }
+
+    /// The bootstrap of this plan.
+    pub fn bootstrap(&self) -> Bootstrap {
+        Bootstrap {
+            resamples: self.resamples,
+            level: self.level,
+            seed: self.seed,
+        }
+    }
 }
 
 impl Claim {
@@ -70,23 +115,98 @@ impl Claim {
         };
         Ok((v, self.paper_uncertainty.unwrap_or(0.0)))
     }
+
+    /// The ledger's evidence plan (set by [`parse`]).
+    pub fn evidence(&self) -> Result<EvidencePlan, LedgerError> {
+        self.evidence
+            .ok_or_else(|| LedgerError::Evidence(format!("claim {} was not read by parse", self.id)))
+    }
+
+    /// The paper's value as the report shows it, with its uncertainty where the ledger gives one.
+    pub fn paper_text(&self) -> String {
+        let v = match &self.paper_value {
+            toml::Value::String(s) => s.clone(),
+            toml::Value::Float(f) => format!("{f}"),
+            toml::Value::Integer(i) => format!("{i}"),
+            other => other.to_string(),
+        };
+        match self.paper_uncertainty {
+            Some(u) => format!("{v} ± {u}"),
+            None => v,
+        }
+    }
+
+    /// This claim judged: the paper's value as `paper`, ours, the verdict and why.
+    pub fn result(&self, paper: String, ours: String, verdict: Verdict, reason: String) -> ClaimResult {
+        ClaimResult {
+            id: self.id.clone(),
+            statement: self.statement.clone(),
+            paper,
+            ours,
+            verdict,
+            reason,
+        }
+    }
+
+    /// This claim judged against the paper's value as the ledger gives it.
+    pub fn judged(&self, ours: String, verdict: Verdict, reason: String) -> ClaimResult {
+        self.result(self.paper_text(), ours, verdict, reason)
+    }
+
+    /// Inconclusive because the stage `what` has not been run.
+    pub fn missing(&self, what: &str) -> ClaimResult {
+        self.judged(
+            "not measured".into(),
+            Verdict::Inconclusive,
+            format!("{what} has not been run; see `{}`", self.command),
+        )
+    }
+
+    /// An error naming this claim: its numbers cannot be applied as written.
+    pub fn bad_numbers(&self, message: impl Into<String>) -> LedgerError {
+        LedgerError::Numbers {
+            id: self.id.clone(),
+            message: message.into(),
+        }
+    }
 }
 
 #[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct LedgerFile {
+    evidence: EvidencePlan,
     claim: Vec<Claim>,
 }
 
-/// Reads a ledger from its TOML text: the claims in order, each id once.
+/// Reads a ledger from its TOML text: the claims in order, each id once, each carrying the
+/// ledger's evidence plan.
 pub fn parse(text: &str) -> Result<Vec<Claim>, LedgerError> {
     let ledger: LedgerFile = toml::from_str(text).map_err(|e| LedgerError::Toml(e.to_string()))?;
+    let plan = ledger.evidence;
+    plan.bootstrap()
+        .check()
+        .map_err(|e| LedgerError::Evidence(e.to_string()))?;
+    if plan.min_disks < 2 {
+        return Err(LedgerError::Evidence("min_disks must be at least 2".into()));
+    }
     let mut seen = std::collections::BTreeSet::new();
-    for c in &ledger.claim {
-        if !seen.insert(c.id.as_str()) {
+    let mut out = Vec::with_capacity(ledger.claim.len());
+    for mut c in ledger.claim {
+        if !seen.insert(c.id.clone()) {
             return Err(LedgerError::Duplicate(c.id.clone()));
         }
+        c.evidence = Some(plan);
+        out.push(c);
     }
-    Ok(ledger.claim)
+    Ok(out)
+}
+
+/// The claim `id` of `ledger`.
+pub fn find<'a>(ledger: &'a [Claim], id: &str) -> Result<&'a Claim, LedgerError> {
+    ledger
+        .iter()
+        .find(|c| c.id == id)
+        .ok_or_else(|| LedgerError::NoClaim(id.into()))
 }
 
 /// The claims of the compiled-in ledger, in order.
@@ -101,6 +221,17 @@ pub enum Verdict {
     Reproduced,
     NotReproduced,
     Inconclusive,
+}
+
+impl Verdict {
+    /// Reproduced when the rule's condition holds, not reproduced otherwise.
+    pub fn holds(condition: bool) -> Verdict {
+        if condition {
+            Verdict::Reproduced
+        } else {
+            Verdict::NotReproduced
+        }
+    }
 }
 
 impl std::fmt::Display for Verdict {
@@ -124,55 +255,10 @@ pub struct ClaimResult {
     pub reason: String,
 }
 
-/// Ensemble statistics at one angle of one sweep.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
-pub struct AngleStats {
-    pub psi1: f64,
-    /// Impacts that ended normally.
-    pub n: usize,
-    /// Impacts that failed (slid off the wall, captured, past the energy bound, ...).
-    #[serde(default)]
-    pub n_failed: usize,
-    pub e_mean: f64,
-    pub e_sd: f64,
-    pub mu_mean: f64,
-    pub mu_sd: f64,
-    /// Mean of |ω| (c/R).
-    pub omega_abs_mean: f64,
-    pub tau_c_mean: f64,
-    /// Mean rear extent x_c - x_a of the contact at maximum compression (R).
-    pub xc_xa_mean: Option<f64>,
-    pub energy_error_max: f64,
-}
 
-impl AngleStats {
-    pub fn e_sem(&self) -> f64 {
-        self.e_sd / (self.n as f64).sqrt()
-    }
-    pub fn mu_sem(&self) -> f64 {
-        self.mu_sd / (self.n as f64).sqrt()
-    }
-}
-
-/// A measured constant: mean, standard deviation over lattices, and their number.
-pub type Measured = Stat;
-
-/// Everything the verdicts need; `None` where the stage has not been run.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-pub struct ClaimInputs {
-    /// The validation suite's measurements (C1, C2, C14), as `validation.json` holds them.
-    pub validation: Option<Box<ValidationReport>>,
-    pub main: Option<Vec<AngleStats>>,
-    pub hard_wall: Option<Vec<AngleStats>>,
-    pub fixed_vn: Option<Vec<AngleStats>>,
-    pub slow: Option<Vec<AngleStats>>,
-    pub small: Option<Vec<AngleStats>>,
-    pub smooth: Option<Vec<AngleStats>>,
-    /// Refitted (η0ρR, β) with standard errors, main run and small system.
-    pub mu_fit_main: Option<[(f64, f64); 2]>,
-    pub mu_fit_small: Option<[(f64, f64); 2]>,
-    /// |v(0)|/c of the main run (eq. 11).
-    pub speed: f64,
-    /// The main run's measured tilt of the wall against eq. (5), per Ψ1 (C17).
-    pub alpha: Option<Vec<crate::claims::mechanism::AlphaRow>>,
+/// The evidence plan of the compiled-in ledger.
+pub fn evidence_plan() -> EvidencePlan {
+    claims()[0]
+        .evidence
+        .expect("parse sets the plan on every claim (tests/report.rs)")
 }

@@ -1,17 +1,28 @@
-//! The claims of the paper and their verdicts: [`ledger`] holds the claims (C1–C16 of
-//! `paper/claims.toml`, each rule with its numbers) and what a verdict is made of, [`judge`]
-//! registers one rule function per claim and judges the other stages' products with them
-//! ([`suite`]: the validation suite's claims C1, C2, C14; [`sweeps`]: the sweeps' claims;
-//! [`mechanism`]: C17, the measured tilt of eq. (5)),
-//! [`report`] writes the verdict table, and [`reproduce`] runs (or reuses) every stage a claim
-//! needs and writes `REPRODUCTION.md` and `VALIDATION.md` from the same rulings; [`sensitivity`] judges every
-//! cell of a parameter scan and writes `SENSITIVITY.md`; [`best`] judges the best-matching scan
-//! cell as the report's second column.
+//! The claims of the paper and their verdicts, as a one-way flow (no module imports from a later
+//! stage):
+//!
+//! 1. [`ledger`]: the claims (C1–C17 of `paper/claims.toml`, each rule with its numbers, and the
+//!    `[evidence]` plan of the whole-disk bootstrap) and what a verdict is made of;
+//! 2. [`evidence`]: the sweeps as per-angle rows and per-disk tables, the validation inputs, the
+//!    measured tilt of C17;
+//! 3. the rules, one function per claim: [`suite`] (C1, C2, C14), [`peaks`] (C4, C5, C10),
+//!    [`sweeps`] (the other sweep claims), [`mechanism`] (C17);
+//! 4. [`judge`]: every claim by its registered rule;
+//! 5. [`cells`]: the scan cells judged, their distances from the paper, the best cell;
+//! 6. the reports: [`report`] (the verdict table), [`sensitivity`] (`SENSITIVITY.md`),
+//!    [`best`] (the report's second column), [`mechanism_report`] (C17's section and figure),
+//!    [`paired_report`] (what the paired rule changed);
+//! 7. [`reproduce`]: runs or reuses every stage and writes `REPRODUCTION.md`.
 
 pub mod best;
+pub mod cells;
+pub mod evidence;
 pub mod judge;
 pub mod ledger;
 pub mod mechanism;
+pub mod mechanism_report;
+pub mod paired_report;
+pub mod peaks;
 pub mod report;
 pub mod reproduce;
 pub mod sensitivity;

@@ -14,22 +14,21 @@
 //! judged claims, so the two reports cannot rule differently on C1, C2 and C14.
 
 use crate::claims::best;
+use crate::claims::evidence::{
+    read_sweep, validation_inputs, AngleStats, ClaimInputs, Measured, Sweep, ValidationInputs,
+};
 use crate::claims::judge::judge;
-use crate::claims::ledger::{AngleStats, ClaimInputs, ClaimResult, LedgerError, Measured};
-use crate::claims::mechanism;
-use crate::claims::report;
-use crate::claims::suite::validation_verdicts_md;
+use crate::claims::ledger::{evidence_plan, ClaimResult, LedgerError};
+use crate::claims::mechanism_report as mechanism;
+use crate::claims::paired_report::{self, PairedComparison};
+use crate::claims::report::{self, validation_verdicts_md};
 use crate::ensemble::presets;
-use crate::ensemble::records::{read_records, Observables};
 use crate::ensemble::run::{sweep, SweepOptions};
 use crate::ensemble::spec::RunSpec;
 use crate::ensemble::summary;
 use crate::ensemble::EnsembleError;
 use crate::files::{write_atomic, WriteError};
-use crate::model::params::{IntegratorKind, ModelParams};
 use crate::theory::refit;
-use crate::validation::conservation::Network;
-use crate::validation::elastic::Protocol;
 use crate::validation::validate::{self, ValidationReport};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -56,7 +55,9 @@ pub enum ReproduceError {
     #[error(transparent)]
     Ledger(#[from] LedgerError),
     #[error("the best-matching scan cell: {0}")]
-    Sensitivity(#[from] crate::claims::sensitivity::SensitivityError),
+    Sensitivity(#[from] crate::claims::cells::SensitivityError),
+    #[error("claim C17's report: {0}")]
+    Mechanism(#[from] mechanism::MechanismError),
     #[error("cannot write {path}: {source}")]
     Write {
         path: String,
@@ -114,6 +115,8 @@ pub struct Reproduction {
     pub mechanism: Option<mechanism::Mechanism>,
     /// The second column: the best-matching complete scan cell (full mode, once a scan has one).
     pub best: Option<best::BestColumn>,
+    /// The paired rule beside the independence rule it replaced (what changed, and why).
+    pub paired: PairedComparison,
 }
 
 /// Which validation run the report used.
@@ -121,53 +124,6 @@ pub struct Reproduction {
 pub struct ValidationSummary {
     pub mode: String,
     pub recommended_reading: String,
-}
-
-/// A run's spec, its per-angle statistics and its failures counted by status.
-pub type RunStats = (RunSpec, Vec<AngleStats>, BTreeMap<String, usize>);
-
-/// Per-angle statistics of a run directory, for the verdicts.
-pub fn angle_stats(dir: &Path) -> Result<RunStats, EnsembleError> {
-    let s = summary::load(dir)?;
-    let records = read_records(dir, &s.spec)?.records;
-    let mut failed = BTreeMap::new();
-    let rows = s
-        .rows
-        .iter()
-        .map(|r| {
-            for (k, v) in &r.failures {
-                *failed.entry(k.clone()).or_insert(0) += v;
-            }
-            let obs: Vec<&Observables> = records
-                .iter()
-                .filter(|x| x.psi1 == r.psi1 && x.is_ok())
-                .filter_map(|x| x.observables.as_ref())
-                .collect();
-            let n = obs.len().max(1) as f64;
-            let rear: Vec<f64> = obs
-                .iter()
-                .map(|o| o.x_c - o.x_a)
-                .filter(|v| v.is_finite())
-                .collect();
-            AngleStats {
-                psi1: r.psi1,
-                n: r.n_ok,
-                n_failed: r.n_failed,
-                // An undefined statistic stays NaN here: it is `null` in reproduction.json and
-                // the judge skips angles with fewer than two impacts.
-                e_mean: r.e.checked_mean().unwrap_or(f64::NAN),
-                e_sd: r.e.checked_sd().unwrap_or(f64::NAN),
-                mu_mean: r.mu.checked_mean().unwrap_or(f64::NAN),
-                mu_sd: r.mu.checked_sd().unwrap_or(f64::NAN),
-                omega_abs_mean: obs.iter().map(|o| o.omega.abs()).sum::<f64>() / n,
-                tau_c_mean: r.tau_c.checked_mean().unwrap_or(f64::NAN),
-                xc_xa_mean: (!rear.is_empty())
-                    .then(|| rear.iter().sum::<f64>() / rear.len() as f64),
-                energy_error_max: obs.iter().map(|o| o.energy_error).fold(0.0, f64::max),
-            }
-        })
-        .collect();
-    Ok((s.spec, rows, failed))
 }
 
 /// Run directory of a preset's paper-size sweep: `paper/results/<name>`.
@@ -196,14 +152,15 @@ fn sweep_preset(name: &str, dir: &Path, opts: &ReproduceOptions) -> Result<(), R
     Ok(())
 }
 
-fn part(name: &str, dir: &Path) -> Result<Option<SweepPart>, ReproduceError> {
+fn part(name: &str, dir: &Path) -> Result<Option<(SweepPart, Sweep)>, ReproduceError> {
     if !dir.join("run.json").exists() {
         return Ok(None);
     }
-    let (spec, rows, failed) = angle_stats(dir)?;
+    let (spec, sweep, failed) = read_sweep(dir)?;
+    let rows = sweep.rows.clone();
     // The run directory's own summary files follow its impacts (tests/artifacts.rs).
     summary::summarize_dir(dir, false)?;
-    Ok(Some(SweepPart {
+    Ok(Some((SweepPart {
         preset: name.to_string(),
         dir: dir.display().to_string(),
         points: [spec.params.disk_points, spec.params.wall_points],
@@ -213,7 +170,7 @@ fn part(name: &str, dir: &Path) -> Result<Option<SweepPart>, ReproduceError> {
         finished: rows.iter().map(|r| r.n).sum::<usize>() + failed.values().sum::<usize>(),
         failed,
         rows,
-    }))
+    }, sweep)))
 }
 
 impl From<WriteError> for ReproduceError {
@@ -241,22 +198,25 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         sweep_preset(&main_name, &main_dir, opts)?;
     }
     let mut sweeps = Vec::new();
-    if let Some(p) = part(&main_name, &main_dir)? {
+    let mut main_sweep = None;
+    if let Some((p, s)) = part(&main_name, &main_dir)? {
         sweeps.push(p);
+        main_sweep = Some(s);
     }
-    let mut variant_rows: BTreeMap<&str, Vec<AngleStats>> = BTreeMap::new();
+    let mut variant_rows: BTreeMap<&str, Sweep> = BTreeMap::new();
     if opts.full {
         for name in VARIANTS {
             let dir = variant_dir(name);
             if run_now {
                 sweep_preset(name, &dir, opts)?;
             }
-            if let Some(p) = part(name, &dir)? {
-                variant_rows.insert(name, p.rows.clone());
+            if let Some((p, s)) = part(name, &dir)? {
+                variant_rows.insert(name, s);
                 sweeps.push(p);
             }
         }
     }
+    let resampling = evidence_plan().resampling();
     // Fits and figures of the main run.
     let mut fit = None;
     let mut small_fit = None;
@@ -268,6 +228,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
                 Some(&input.samples),
                 crate::theory::NU_PAPER,
                 input.speed,
+                &resampling,
             )?;
             let rows = refit::curves(&input.points, &r)?;
             refit::write(&opts.out, &r, &rows)?;
@@ -282,14 +243,20 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         if opts.full && small_dir.join("run.json").exists() {
             let input = refit::fit_input(&small_dir)?;
             if input.points.len() > 3 {
-                small_fit =
-                    refit::refit(&input.points, None, crate::theory::NU_PAPER, input.speed).ok();
+                small_fit = refit::refit(
+                    &input.points,
+                    Some(&input.samples),
+                    crate::theory::NU_PAPER,
+                    input.speed,
+                    &resampling,
+                )
+                .ok();
             }
         }
     }
     let validation = validation_for(opts)?;
     let v = validation_inputs(&validation);
-    let main_rows = sweeps.first().map(|p| p.rows.clone());
+
     let pair = |f: &refit::Refit| {
         [
             (f.eta0_rho_r.value, f.eta0_rho_r.stderr),
@@ -303,7 +270,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
     };
     let inputs = ClaimInputs {
         validation: Some(Box::new(validation)),
-        main: main_rows,
+        main: main_sweep,
         hard_wall: variant_rows.remove("hard-wall"),
         fixed_vn: variant_rows.remove("fixed-vn"),
         slow: variant_rows.remove("slow"),
@@ -324,6 +291,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         ..inputs
     };
     let claims = judge(&inputs)?;
+    let paired = paired_report::compare(&inputs, &claims, fit.as_ref(), small_fit.as_ref());
     // The second column: the best scan cell, against the main run's parameters.
     let best = match (opts.full, inputs.validation.as_deref()) {
         (true, Some(v)) if main_dir.join("run.json").exists() => {
@@ -353,6 +321,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         params,
         mechanism,
         best,
+        paired,
     };
     write_atomic(
         &opts.out.join("reproduction.json"),
@@ -362,40 +331,6 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
     )?;
     write_atomic(&opts.out.join("REPRODUCTION.md"), markdown(&rep).as_bytes())?;
     Ok(rep)
-}
-
-/// What the verdicts take from the validation suite.
-#[derive(Clone, Debug, Default, Serialize)]
-pub struct ValidationInputs {
-    pub poisson_ratio: Option<Measured>,
-    pub youngs_modulus_default_reading: Option<Measured>,
-    pub order_fourth: Option<f64>,
-    pub order_verlet: Option<f64>,
-}
-
-/// The report's validation table out of the typed validation report: ν and E (default reading)
-/// of the free-edge, linear case of the first aspect ratio, the slopes of the free-disk order
-/// studies. The verdicts rule on the whole report, not on these.
-pub fn validation_inputs(v: &ValidationReport) -> ValidationInputs {
-    let headline = v
-        .moduli
-        .cases
-        .iter()
-        .find(|c| c.protocol == Protocol::FreeEdges && c.strain.is_none());
-    let youngs = headline.and_then(|c| v.moduli.youngs_disk(c, ModelParams::default().reading));
-    let slope = |integrator: IntegratorKind| {
-        v.conservation
-            .orders
-            .iter()
-            .find(|o| o.integrator == integrator && o.network == Network::FreeDisk)
-            .map(|o| o.slope)
-    };
-    ValidationInputs {
-        poisson_ratio: headline.map(|c| c.poisson),
-        youngs_modulus_default_reading: youngs,
-        order_fourth: slope(IntegratorKind::ForestRuth),
-        order_verlet: slope(IntegratorKind::Verlet),
-    }
 }
 
 /// Where a full reproduction finds the last `validate --full`.
@@ -461,8 +396,12 @@ pub fn markdown(r: &Reproduction) -> String {
     let _ = writeln!(
         s,
         "## Claims\n\n{}",
-        report::markdown_table(&r.claims, r.best.as_ref())
+        report::markdown_table(&r.claims, r.best.as_ref().map(|b| b.column()).as_ref())
     );
+    s.push_str(&paired_report::markdown(
+        &r.paired,
+        r.best.as_ref().map_or(&[][..], |b| &b.pairing_changes[..]),
+    ));
     if let Some(b) = &r.best {
         s.push_str(&best::markdown(b));
     }
@@ -526,7 +465,10 @@ pub fn markdown(r: &Reproduction) -> String {
             fmt(f.e_alpha.stderr, 4),
             f.e_fit_as_printed.as_ref().map_or("fit failed".into(), |p| format!("{} ± {}", fmt(p.e_alpha.value, 4), fmt(p.e_alpha.stderr, 4))),
             fmt(f.chi2_reduced, 2),
-            if f.bootstrap_seed.is_some() { "from a bootstrap over disks (seed recorded in fit.json)" } else { "from the Jacobian" },
+            match f.stderr_source {
+                refit::StderrSource::WholeDiskBootstrap => "from refits of whole-disk resamples (B and seed in fit.json)",
+                refit::StderrSource::ScaledJacobian => "from the Jacobian, scaled by √χ²_red (too few disks for the whole-disk bootstrap)",
+            },
             f.nu
         );
         let _ = writeln!(s, "![Fig. 2](fig2_e.svg)\n\n![Fig. 4](fig4_mu.svg)\n");

@@ -4,9 +4,8 @@
 //! [`ValidationReport`], with the numbers of `paper/claims.toml`. The same rulings head both
 //! `REPRODUCTION.md` and `VALIDATION.md` ([`validation_verdicts_md`]).
 
-use crate::claims::judge::{missing, paper_text, result};
-use crate::claims::ledger::{Claim, ClaimInputs, ClaimResult, LedgerError, Verdict};
-use crate::claims::report;
+use crate::claims::evidence::ClaimInputs;
+use crate::claims::ledger::{Claim, ClaimResult, LedgerError, Verdict};
 use crate::model::params::{ContactForm, ModelParams, UnitsReading};
 use crate::stats::Stat;
 use crate::validation::elastic::{CaseResult, Protocol};
@@ -51,8 +50,7 @@ fn judge_constant(
     };
     let within = |m: &Stat| (m.mean - pv).abs() <= tolerance(m);
     let Some(named) = candidates.iter().find(|k| k.named) else {
-        return Ok(missing(
-            c,
+        return Ok(c.missing(
             &format!(
                 "the elastic-constant measurement of the named case ({}, aspect {}, linear)",
                 p.protocol, p.aspect
@@ -106,9 +104,7 @@ fn judge_constant(
         ));
         Verdict::NotReproduced
     };
-    Ok(result(
-        c,
-        paper_text(c),
+    Ok(c.judged(
         format!(
             "{:.*} ± {:.*} (sd, n = {})",
             digits, m.mean, digits, m.sd, m.n
@@ -130,7 +126,7 @@ fn linear_cases(v: &ValidationReport) -> impl Iterator<Item = &CaseResult> {
 pub fn poisson_ratio(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: ConstantNumbers = c.numbers()?;
     let Some(v) = x.validation.as_deref() else {
-        return Ok(missing(c, "the elastic-constant measurement"));
+        return Ok(c.missing("the elastic-constant measurement"));
     };
     let candidates: Vec<Candidate> = linear_cases(v)
         .map(|k| Candidate {
@@ -146,7 +142,7 @@ pub fn poisson_ratio(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerEr
 pub fn youngs_modulus(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: ConstantNumbers = c.numbers()?;
     let Some(v) = x.validation.as_deref() else {
-        return Ok(missing(c, "the elastic-constant measurement"));
+        return Ok(c.missing("the elastic-constant measurement"));
     };
     let default = ModelParams::default().reading;
     let mut readings = p.readings.clone();
@@ -184,14 +180,14 @@ struct EnergyNumbers {
 pub fn energy_conservation(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: EnergyNumbers = c.numbers()?;
     let Some(v) = x.validation.as_deref() else {
-        return Ok(missing(c, "the conservation check"));
+        return Ok(c.missing("the conservation check"));
     };
     let Some(sweep_worst) = x
         .main
-        .as_deref()
-        .map(|r| r.iter().map(|a| a.energy_error_max).fold(0.0, f64::max))
+        .as_ref()
+        .map(|s| s.rows.iter().map(|a| a.energy_error_max).fold(0.0, f64::max))
     else {
-        return Ok(missing(c, "the main sweep"));
+        return Ok(c.missing("the main sweep"));
     };
     let cons = &v.conservation;
     let mut failures = Vec::new();
@@ -287,22 +283,5 @@ pub fn energy_conservation(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Le
             ),
         }
     };
-    Ok(result(c, paper_text(c), ours, verdict, reason))
-}
-
-/// The verdict section of `VALIDATION.md`: the judge's rulings on the validation claims, the
-/// same rows as in `REPRODUCTION.md`.
-pub fn validation_verdicts_md(results: &[ClaimResult]) -> String {
-    let rows: Vec<ClaimResult> = results
-        .iter()
-        .filter(|r| VALIDATION_CLAIMS.contains(&r.id.as_str()))
-        .cloned()
-        .collect();
-    format!(
-        "## Verdicts\n\nRuled by the claims judge (`src/claims/`, the rules and numbers of \
-         `paper/claims.toml`) on this report's measurements; `REPRODUCTION.md` shows the same \
-         rows. C14 also needs the main sweep's energy errors: without them (`restitution \
-         validate` alone) it is inconclusive until `restitution reproduce` judges it.\n\n{}",
-        report::markdown_table(&rows, None)
-    )
+    Ok(c.judged(ours, verdict, reason))
 }

@@ -1,167 +1,37 @@
-//! The rules of the claims judged on the sweeps (C3–C13, C15, C16 of `paper/claims.toml`): one
-//! function per claim, each reading its numbers from the ledger entry's `numbers` table.
+//! The rules of the claims judged on the sweeps, but the peaks (C3, C6–C9, C11–C13, C15, C16 of
+//! `paper/claims.toml`; the peaks C4, C5, C10 are [`crate::claims::peaks`]): one function per
+//! claim, each reading its numbers from the ledger entry's `numbers` table.
 //!
-//! Shared tools: the running mean of an observable over neighbouring angles and the peak of that
-//! curve ([`peak`]), and the weighted least-squares slope with its standard error ([`slope`]).
-//! An angle enters a rule only with at least the rule's `min_impacts` finished impacts (C9 also
-//! asks that they be a share of the impacts run, so that a few survivors do not decide it).
+//! A rule that compares angles (C3's slope, C8's level, C13's average over angles) or sweeps
+//! with the same seeds (C12) takes its interval from the whole-disk bootstrap of the ledger's
+//! `[evidence]` plan ([`crate::stats::paired`]); a rule that tests each angle on its own (C9,
+//! C15, C16) uses the angle's standard error, which pairing does not change. An angle enters a
+//! rule only with at least the rule's `min_impacts` finished impacts (C9 also asks that they be a
+//! share of the impacts run, so that a few survivors do not decide it).
 
-use crate::claims::judge::{holds, missing, paper_text, result};
-use crate::claims::ledger::{AngleStats, Claim, ClaimInputs, ClaimResult, LedgerError, Verdict};
+use crate::claims::evidence::{AngleStats, ClaimInputs, Sweep};
+use crate::claims::ledger::{Claim, ClaimResult, LedgerError, Verdict};
+use crate::stats::paired::{line_fit, Curve, SAME_ANGLE};
 use crate::theory::{self, TanAlphaSign};
 use serde::Deserialize;
 
-/// Two grid angles closer than this are the same angle (the grids are multiples of 0.5).
-const SAME_ANGLE: f64 = 1e-9;
 /// Fewest points of a line fit with a standard error: two points fit any line exactly.
 const MIN_POINTS_FOR_SLOPE: usize = 3;
 /// A standard error of zero would make a weight infinite; below this it counts as this.
 const SE_FLOOR: f64 = 1e-6;
 
-/// Mean of the `points` neighbours centred on each angle (fewer at the ends; `points` odd) and
-/// its standard error.
-fn smoothed(
-    rows: &[AngleStats],
-    points: usize,
-    get: impl Fn(&AngleStats) -> (f64, f64),
-) -> Vec<(f64, f64, f64)> {
-    let half = points / 2;
-    (0..rows.len())
-        .map(|k| {
-            let lo = k.saturating_sub(half);
-            let hi = (k + half).min(rows.len() - 1);
-            let m = (hi - lo + 1) as f64;
-            let (s, v) = rows[lo..=hi]
-                .iter()
-                .map(&get)
-                .fold((0.0, 0.0), |(s, v), (x, se)| (s + x, v + se * se));
-            (rows[k].psi1, s / m, v.sqrt() / m)
-        })
-        .collect()
-}
-
-/// How a peak is located: the width of the running mean and the family-wise level at which
-/// an angle counts as significantly below the maximum.
-#[derive(Clone, Copy, Debug)]
-struct PeakSpec {
-    running_mean_points: usize,
-    family_alpha: f64,
-}
-
-/// One-sided standard-normal quantile for `comparisons` tests sharing the family-wise level
-/// `family_alpha` (Bonferroni): each test is run at `family_alpha / comparisons`.
-pub fn bonferroni_z(family_alpha: f64, comparisons: usize) -> f64 {
-    use statrs::distribution::{ContinuousCDF, Normal};
-    Normal::standard().inverse_cdf(1.0 - family_alpha / comparisons.max(1) as f64)
-}
-
-/// The peak of a smoothed curve, with the set of angles that may hold it.
-#[derive(Clone, Debug)]
-struct Peak {
-    psi1: f64,
-    /// Neither the first nor the last angle can hold the maximum: both lie significantly
-    /// below it (at the family-wise level).
-    interior: bool,
-    value: f64,
-    se: f64,
-    /// The z every comparison with the maximum clears (Bonferroni over the other angles).
-    z: f64,
-    /// The angles not significantly below the maximum: a confidence set for the position of
-    /// the peak at the family-wise level, which accounts for comparing every angle with the
-    /// best one (the maximum itself included).
-    tied: Vec<f64>,
-}
-
-impl Peak {
-    /// The tied angles as ranges of consecutive grid angles, e.g. "5.5–7, 9".
-    fn tied_text(&self, step: f64) -> String {
-        let mut parts: Vec<String> = Vec::new();
-        let mut k = 0;
-        while k < self.tied.len() {
-            let mut j = k;
-            while j + 1 < self.tied.len() && self.tied[j + 1] - self.tied[j] <= step + SAME_ANGLE {
-                j += 1;
-            }
-            parts.push(if j == k {
-                format!("{}", self.tied[k])
-            } else {
-                format!("{}–{}", self.tied[k], self.tied[j])
-            });
-            k = j + 1;
-        }
-        parts.join(", ")
-    }
-}
-
-/// The maximum of the running mean of `get` and its confidence set: an angle is tied with the
-/// maximum unless the maximum exceeds it by more than z combined standard errors, z the
-/// Bonferroni quantile of `spec.family_alpha` over the other angles. Neighbouring running means
-/// share impacts and every angle reuses the same disks, so the tests are positively correlated
-/// and Bonferroni is conservative (the set errs on the wide side).
-fn peak(
-    rows: &[AngleStats],
-    spec: PeakSpec,
-    get: impl Fn(&AngleStats) -> (f64, f64),
-) -> Option<Peak> {
-    if rows.len() < spec.running_mean_points.max(MIN_POINTS_FOR_SLOPE) {
-        return None;
-    }
-    let s = smoothed(rows, spec.running_mean_points, &get);
-    let &(psi1, value, se) = s.iter().max_by(|a, b| a.1.total_cmp(&b.1))?;
-    let z = bonferroni_z(spec.family_alpha, s.len() - 1);
-    let below = |q: &(f64, f64, f64)| value - q.1 > z * (se * se + q.2 * q.2).sqrt();
-    let tied: Vec<f64> = s.iter().filter(|q| !below(q)).map(|q| q.0).collect();
-    let interior = below(s.first()?) && below(s.last()?);
-    Some(Peak {
-        psi1,
-        interior,
-        value,
-        se,
-        z,
-        tied,
-    })
-}
-
-/// Weighted least-squares slope of y over x with its standard error.
-fn slope(points: &[(f64, f64, f64)]) -> Option<(f64, f64)> {
-    if points.len() < MIN_POINTS_FOR_SLOPE {
-        return None;
-    }
-    let w: Vec<f64> = points
-        .iter()
-        .map(|p| 1.0 / (p.2 * p.2).max(1e-300))
+/// The ordinary least-squares slope of a curve's means over the angles `psi1 <= up_to`.
+fn slope_of(c: &Curve, up_to: f64) -> Option<f64> {
+    let pts: Vec<(f64, f64, f64)> = c
+        .points()
+        .into_iter()
+        .filter(|p| p.0 <= up_to + SAME_ANGLE)
+        .map(|(x, y)| (x, y, 1.0))
         .collect();
-    let sw: f64 = w.iter().sum();
-    let sx: f64 = points.iter().zip(&w).map(|(p, w)| w * p.0).sum();
-    let sy: f64 = points.iter().zip(&w).map(|(p, w)| w * p.1).sum();
-    let sxx: f64 = points.iter().zip(&w).map(|(p, w)| w * p.0 * p.0).sum();
-    let sxy: f64 = points.iter().zip(&w).map(|(p, w)| w * p.0 * p.1).sum();
-    let d = sw * sxx - sx * sx;
-    if d <= 0.0 {
+    if pts.len() < MIN_POINTS_FOR_SLOPE {
         return None;
     }
-    Some(((sw * sxy - sx * sy) / d, (sw / d).sqrt()))
-}
-
-/// An observable of an angle's statistics: (mean, standard error).
-type Observable = fn(&AngleStats) -> (f64, f64);
-
-fn e_of(r: &AngleStats) -> (f64, f64) {
-    (r.e_mean, r.e_sem())
-}
-
-fn mu_of(r: &AngleStats) -> (f64, f64) {
-    (r.mu_mean, r.mu_sem())
-}
-
-/// The angles of a sweep with at least `min_impacts` finished impacts.
-fn ok_rows(rows: Option<&[AngleStats]>, min_impacts: usize) -> Option<Vec<AngleStats>> {
-    rows.map(|rows| {
-        rows.iter()
-            .copied()
-            .filter(|r| r.n >= min_impacts)
-            .collect()
-    })
+    line_fit(&pts).map(|f| f.slope)
 }
 
 /// The same angle of another sweep.
@@ -169,188 +39,92 @@ fn same_angle(rows: &[AngleStats], psi1: f64) -> Option<&AngleStats> {
     rows.iter().find(|m| (m.psi1 - psi1).abs() < SAME_ANGLE)
 }
 
+/// A sweep of `x` on its angles with at least `min_impacts` finished impacts.
+fn ok_sweep(s: Option<&Sweep>, min_impacts: usize) -> Option<Sweep> {
+    s.map(|s| s.with_min_impacts(min_impacts))
+}
+
 /// The numbers of C3.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RisesNumbers {
-    significance_se: f64,
-    min_impacts: usize,
-}
-
-/// C3: the largest mean e exceeds 1 significantly, and e rises up to it.
-pub fn e_rises_past_one(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
-    let p: RisesNumbers = c.numbers()?;
-    let Some(rows) = ok_rows(x.main.as_deref(), p.min_impacts) else {
-        return Ok(missing(c, "the main sweep"));
-    };
-    let Some((kmax, top)) = rows
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.e_mean.total_cmp(&b.1.e_mean))
-    else {
-        return Ok(missing(c, "the main sweep"));
-    };
-    let above = top.e_mean - 1.0 > p.significance_se * top.e_sem();
-    let rising = slope(
-        &rows[..=kmax]
-            .iter()
-            .map(|r| (r.psi1, r.e_mean, r.e_sem()))
-            .collect::<Vec<_>>(),
-    );
-    let ours = format!(
-        "max e = {:.3} ± {:.3} at Ψ1 = {}; slope on [0, {}] = {}",
-        top.e_mean,
-        top.e_sem(),
-        top.psi1,
-        top.psi1,
-        rising.map_or("n/a".into(), |(s, se)| format!("{s:.4} ± {se:.4}"))
-    );
-    let rises = rising.is_some_and(|(s, se)| s > p.significance_se * se);
-    let verdict = match (above, rises) {
-        (true, true) => Verdict::Reproduced,
-        _ if rising.is_none() => Verdict::Inconclusive,
-        _ => Verdict::NotReproduced,
-    };
-    let k = p.significance_se;
-    let reason = format!("e above 1 by {k} SE: {above}; rising by {k} SE: {rises}");
-    Ok(result(c, paper_text(c), ours, verdict, reason))
-}
-
-/// The numbers of C4 and C5.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct PeakNumbers {
-    window: [f64; 2],
-    running_mean_points: usize,
     family_alpha: f64,
     min_impacts: usize,
 }
 
-/// Checks a running-mean width (odd) and a family-wise level (in (0, 1)).
-fn check_peak_numbers(c: &Claim, points: usize, alpha: f64) -> Result<(), LedgerError> {
-    if points.is_multiple_of(2) || !(alpha > 0.0 && alpha < 1.0) {
-        return Err(LedgerError::Numbers {
-            id: c.id.clone(),
-            message: "running_mean_points must be odd and family_alpha in (0, 1)".into(),
-        });
+/// C3: some angle's mean e exceeds 1 at the family-wise level `family_alpha` over the m angles,
+/// and e rises up to the largest mean: the whole-disk interval of the least-squares slope over
+/// [0, argmax] lies above 0. The family-wise test is the paired max-t bound: with c the
+/// (1 − α) quantile over whole-disk resamples of max over angles of (ē*(Ψ1) − ē(Ψ1))/SE(Ψ1),
+/// e exceeds 1 where ē − c·SE > 1 (simultaneous over the angles, and less conservative than
+/// Bonferroni where neighbouring angles of one disk correlate, as they do).
+pub fn e_rises_past_one(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
+    let p: RisesNumbers = c.numbers()?;
+    if !(p.family_alpha > 0.0 && p.family_alpha < 1.0) {
+        return Err(c.bad_numbers("family_alpha must lie in (0, 1)"));
     }
-    Ok(())
-}
-
-impl PeakNumbers {
-    fn read(c: &Claim) -> Result<Self, LedgerError> {
-        let p: Self = c.numbers()?;
-        if p.window[0] > p.window[1] {
-            return Err(LedgerError::Numbers {
-                id: c.id.clone(),
-                message: "window must be [low, high]".into(),
-            });
-        }
-        check_peak_numbers(c, p.running_mean_points, p.family_alpha)?;
-        Ok(p)
-    }
-}
-
-/// C4 and C5: the peak's confidence set ([`peak`]) lies inside the window and the peak is
-/// interior (reproduced); every angle of the window is significantly below the maximum (not
-/// reproduced); anything else is inconclusive. Significance is family-wise over the angles.
-fn peak_in_window(
-    c: &Claim,
-    x: &ClaimInputs,
-    get: Observable,
-    name: &str,
-) -> Result<ClaimResult, LedgerError> {
-    let p = PeakNumbers::read(c)?;
-    let Some(rows) = ok_rows(x.main.as_deref(), p.min_impacts) else {
-        return Ok(missing(c, "the main sweep"));
+    let plan = c.evidence()?;
+    let Some(sweep) = ok_sweep(x.main.as_ref(), p.min_impacts) else {
+        return Ok(c.missing("the main sweep"));
     };
-    let spec = PeakSpec {
-        running_mean_points: p.running_mean_points,
-        family_alpha: p.family_alpha,
+    let rows = &sweep.rows;
+    let Some(top) = rows.iter().max_by(|a, b| a.e_mean.total_cmp(&b.e_mean)).copied() else {
+        return Ok(c.missing("the main sweep"));
     };
-    let Some(pk) = peak(&rows, spec, get) else {
-        return Ok(missing(c, "a sweep with at least 3 angles"));
-    };
-    let step = rows[1].psi1 - rows[0].psi1;
-    let (lo, hi) = (p.window[0], p.window[1]);
-    let in_window = |q: &f64| (lo - SAME_ANGLE..=hi + SAME_ANGLE).contains(q);
-    let tied = pk.tied_text(step);
+    let full = sweep.e.means();
+    let max_t = plan.bootstrap().replicate_one(&[&sweep.e], |cv| {
+        full.0
+            .iter()
+            .zip(&cv[0].0)
+            .filter_map(|(f, r)| Some((r.mean - f.mean) / f.sem()?))
+            .filter(|t| t.is_finite())
+            .reduce(f64::max)
+    });
+    let z = max_t.as_ref().map_or(f64::NAN, |r| {
+        let mut d = statrs::statistics::Data::new(r.values.clone());
+        statrs::statistics::OrderStatistics::quantile(&mut d, 1.0 - p.family_alpha)
+    });
+    let above = rows.iter().any(|r| r.e_mean - 1.0 > z * r.e_sem());
+    let boot = plan.bootstrap();
+    let slope = boot.replicate_one(&[&sweep.e], |cv| slope_of(&cv[0], top.psi1));
+    let interval = slope.as_ref().and_then(|r| r.interval());
     let ours = format!(
-        "maximum of the running mean of {name}: {:.3} ± {:.3} at Ψ1 = {}; not below it at family-wise {}: Ψ1 = {tied}",
-        pk.value, pk.se, pk.psi1, p.family_alpha
+        "max e = {:.3} ± {:.3} at Ψ1 = {}; slope on [0, {}] = {} (whole-disk bootstrap)",
+        top.e_mean,
+        top.e_sem(),
+        top.psi1,
+        top.psi1,
+        match (&slope, interval) {
+            (Some(r), Some((lo, hi))) => format!(
+                "{:.4} ± {:.4}, {:.0}% interval [{lo:.4}, {hi:.4}]",
+                r.estimate,
+                r.se().unwrap_or(f64::NAN),
+                100.0 * plan.level
+            ),
+            _ => "n/a".into(),
+        }
     );
-    let all_inside = pk.tied.iter().all(in_window);
-    let none_inside = !pk.tied.iter().any(in_window);
-    let verdict = if all_inside && pk.interior {
-        Verdict::Reproduced
-    } else if none_inside {
-        Verdict::NotReproduced
+    let rises = interval.is_some_and(|(lo, _)| lo > 0.0);
+    let thin = sweep.fewest_disks() < plan.min_disks;
+    let verdict = match (above, rises) {
+        _ if interval.is_none() || thin => Verdict::Inconclusive,
+        (true, true) => Verdict::Reproduced,
+        _ => Verdict::NotReproduced,
+    };
+    let reason = if thin {
+        format!(
+            "too few disks for the whole-disk bootstrap: {} at the thinnest angle, {} needed",
+            sweep.fewest_disks(),
+            plan.min_disks
+        )
     } else {
-        Verdict::Inconclusive
+        format!(
+            "e above 1 at family-wise {} over {} angles (paired max-t bound, {z:.2} SE): {above}; slope's interval above 0: {rises}",
+            p.family_alpha,
+            rows.len()
+        )
     };
-    let test = format!(
-        "{:.2} combined SE (Bonferroni, {} comparisons)",
-        pk.z,
-        rows.len() - 1
-    );
-    let reason = match verdict {
-        Verdict::Reproduced => format!(
-            "every angle that may hold the maximum lies in [{lo}, {hi}], and the ends lie below it by {test}"
-        ),
-        Verdict::NotReproduced => format!(
-            "every angle of [{lo}, {hi}] lies below the maximum by {test}"
-        ),
-        _ if all_inside => format!(
-            "the maximum may lie in [{lo}, {hi}] only, but an end of the sweep is not below it by {test}"
-        ),
-        _ => format!(
-            "the angles not below the maximum by {test} reach both inside and outside [{lo}, {hi}]"
-        ),
-    };
-    Ok(result(c, paper_text(c), ours, verdict, reason))
-}
-
-/// Which observable's peak [`running_mean_peak`] finds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PeakOf {
-    /// e, by C4's rule.
-    E,
-    /// μ, by C5's rule.
-    Mu,
-}
-
-/// The maximum (Ψ1, value) of the running mean of e or μ that the rule of C4 or C5 (the entry
-/// `c`, with its `running_mean_points` and `min_impacts`) finds on `rows`; `None` with too few
-/// angles. The sensitivity report's distances use it, so that they name the peak the verdicts
-/// judge.
-pub fn running_mean_peak(
-    c: &Claim,
-    rows: &[AngleStats],
-    of: PeakOf,
-) -> Result<Option<(f64, f64)>, LedgerError> {
-    let p = PeakNumbers::read(c)?;
-    let Some(rows) = ok_rows(Some(rows), p.min_impacts) else {
-        return Ok(None);
-    };
-    let spec = PeakSpec {
-        running_mean_points: p.running_mean_points,
-        family_alpha: p.family_alpha,
-    };
-    let get = match of {
-        PeakOf::E => e_of,
-        PeakOf::Mu => mu_of,
-    };
-    Ok(peak(&rows, spec, get).map(|pk| (pk.psi1, pk.value)))
-}
-
-/// C4: the peak of e.
-pub fn e_peak(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
-    peak_in_window(c, x, e_of, "e")
-}
-
-/// C5: the peak of μ.
-pub fn mu_peak(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
-    peak_in_window(c, x, mu_of, "μ")
+    Ok(c.judged(ours, verdict, reason))
 }
 
 /// The numbers of C6.
@@ -366,8 +140,8 @@ struct TheoryNumbers {
 /// below it.
 pub fn rotated_normal_theory(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: TheoryNumbers = c.numbers()?;
-    let Some(rows) = ok_rows(x.main.as_deref(), p.min_impacts) else {
-        return Ok(missing(c, "the main sweep"));
+    let Some(rows) = ok_sweep(x.main.as_ref(), p.min_impacts).map(|s| s.rows) else {
+        return Ok(c.missing("the main sweep"));
     };
     let gaps: Vec<f64> = rows
         .iter()
@@ -392,17 +166,22 @@ pub fn rotated_normal_theory(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, 
         .iter()
         .map(|r| (r.psi1, r.e_mean, r.e_sem().max(SE_FLOOR)))
         .collect();
-    let (Some((ts, _)), Some((ss, _))) = (slope(&th), slope(&sim)) else {
-        return Ok(missing(c, "a sweep with at least 3 angles"));
+    // (x, y, se) → a weighted line fit with weights 1/se².
+    let slope = |pts: &[(f64, f64, f64)]| {
+        let w: Vec<(f64, f64, f64)> = pts.iter().map(|p| (p.0, p.1, 1.0 / (p.2 * p.2))).collect();
+        (pts.len() >= MIN_POINTS_FOR_SLOPE)
+            .then(|| line_fit(&w).map(|f| f.slope))
+            .flatten()
+    };
+    let (Some(ts), Some(ss)) = (slope(&th), slope(&sim)) else {
+        return Ok(c.missing("a sweep with at least 3 angles"));
     };
     let mean_gap = gaps.iter().sum::<f64>() / gaps.len() as f64;
     let same_trend = ts.signum() == ss.signum();
     let in_gap = mean_gap > p.gap_min && mean_gap <= p.gap_max;
-    Ok(result(
-        c,
-        paper_text(c),
+    Ok(c.judged(
         format!("mean e_sim − e_theory = {mean_gap:.3}; slopes sim {ss:.4}, theory {ts:.4}"),
-        holds(same_trend && in_gap),
+        Verdict::holds(same_trend && in_gap),
         format!(
             "same trend: {same_trend}; gap in ({}, {}]: {in_gap}",
             p.gap_min, p.gap_max
@@ -422,13 +201,12 @@ struct FrictionNumbers {
 /// C7: the paper's eq. (11) parameters against our μ(Ψ1).
 pub fn asperity_friction(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: FrictionNumbers = c.numbers()?;
-    let Some(rows) = ok_rows(x.main.as_deref(), p.min_impacts) else {
-        return Ok(missing(c, "the main sweep"));
+    let Some(rows) = ok_sweep(x.main.as_ref(), p.min_impacts).map(|s| s.rows) else {
+        return Ok(c.missing("the main sweep"));
     };
     let pts: Vec<&AngleStats> = rows.iter().filter(|r| r.mu_sem() > 0.0).collect();
     if pts.len() < p.min_angles {
-        return Ok(missing(
-            c,
+        return Ok(c.missing(
             &format!("a sweep with at least {} angles", p.min_angles),
         ));
     }
@@ -452,11 +230,9 @@ pub fn asperity_friction(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledg
             eta.0, eta.1, beta.0, beta.1
         )
     });
-    Ok(result(
-        c,
-        paper_text(c),
+    Ok(c.judged(
         format!("χ²/n of the paper's curve = {chi2:.1}; {fitted}"),
-        holds(chi2 < p.chi2_max),
+        Verdict::holds(chi2 < p.chi2_max),
         format!("χ²/n < {} needed", p.chi2_max),
     ))
 }
@@ -475,26 +251,49 @@ struct HardWallNumbers {
 }
 
 /// C8: with the hard wall, e level up to a point and first significantly above 1 in the window.
+/// "Level" is paired: each angle's difference from the mean over Ψ1 ≤ `level_psi_max` has the
+/// whole-disk standard error of that difference (the level and the angle share their disks);
+/// the jump is each angle's own test against 1.
 pub fn hard_wall_jump(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: HardWallNumbers = c.numbers()?;
-    let Some(rows) = ok_rows(x.hard_wall.as_deref(), p.min_impacts) else {
-        return Ok(missing(c, "the hard-wall sweep"));
+    let plan = c.evidence()?;
+    let Some(sweep) = ok_sweep(x.hard_wall.as_ref(), p.min_impacts) else {
+        return Ok(c.missing("the hard-wall sweep"));
     };
-    let base: Vec<&AngleStats> = rows.iter().filter(|r| r.psi1 <= p.level_psi_max).collect();
-    if base.is_empty() {
-        return Ok(missing(
-            c,
-            &format!("the hard-wall sweep at Ψ1 ≤ {}", p.level_psi_max),
-        ));
-    }
-    let level = base.iter().map(|r| r.e_mean).sum::<f64>() / base.len() as f64;
+    let rows = &sweep.rows;
+    let base = |cv: &Curve| -> Option<f64> {
+        let v: Vec<f64> = cv
+            .points()
+            .into_iter()
+            .filter(|q| q.0 <= p.level_psi_max + SAME_ANGLE)
+            .map(|q| q.1)
+            .collect();
+        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+    };
+    let flat_angles: Vec<f64> = rows
+        .iter()
+        .map(|r| r.psi1)
+        .filter(|&q| q <= p.flat_psi_max + SAME_ANGLE)
+        .collect();
+    let diffs = plan.bootstrap().replicate(&[&sweep.e], |cv| {
+        let level = base(&cv[0])?;
+        flat_angles
+            .iter()
+            .map(|&q| cv[0].at(q).map(|m| m - level))
+            .collect()
+    });
+    let Some(level) = base(&sweep.e.means()) else {
+        return Ok(c.missing(&format!("the hard-wall sweep at Ψ1 ≤ {}", p.level_psi_max)));
+    };
     let first_above = rows
         .iter()
         .find(|r| r.e_mean - 1.0 > p.significance_se * r.e_sem());
-    let flat = rows
-        .iter()
-        .filter(|r| r.psi1 <= p.flat_psi_max)
-        .all(|r| (r.e_mean - level).abs() <= p.significance_se * r.e_sem().max(p.flat_se_floor));
+    let flat = diffs.as_ref().is_some_and(|d| {
+        d.iter().all(|r| {
+            let se = r.se().unwrap_or(0.0).max(p.flat_se_floor);
+            r.estimate.abs() <= p.significance_se * se
+        })
+    });
     let ours = format!(
         "e ≈ {level:.3} for Ψ1 ≤ {}; first significantly above 1 at {}",
         p.level_psi_max,
@@ -506,12 +305,13 @@ pub fn hard_wall_jump(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerE
         _ if rows.iter().all(|r| r.n < p.min_impacts_for_verdict) => Verdict::Inconclusive,
         _ => Verdict::NotReproduced,
     };
-    Ok(result(
-        c,
-        paper_text(c),
+    Ok(c.judged(
         ours,
         verdict,
-        format!("flat up to {}: {flat}", p.flat_psi_max),
+        format!(
+            "flat up to {} (each angle within {} paired SE of the level): {flat}",
+            p.flat_psi_max, p.significance_se
+        ),
     ))
 }
 
@@ -535,23 +335,20 @@ struct FixedVnNumbers {
 pub fn fixed_normal_speed(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: FixedVnNumbers = c.numbers()?;
     if !(0.0..=1.0).contains(&p.min_finished_share) {
-        return Err(LedgerError::Numbers {
-            id: c.id.clone(),
-            message: format!(
-                "min_finished_share = {} must lie in [0, 1]",
-                p.min_finished_share
-            ),
-        });
+        return Err(c.bad_numbers(format!(
+            "min_finished_share = {} must lie in [0, 1]",
+            p.min_finished_share
+        )));
     }
-    let Some(all) = x.fixed_vn.as_deref() else {
-        return Ok(missing(c, "the fixed-v_n sweep"));
+    let Some(all) = x.fixed_vn.as_ref().map(|s| s.rows.as_slice()) else {
+        return Ok(c.missing("the fixed-v_n sweep"));
     };
     let testable = |r: &AngleStats| {
         r.n >= p.min_impacts && r.n as f64 >= p.min_finished_share * (r.n + r.n_failed) as f64
     };
     let rows: Vec<AngleStats> = all.iter().copied().take_while(testable).collect();
     let Some(w) = rows.iter().max_by(|a, b| a.e_mean.total_cmp(&b.e_mean)) else {
-        return Ok(missing(c, "the fixed-v_n sweep"));
+        return Ok(c.missing("the fixed-v_n sweep"));
     };
     let exceeds = w.e_mean - 1.0 > p.significance_se * w.e_sem();
     let tested_to = rows.iter().map(|r| r.psi1).fold(0.0, f64::max);
@@ -604,82 +401,7 @@ pub fn fixed_normal_speed(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Led
             ),
         )
     };
-    Ok(result(c, paper_text(c), ours, verdict, reason))
-}
-
-/// The numbers of C10.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SlowNumbers {
-    running_mean_points: usize,
-    family_alpha: f64,
-    min_grid_steps: f64,
-    min_impacts: usize,
-}
-
-/// C10: the peak of e at 0.01c lies at least a grid step beyond the one at 0.1c.
-pub fn slow_peak_moves(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
-    let p: SlowNumbers = c.numbers()?;
-    check_peak_numbers(c, p.running_mean_points, p.family_alpha)?;
-    let (Some(main), Some(slow)) = (
-        ok_rows(x.main.as_deref(), p.min_impacts),
-        ok_rows(x.slow.as_deref(), p.min_impacts),
-    ) else {
-        return Ok(missing(c, "the main or the slow sweep"));
-    };
-    let spec = PeakSpec {
-        running_mean_points: p.running_mean_points,
-        family_alpha: p.family_alpha,
-    };
-    let (Some(pm), Some(ps)) = (peak(&main, spec, e_of), peak(&slow, spec, e_of)) else {
-        return Ok(missing(c, "sweeps with at least 3 angles"));
-    };
-    // `peak` found at least three angles, so the grid step is defined.
-    let step = main[1].psi1 - main[0].psi1;
-    let span = |q: &Peak| {
-        let lo = q.tied.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = q.tied.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        (lo, hi)
-    };
-    let ((_, main_hi), (slow_lo, slow_hi)) = (span(&pm), span(&ps));
-    // Moved: every angle that may hold the slow peak lies beyond every one that may hold the
-    // main peak, by the grid steps asked; not moved: none lies beyond every one of the main set.
-    let moved = slow_lo >= main_hi + p.min_grid_steps * step - SAME_ANGLE;
-    let not_moved = slow_hi <= main_hi + SAME_ANGLE;
-    let both = pm.interior && ps.interior;
-    let verdict = match (both, moved, not_moved) {
-        (true, true, _) => Verdict::Reproduced,
-        (true, _, true) => Verdict::NotReproduced,
-        _ => Verdict::Inconclusive,
-    };
-    // A maximum that an end of the sweep may hold is no peak: say which curve lacks one, since a
-    // peak cannot be seen to move when either curve only rises.
-    let peak_text = |q: &Peak| {
-        let set = q.tied_text(step);
-        if q.interior {
-            format!("peak at Ψ1 = {} (may lie at {set})", q.psi1)
-        } else {
-            format!(
-                "no significant peak (largest running mean at Ψ1 = {}; tied: {set})",
-                q.psi1
-            )
-        }
-    };
-    let steps = if p.min_grid_steps == 1.0 {
-        "a grid step".to_string()
-    } else {
-        format!("{} grid steps", p.min_grid_steps)
-    };
-    Ok(result(
-        c,
-        paper_text(c),
-        format!("0.1c: {}; 0.01c: {}", peak_text(&pm), peak_text(&ps)),
-        verdict,
-        format!(
-            "both peaks significant (family-wise {}): {both}; the slow set beyond the main one by {steps}: {moved}",
-            p.family_alpha
-        ),
-    ))
+    Ok(c.judged(ours, verdict, reason))
 }
 
 /// The numbers of C11.
@@ -691,21 +413,24 @@ struct SmallNumbers {
     min_impacts: usize,
 }
 
-/// C11: the small system's e is close to the main run's and its eq. (11) fit agrees.
+/// C11: the small system's e is close to the main run's and its eq. (11) fit agrees. The two
+/// systems are different lattices (400/2000 against 800/4000 points), so they do not pair: the
+/// fits' standard errors (each from its own whole-disk bootstrap, [`ClaimInputs::mu_fit_main`])
+/// combine in quadrature.
 pub fn small_system(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: SmallNumbers = c.numbers()?;
     let (Some(main), Some(small)) = (
-        ok_rows(x.main.as_deref(), p.min_impacts),
-        ok_rows(x.small.as_deref(), p.min_impacts),
+        ok_sweep(x.main.as_ref(), p.min_impacts).map(|s| s.rows),
+        ok_sweep(x.small.as_ref(), p.min_impacts).map(|s| s.rows),
     ) else {
-        return Ok(missing(c, "the main or the small sweep"));
+        return Ok(c.missing("the main or the small sweep"));
     };
     let diffs: Vec<f64> = small
         .iter()
         .filter_map(|s| same_angle(&main, s.psi1).map(|m| (s.e_mean - m.e_mean).abs()))
         .collect();
     if diffs.is_empty() {
-        return Ok(missing(c, "common angles of the main and small sweeps"));
+        return Ok(c.missing("common angles of the main and small sweeps"));
     }
     let mean_diff = diffs.iter().sum::<f64>() / diffs.len() as f64;
     let fits_agree =
@@ -720,9 +445,7 @@ pub fn small_system(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerErr
         Some(_) => Verdict::NotReproduced,
         None => Verdict::Inconclusive,
     };
-    Ok(result(
-        c,
-        paper_text(c),
+    Ok(c.judged(
         format!(
             "mean |Δe| = {mean_diff:.3} over {} angles; fits agree: {}{}",
             diffs.len(),
@@ -752,37 +475,84 @@ struct SmoothNumbers {
 }
 
 /// C12: the smooth disk's spin is a small fraction of the rough one's at every oblique angle.
+/// Both sweeps run the same seeds, so the ratio of mean |ω| at each angle has a whole-disk
+/// interval with the seeds resampled together: reproduced if every angle's interval lies below
+/// `ratio_max`, not reproduced if some angle's lies above it, inconclusive otherwise.
 pub fn smooth_no_spin(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: SmoothNumbers = c.numbers()?;
+    let plan = c.evidence()?;
     let (Some(main), Some(smooth)) = (
-        ok_rows(x.main.as_deref(), p.min_impacts),
-        ok_rows(x.smooth.as_deref(), p.min_impacts),
+        ok_sweep(x.main.as_ref(), p.min_impacts),
+        ok_sweep(x.smooth.as_ref(), p.min_impacts),
     ) else {
-        return Ok(missing(c, "the main or the smooth sweep"));
+        return Ok(c.missing("the main or the smooth sweep"));
     };
-    let ratios: Vec<(f64, f64)> = smooth
+    let common: Vec<f64> = smooth
+        .rows
         .iter()
-        .filter(|s| s.psi1 > 0.0)
-        .filter_map(|s| {
-            same_angle(&main, s.psi1).map(|m| (s.psi1, s.omega_abs_mean / m.omega_abs_mean))
+        .filter(|s| s.psi1 > 0.0 && same_angle(&main.rows, s.psi1).is_some())
+        .map(|s| s.psi1)
+        .collect();
+    if common.is_empty() {
+        return Ok(c.missing("common oblique angles"));
+    }
+    let Some(ratios) = plan
+        .bootstrap()
+        .replicate(&[&smooth.omega_abs, &main.omega_abs], |cv| {
+            common
+                .iter()
+                .map(|&q| Some(cv[0].at(q)? / cv[1].at(q)?))
+                .collect()
+        })
+    else {
+        return Ok(c.missing("common oblique angles with finished impacts"));
+    };
+    let bounds: Vec<(f64, f64, f64, f64)> = common
+        .iter()
+        .zip(&ratios)
+        .map(|(&q, r)| {
+            let (lo, hi) = r.interval().unwrap_or((f64::NAN, f64::NAN));
+            (q, r.estimate, lo, hi)
         })
         .collect();
-    if ratios.is_empty() {
-        return Ok(missing(c, "common oblique angles"));
-    }
-    let worst = ratios
+    let worst = bounds
         .iter()
-        .cloned()
-        .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
-    Ok(result(
-        c,
-        paper_text(c),
+        .copied()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("at least one common angle");
+    let all_below = bounds.iter().all(|b| b.3 < p.ratio_max);
+    let some_above: Vec<f64> = bounds.iter().filter(|b| b.2 > p.ratio_max).map(|b| b.0).collect();
+    let thin = main.fewest_disks().min(smooth.fewest_disks()) < plan.min_disks;
+    let level = 100.0 * plan.level;
+    let (verdict, why) = if thin {
+        (Verdict::Inconclusive, format!("too few disks: fewer than {} at an angle", plan.min_disks))
+    } else if all_below {
+        (Verdict::Reproduced, format!("the {level:.0}% interval of the ratio lies below {} at every common angle", p.ratio_max))
+    } else if !some_above.is_empty() {
+        (
+            Verdict::NotReproduced,
+            format!(
+                "the {level:.0}% interval of the ratio lies above {} at Ψ1 = {}",
+                p.ratio_max,
+                some_above.iter().map(|q| q.to_string()).collect::<Vec<_>>().join(", ")
+            ),
+        )
+    } else {
+        (
+            Verdict::Inconclusive,
+            format!(
+                "the {level:.0}% interval of the ratio reaches {} at some angle without lying above it",
+                p.ratio_max
+            ),
+        )
+    };
+    Ok(c.judged(
         format!(
-            "largest |ω| ratio smooth/rough = {:.3} at Ψ1 = {}",
-            worst.1, worst.0
+            "largest |ω| ratio smooth/rough = {:.3} at Ψ1 = {} ({level:.0}% interval [{:.3}, {:.3}], seeds resampled together)",
+            worst.1, worst.0, worst.2, worst.3
         ),
-        holds(worst.1 < p.ratio_max),
-        format!("ratio below {} at every common angle", p.ratio_max),
+        verdict,
+        why,
     ))
 }
 
@@ -794,28 +564,42 @@ struct RearNumbers {
     min_impacts: usize,
 }
 
-/// C13: the rear extent x_c − x_a at maximum compression, over the oblique angles.
+/// C13: the rear extent x_c − x_a at maximum compression, averaged over the oblique angles,
+/// with the whole-disk interval of that average: reproduced if it lies within `tolerance` of the
+/// paper's value, not reproduced if it lies clear of that band, inconclusive otherwise.
 pub fn rear_extent(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: RearNumbers = c.numbers()?;
     let (target, _) = c.paper_number()?;
-    let Some(rows) = ok_rows(x.main.as_deref(), p.min_impacts) else {
-        return Ok(missing(c, "the main sweep"));
+    let plan = c.evidence()?;
+    let Some(sweep) = ok_sweep(x.main.as_ref(), p.min_impacts) else {
+        return Ok(c.missing("the main sweep"));
     };
-    let v: Vec<f64> = rows
-        .iter()
-        .filter(|r| r.psi1 > 0.0)
-        .filter_map(|r| r.xc_xa_mean)
-        .collect();
-    if v.is_empty() {
-        return Ok(missing(c, "maximum-compression data"));
-    }
-    let m = v.iter().sum::<f64>() / v.len() as f64;
-    Ok(result(
-        c,
-        paper_text(c),
-        format!("mean x_c − x_a = {m:.3} R over {} oblique angles", v.len()),
-        holds((m - target).abs() <= p.tolerance),
-        format!("within {} R of {target} R", p.tolerance),
+    let oblique = sweep.xc_xa.select_angles(|q| q > 0.0);
+    let average = |cv: &Curve| -> Option<f64> {
+        let v = cv.points();
+        (!v.is_empty()).then(|| v.iter().map(|q| q.1).sum::<f64>() / v.len() as f64)
+    };
+    let Some(r) = plan.bootstrap().replicate_one(&[&oblique], |cv| average(&cv[0])) else {
+        return Ok(c.missing("maximum-compression data"));
+    };
+    let n = oblique.means().points().len();
+    let (lo, hi) = r.interval().unwrap_or((r.estimate, r.estimate));
+    let (a, b) = (target - p.tolerance, target + p.tolerance);
+    let verdict = if lo >= a && hi <= b {
+        Verdict::Reproduced
+    } else if hi < a || lo > b {
+        Verdict::NotReproduced
+    } else {
+        Verdict::Inconclusive
+    };
+    Ok(c.judged(
+        format!(
+            "mean x_c − x_a = {:.3} R over {n} oblique angles ({:.0}% interval [{lo:.3}, {hi:.3}], whole-disk bootstrap)",
+            r.estimate,
+            100.0 * plan.level
+        ),
+        verdict,
+        format!("the interval within {} R of {target} R", p.tolerance),
     ))
 }
 
@@ -830,20 +614,20 @@ struct ContactTimeNumbers {
 /// C15: τc at normal incidence against the formula.
 pub fn contact_time(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: ContactTimeNumbers = c.numbers()?;
-    let Some(r) = x.main.as_deref().and_then(|r| {
-        r.iter()
+    let Some(r) = x.main.as_ref().and_then(|s| {
+        s.rows
+            .iter()
             .find(|a| a.psi1 == 0.0 && a.n >= p.min_impacts.max(1))
             .copied()
     }) else {
-        return Ok(missing(c, "the main sweep at Ψ1 = 0"));
+        return Ok(c.missing("the main sweep at Ψ1 = 0"));
     };
     let formula = theory::contact_duration(x.speed);
     let rel = r.tau_c_mean / formula - 1.0;
-    Ok(result(
-        c,
+    Ok(c.result(
         format!("{formula:.2} R/c at v_n = {}c", x.speed),
         format!("τc = {:.2} R/c", r.tau_c_mean),
-        holds(rel.abs() <= p.relative_tolerance),
+        Verdict::holds(rel.abs() <= p.relative_tolerance),
         format!(
             "{:+.0}% from the formula; {:.0}% allowed",
             100.0 * rel,
@@ -865,25 +649,24 @@ struct NormalNumbers {
 pub fn normal_restitution(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: NormalNumbers = c.numbers()?;
     let (target, _) = c.paper_number()?;
-    let Some(r) = x.main.as_deref().and_then(|r| {
-        r.iter()
+    let Some(r) = x.main.as_ref().and_then(|s| {
+        s.rows
+            .iter()
             .find(|a| a.psi1 == 0.0 && a.n >= p.min_impacts)
             .copied()
     }) else {
-        return Ok(missing(c, "the main sweep at Ψ1 = 0"));
+        return Ok(c.missing("the main sweep at Ψ1 = 0"));
     };
     let tol = p.tolerance.max(p.significance_se * r.e_sem());
     let miss = (r.e_mean - target).abs();
-    Ok(result(
-        c,
-        paper_text(c),
+    Ok(c.judged(
         format!(
             "e(0) = {:.3} ± {:.3} (SE, n = {})",
             r.e_mean,
             r.e_sem(),
             r.n
         ),
-        holds(miss <= tol),
+        Verdict::holds(miss <= tol),
         format!("|e(0) − {target}| = {miss:.3}, tolerance {tol:.3}"),
     ))
 }

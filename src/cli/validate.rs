@@ -2,8 +2,10 @@
 //! C14, writes the report and prints a summary.
 
 use restitution::claims::judge::judge;
-use restitution::claims::ledger::{ClaimInputs, LedgerError};
-use restitution::claims::suite::{validation_verdicts_md, VALIDATION_CLAIMS};
+use restitution::claims::evidence::ClaimInputs;
+use restitution::claims::ledger::LedgerError;
+use restitution::claims::report::validation_verdicts_md;
+use restitution::claims::suite::VALIDATION_CLAIMS;
 use restitution::validation::validate::{
     case_label, headline, json_summary, rerun_referee, run_validation, write_report, Plan,
     ValidateError,

@@ -71,7 +71,40 @@ impl fmt::Display for SweepReport {
     }
 }
 
-/// Creates `dir` for `spec`, or checks that the run it holds has the same spec.
+/// Whether `spec` is `old` with more disks per angle and nothing else changed (no shard either):
+/// the run in `old`'s directory can grow into it.
+fn grows(old: &RunSpec, spec: &RunSpec) -> bool {
+    spec.disks > old.disks
+        && old.shard.is_none()
+        && spec.shard.is_none()
+        && RunSpec {
+            disks: spec.disks,
+            ..old.clone()
+        } == *spec
+}
+
+/// Grows the run in `dir` from `old.disks` to `spec.disks` disks per angle: disk k keeps seed
+/// `seed_base + k` at every angle, so every recorded impact stays what it is; only its pair
+/// number (`a · disks + k`) is renumbered for the new count. The records are rewritten in one
+/// atomic step, then the spec; the new disks' pairs are then missing and the sweep runs them.
+fn grow_run_dir(dir: &Path, old: &RunSpec, spec: &RunSpec) -> Result<(), EnsembleError> {
+    let existing = read_records(dir, old)?;
+    let mut text = String::new();
+    for r in &existing.records {
+        let mut moved = r.clone();
+        moved.pair = r.psi_index * spec.disks + r.disk;
+        text.push_str(&serde_json::to_string(&moved).expect("a record serialises"));
+        text.push('\n');
+    }
+    write_atomic(&dir.join(RECORDS_FILE), text.as_bytes())?;
+    spec.save(dir).map_err(|e| EnsembleError::BadOut {
+        path: dir.display().to_string(),
+        reason: e.to_string(),
+    })
+}
+
+/// Creates `dir` for `spec`, or checks that the run it holds has the same spec. A run that
+/// differs only in having fewer disks per angle grows into `spec` ([`grow_run_dir`]).
 pub(super) fn open_run_dir(dir: &Path, spec: &RunSpec) -> Result<(), EnsembleError> {
     let shown = dir.display().to_string();
     let bad = |reason: String| EnsembleError::BadOut {
@@ -84,6 +117,9 @@ pub(super) fn open_run_dir(dir: &Path, spec: &RunSpec) -> Result<(), EnsembleErr
         }
         if dir.join(SPEC_JSON).exists() {
             let old = RunSpec::load(dir)?;
+            if grows(&old, spec) {
+                return grow_run_dir(dir, &old, spec);
+            }
             let diff = old.differences(spec);
             if !diff.is_empty() {
                 return Err(EnsembleError::Mismatch {

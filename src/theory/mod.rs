@@ -452,3 +452,31 @@ pub fn observables_in_frame(frame: &Frame, v0: Vec2, v1: Vec2) -> FrameObservabl
 pub fn contact_point_velocity(v: Vec2, omega: f64, r: Vec2) -> Vec2 {
     [v[0] - omega * r[1], v[1] + omega * r[0]]
 }
+
+/// Fine grid for the peaks of the paper's curves (Ψ1 step).
+pub const PAPER_CURVE_STEP: f64 = 0.01;
+
+/// The largest value of `f` on the fine grid of [0, 10] (step [`PAPER_CURVE_STEP`]): (Ψ1, value).
+pub fn paper_curve_peak(f: impl Fn(f64) -> f64) -> (f64, f64) {
+    let n = (PSI1_MAX_PAPER / PAPER_CURVE_STEP).round() as usize;
+    (0..=n)
+        .map(|k| k as f64 * PAPER_CURVE_STEP)
+        .map(|p| (p, f(p)))
+        .filter(|(_, v)| v.is_finite())
+        .fold((0.0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a })
+}
+
+/// The peak (Ψ1, value) of the paper's eq. (11) μ at impact speed `speed` (e = 1).
+pub fn paper_mu_peak(speed: f64) -> (f64, f64) {
+    paper_curve_peak(|p| paper_mu(p, speed))
+}
+
+/// The paper's μ(Ψ1): eq. (11) with its η0ρR and β, e = 1.
+pub fn paper_mu(psi: f64, speed: f64) -> f64 {
+    toy_friction(psi, 1.0, ETA0_RHO_R_PAPER, BETA_PAPER, speed)
+}
+
+/// The paper's e(Ψ1) for a given μ: eqs. (4)–(9) with e_α = 0.95 and the derived sign.
+pub fn paper_e(psi: f64, mu: f64) -> f64 {
+    theory_restitution(psi, mu, NU_PAPER, E_ALPHA_PAPER, XC_XA_PAPER, TanAlphaSign::Derived)
+}

@@ -13,13 +13,27 @@ use crate::theory::TanAlphaSign;
 use serde::Serialize;
 use std::path::Path;
 
-/// Bootstrap resamples when per-disk data are there (sampling error of the bootstrap sd ≈ 4%).
-pub const BOOTSTRAP_RESAMPLES: usize = 300;
-/// Fewest disks at every angle for a bootstrap: with fewer, many resamples repeat one disk and
-/// the refit is singular, so the Jacobian's errors are used instead.
-pub const BOOTSTRAP_MIN_DISKS: usize = 10;
-/// Seed of the bootstrap's random stream (recorded in the output).
-pub const BOOTSTRAP_SEED: u64 = 20_040_154;
+/// How the refit's standard errors are resampled: the whole-disk bootstrap's B and seed (the
+/// claims ledger's `[evidence]` table) and the fewest disks at every angle it is run with. With
+/// fewer, many resamples repeat one disk and the refit is singular, so the Jacobian's errors,
+/// scaled by √χ²_red, are used instead.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Resampling {
+    pub resamples: usize,
+    pub seed: u64,
+    pub min_disks: usize,
+}
+
+/// Where the reported standard errors come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StderrSource {
+    /// The sd of the refits over whole-disk resamples.
+    WholeDiskBootstrap,
+    /// (JᵀWJ)⁻¹ of the weighted fit, scaled by √χ²_red where χ²_red > 1 (too few disks for a
+    /// bootstrap).
+    ScaledJacobian,
+}
 /// Grid of the theory curves: Ψ1 = 0, 0.1, …, 10.
 pub const CURVE_POINTS: usize = 101;
 
@@ -39,6 +53,8 @@ pub struct Refit {
     pub nu: f64,
     pub v0_over_c: f64,
     pub bootstrap_seed: Option<u64>,
+    /// What `eta0_rho_r`, `beta` and `e_alpha` carry as `stderr`.
+    pub stderr_source: StderrSource,
     pub points: usize,
 }
 
@@ -72,6 +88,7 @@ pub fn fit_input(dir: &Path) -> Result<FitInput, crate::ensemble::EnsembleError>
         .samples
         .iter()
         .map(|s| DiskSample {
+            seed: s.seed,
             psi1: s.psi1,
             e: s.e,
             mu: s.mu,
@@ -84,31 +101,33 @@ pub fn fit_input(dir: &Path) -> Result<FitInput, crate::ensemble::EnsembleError>
     })
 }
 
-/// Fits both models to `points`; with per-disk `samples` (at least [`BOOTSTRAP_MIN_DISKS`] at
-/// every angle), the standard errors come from a bootstrap over disks.
+/// Fits both models to `points`; with per-disk `samples` (at least `plan.min_disks` at every
+/// angle), the standard errors are the sd of the refits over whole-disk resamples; otherwise the
+/// Jacobian's, scaled by √χ²_red where the fit is worse than its error bars.
 pub fn refit(
     points: &[AnglePoint],
     samples: Option<&[DiskSample]>,
     nu: f64,
     v0_over_c: f64,
+    plan: &Resampling,
 ) -> Result<Refit, FitError> {
     let enough = |s: &[DiskSample]| {
         points
             .iter()
-            .all(|p| s.iter().filter(|d| d.psi1 == p.psi1).count() >= BOOTSTRAP_MIN_DISKS)
+            .all(|p| s.iter().filter(|d| d.psi1 == p.psi1).count() >= plan.min_disks)
     };
     let (mu_fit, e_fit, seed) = match samples {
         Some(s) if !s.is_empty() && enough(s) => (
-            fit::bootstrap::bootstrap_mu(s, v0_over_c, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED)?,
+            fit::bootstrap::bootstrap_mu(s, v0_over_c, plan.resamples, plan.seed)?,
             fit::bootstrap::bootstrap_e_alpha(
                 s,
                 nu,
                 TanAlphaSign::Derived,
                 false,
-                BOOTSTRAP_RESAMPLES,
-                BOOTSTRAP_SEED,
+                plan.resamples,
+                plan.seed,
             )?,
-            Some(BOOTSTRAP_SEED),
+            Some(plan.seed),
         ),
         _ => (
             fit::fit_mu(points, v0_over_c)?,
@@ -117,11 +136,34 @@ pub fn refit(
         ),
     };
     let e_fit_as_printed = fit::fit_e_alpha(points, nu, TanAlphaSign::AsPrinted, false).ok();
+    // An unweighted fit's Jacobian errors already carry χ²_red (`Estimate`).
+    let scale = |chi2: f64, weighted: bool| if weighted { chi2.max(1.0).sqrt() } else { 1.0 };
+    let with = |e: fit::Estimate, boot: Option<f64>, chi2: f64, weighted: bool| fit::Estimate {
+        value: e.value,
+        stderr: boot.unwrap_or(e.stderr * scale(chi2, weighted)),
+    };
+    let mb = mu_fit.bootstrap.as_ref();
+    let eb = e_fit.bootstrap.as_ref();
     Ok(Refit {
-        eta0_rho_r: mu_fit.eta0_rho_r,
-        beta: mu_fit.beta,
-        e_alpha: e_fit.e_alpha,
+        eta0_rho_r: with(
+            mu_fit.eta0_rho_r,
+            mb.map(|b| b.eta0_rho_r.sd),
+            mu_fit.chi2_reduced,
+            mu_fit.weighted,
+        ),
+        beta: with(mu_fit.beta, mb.map(|b| b.beta.sd), mu_fit.chi2_reduced, mu_fit.weighted),
+        e_alpha: with(
+            e_fit.e_alpha,
+            eb.map(|b| b.e_alpha.sd),
+            e_fit.chi2_reduced,
+            e_fit.weighted,
+        ),
         chi2_reduced: mu_fit.chi2_reduced,
+        stderr_source: if seed.is_some() {
+            StderrSource::WholeDiskBootstrap
+        } else {
+            StderrSource::ScaledJacobian
+        },
         mu_fit,
         e_fit,
         e_fit_as_printed,

@@ -1,5 +1,8 @@
 //! Ensembles of disks: per-angle means and standard errors of e and μ, and the bootstrap that
-//! resamples disks within each angle and refits.
+//! resamples whole disks and refits. A disk (its seed) carries all its angles into a resample
+//! ([`crate::stats::paired::Bootstrap::draws`]): one disk's e and μ at different angles are
+//! paired, and resampling within each angle would treat them as independent (the standard
+//! errors of eq. (11)'s parameters come out about 3× too small on the main sweep).
 
 use crate::stats::Stat;
 use crate::theory::fit::{
@@ -8,8 +11,7 @@ use crate::theory::fit::{
     MAX_BOOT_FAIL_FRACTION,
 };
 use crate::theory::TanAlphaSign;
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use crate::stats::paired::Bootstrap;
 use statrs::statistics::{Data, OrderStatistics};
 
 // ---------------------------------------------------------------------------------------------
@@ -90,13 +92,24 @@ pub fn angle_points_from_samples(samples: &[DiskSample]) -> Result<Vec<AnglePoin
     Ok(points_from_groups(&group_samples(samples)?, None))
 }
 
-fn resample(groups: &[Vec<DiskSample>], rng: &mut ChaCha8Rng) -> Vec<Vec<DiskSample>> {
+/// The angles' groups of one resample: every sample of a disk drawn `counts[k]` times (k its
+/// index in `seeds`) enters that many times; `None` if an angle drew no disk.
+fn resample(
+    groups: &[Vec<DiskSample>],
+    seeds: &[u64],
+    counts: &[u32],
+) -> Option<Vec<Vec<DiskSample>>> {
     groups
         .iter()
         .map(|g| {
-            (0..g.len())
-                .map(|_| g[rng.random_range(0..g.len())])
-                .collect()
+            let r: Vec<DiskSample> = g
+                .iter()
+                .flat_map(|s| {
+                    let k = seeds.binary_search(&s.seed).expect("every seed is listed");
+                    std::iter::repeat_n(*s, counts[k] as usize)
+                })
+                .collect();
+            (!r.is_empty()).then_some(r)
         })
         .collect()
 }
@@ -128,12 +141,24 @@ where
             "bootstrap needs at least 2 refits, got {n_boot}"
         )));
     }
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut seeds: Vec<u64> = groups.iter().flatten().map(|s| s.seed).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    let plan = Bootstrap {
+        resamples: n_boot,
+        level: BOOT_UPPER_QUANTILE - BOOT_LOWER_QUANTILE,
+        seed,
+    };
     let mut ok = Vec::with_capacity(n_boot);
     let mut failed = 0;
     let mut last = String::new();
-    for _ in 0..n_boot {
-        let pts = points_from_groups(&resample(groups, &mut rng), Some(reference));
+    for counts in plan.draws(seeds.len()) {
+        let Some(groups) = resample(groups, &seeds, &counts) else {
+            failed += 1;
+            last = "a resample drew no disk at some angle".into();
+            continue;
+        };
+        let pts = points_from_groups(&groups, Some(reference));
         match refit(&pts) {
             Ok(p) => ok.push(p),
             Err(e) => {
@@ -152,9 +177,9 @@ where
     Ok((ok, failed))
 }
 
-/// [`fit_mu`] on the per-angle means of `samples`, plus a bootstrap: disks are resampled with
-/// replacement within each angle (ChaCha8, `seed`), per-angle means and SEMs recomputed, and
-/// eq. (11) refitted `n_boot` times.
+/// [`fit_mu`] on the per-angle means of `samples`, plus a bootstrap: whole disks (their seeds,
+/// all angles together) are resampled with replacement (ChaCha8, `seed`), per-angle means and
+/// SEMs recomputed, and eq. (11) refitted `n_boot` times.
 pub fn bootstrap_mu(
     samples: &[DiskSample],
     v0_over_c: f64,

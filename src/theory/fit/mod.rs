@@ -4,7 +4,7 @@
 //! * [`fit_mu`]: eq. (11), μ(Ψ1; η0ρR, β) with e taken from each data point, |v(0)|/c given;
 //!   minimises χ² = Σ_i [(μ_model,i − μ_i)/σ_i]².
 //! * [`fit_e_alpha`]: eqs. (4)–(9), e(Ψ1; e_α[, |x_c−x_a|/R]) with μ taken from each data point.
-//! * [`bootstrap::bootstrap_mu`], [`bootstrap::bootstrap_e_alpha`]: resample disks within each angle, refit.
+//! * [`bootstrap::bootstrap_mu`], [`bootstrap::bootstrap_e_alpha`]: resample whole disks (all their angles together), refit.
 //!
 //! Solver: argmin's Gauss–Newton with a backtracking (Armijo) line search; Nelder–Mead as the
 //! fallback. A fit counts only when argmin reports `SolverConverged` *and* the remaining
@@ -162,6 +162,8 @@ pub struct AnglePoint {
 /// One disk's result at one angle (input of the bootstrap).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DiskSample {
+    /// The disk's seed: the unit the bootstrap resamples (a disk keeps all its angles).
+    pub seed: u64,
     /// Ψ1 = tan γ.
     pub psi1: f64,
     /// e of this disk.

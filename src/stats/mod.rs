@@ -66,3 +66,5 @@ impl Stat {
         (self.n > 1).then(|| self.sem())
     }
 }
+
+pub mod paired;

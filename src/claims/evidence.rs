@@ -1,0 +1,351 @@
+//! The evidence the rules judge, the second stage of the claims flow: each sweep read from its
+//! run directory as per-angle statistics ([`AngleStats`]) and, since the disk is the unit of
+//! evidence, as per-disk tables ([`Sweep`]: e, μ, |ω| and x_c − x_a of every seed at every
+//! angle, [`crate::stats::paired::DiskTable`]); the validation suite's typed report; the fits of
+//! the theory; the measured tilt of C17 ([`AlphaRow`]). Everything a rule needs is in
+//! [`ClaimInputs`]; `None` where the stage has not been run.
+//!
+//! Failed impacts (slid off, captured, past the energy bound) enter no table cell: the paired
+//! rules use the pairwise rule of [`crate::stats::paired`] and each table counts the cells it
+//! leaves empty; the per-angle rows count the failures by angle.
+
+use crate::ensemble::records::read_records;
+use crate::ensemble::spec::RunSpec;
+use crate::ensemble::summary::{self, AngleSummary};
+use crate::ensemble::EnsembleError;
+use crate::model::params::{IntegratorKind, ModelParams};
+use crate::stats::paired::{DiskTable, PairedError, SAME_ANGLE};
+use crate::stats::Stat;
+use crate::theory::{self, MuAlphaForm, TanAlphaSign, NU_PAPER};
+use crate::validation::conservation::Network;
+use crate::validation::elastic::Protocol;
+use crate::validation::validate::ValidationReport;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// A measured constant: mean, standard deviation over lattices, and their number.
+pub type Measured = Stat;
+
+/// Ensemble statistics at one angle of one sweep.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+pub struct AngleStats {
+    pub psi1: f64,
+    /// Impacts that ended normally.
+    pub n: usize,
+    /// Impacts that failed (slid off the wall, captured, past the energy bound, ...).
+    #[serde(default)]
+    pub n_failed: usize,
+    pub e_mean: f64,
+    pub e_sd: f64,
+    pub mu_mean: f64,
+    pub mu_sd: f64,
+    /// Mean of |ω| (c/R).
+    pub omega_abs_mean: f64,
+    pub tau_c_mean: f64,
+    /// Mean rear extent x_c - x_a of the contact at maximum compression (R).
+    pub xc_xa_mean: Option<f64>,
+    pub energy_error_max: f64,
+}
+
+impl AngleStats {
+    pub fn e_sem(&self) -> f64 {
+        self.e_sd / (self.n as f64).sqrt()
+    }
+    pub fn mu_sem(&self) -> f64 {
+        self.mu_sd / (self.n as f64).sqrt()
+    }
+}
+
+/// One impact of a sweep as the rules see it; the observables are `None` for a failed impact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DiskImpact {
+    pub psi1: f64,
+    pub seed: u64,
+    pub observed: Option<Observed>,
+}
+
+/// The observables of one finished impact that the rules use.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Observed {
+    pub e: f64,
+    pub mu: f64,
+    /// Spin after the impact (c/R).
+    pub omega: f64,
+    pub tau_c: f64,
+    /// x_c − x_a at maximum compression (R); NaN where it was not reached.
+    pub xc_xa: f64,
+    pub energy_error: f64,
+}
+
+impl Observed {
+    /// An impact with e and μ only (the other observables at neutral values), for tests and
+    /// tables made by hand.
+    pub fn e_mu(e: f64, mu: f64) -> Observed {
+        Observed {
+            e,
+            mu,
+            omega: 0.0,
+            tau_c: f64::NAN,
+            xc_xa: f64::NAN,
+            energy_error: 0.0,
+        }
+    }
+}
+
+/// A sweep as evidence: its per-angle rows and its per-disk tables on the same angles.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sweep {
+    pub rows: Vec<AngleStats>,
+    pub e: DiskTable,
+    pub mu: DiskTable,
+    /// |ω| (c/R).
+    pub omega_abs: DiskTable,
+    /// x_c − x_a at maximum compression (R).
+    pub xc_xa: DiskTable,
+}
+
+impl Sweep {
+    /// The sweep of `impacts` on the grid `angles` (every impact's Ψ1 on it, each (seed, Ψ1)
+    /// once). The rows' statistics are those of [`Stat`] over the finished impacts.
+    pub fn from_impacts(angles: &[f64], impacts: &[DiskImpact]) -> Result<Sweep, PairedError> {
+        let table = |f: fn(&Observed) -> f64| {
+            DiskTable::new(
+                angles,
+                impacts
+                    .iter()
+                    .map(|i| (i.seed, i.psi1, i.observed.as_ref().map(f))),
+            )
+        };
+        let rows = angles
+            .iter()
+            .map(|&psi1| {
+                // In seed order, as the run's summary adds them up.
+                let mut here: Vec<&DiskImpact> = impacts
+                    .iter()
+                    .filter(|i| (i.psi1 - psi1).abs() < SAME_ANGLE)
+                    .collect();
+                here.sort_by_key(|i| i.seed);
+                let obs: Vec<&Observed> = here.iter().filter_map(|i| i.observed.as_ref()).collect();
+                let stat = |f: fn(&Observed) -> f64| Stat::of(obs.iter().map(|o| f(o)));
+                let (e, mu, tau) = (stat(|o| o.e), stat(|o| o.mu), stat(|o| o.tau_c));
+                let rear = stat(|o| o.xc_xa);
+                let n = obs.len();
+                AngleStats {
+                    psi1,
+                    n,
+                    n_failed: here.len() - n,
+                    // An undefined statistic stays NaN here: it is `null` in reproduction.json
+                    // and the rules skip angles with fewer than two impacts.
+                    e_mean: e.checked_mean().unwrap_or(f64::NAN),
+                    e_sd: e.checked_sd().unwrap_or(f64::NAN),
+                    mu_mean: mu.checked_mean().unwrap_or(f64::NAN),
+                    mu_sd: mu.checked_sd().unwrap_or(f64::NAN),
+                    omega_abs_mean: obs.iter().map(|o| o.omega.abs()).sum::<f64>()
+                        / n.max(1) as f64,
+                    tau_c_mean: tau.checked_mean().unwrap_or(f64::NAN),
+                    xc_xa_mean: rear.checked_mean(),
+                    energy_error_max: obs.iter().map(|o| o.energy_error).fold(0.0, f64::max),
+                }
+            })
+            .collect();
+        Ok(Sweep {
+            rows,
+            e: table(|o| o.e)?,
+            mu: table(|o| o.mu)?,
+            omega_abs: table(|o| o.omega.abs())?,
+            xc_xa: table(|o| o.xc_xa)?,
+        })
+    }
+
+    /// The sweep on the angles with at least `min_impacts` finished impacts.
+    pub fn with_min_impacts(&self, min_impacts: usize) -> Sweep {
+        let keep: Vec<f64> = self
+            .rows
+            .iter()
+            .filter(|r| r.n >= min_impacts)
+            .map(|r| r.psi1)
+            .collect();
+        let kept = |p: f64| keep.iter().any(|k| (k - p).abs() < SAME_ANGLE);
+        Sweep {
+            rows: self.rows.iter().copied().filter(|r| kept(r.psi1)).collect(),
+            e: self.e.select_angles(kept),
+            mu: self.mu.select_angles(kept),
+            omega_abs: self.omega_abs.select_angles(kept),
+            xc_xa: self.xc_xa.select_angles(kept),
+        }
+    }
+
+    /// The fewest finished impacts at any of its angles (0 for no angle).
+    pub fn fewest_disks(&self) -> usize {
+        self.rows.iter().map(|r| r.n).min().unwrap_or(0)
+    }
+
+    /// The grid step (the first two angles apart); `None` with fewer than two angles.
+    pub fn step(&self) -> Option<f64> {
+        (self.rows.len() >= 2).then(|| self.rows[1].psi1 - self.rows[0].psi1)
+    }
+}
+
+/// Everything the verdicts need; `None` where the stage has not been run.
+#[derive(Clone, Debug, Default)]
+pub struct ClaimInputs {
+    /// The validation suite's measurements (C1, C2, C14), as `validation.json` holds them.
+    pub validation: Option<Box<ValidationReport>>,
+    pub main: Option<Sweep>,
+    pub hard_wall: Option<Sweep>,
+    pub fixed_vn: Option<Sweep>,
+    pub slow: Option<Sweep>,
+    pub small: Option<Sweep>,
+    pub smooth: Option<Sweep>,
+    /// Refitted (η0ρR, β) with standard errors (whole-disk bootstrap where the sweep has the
+    /// disks for one), main run and small system.
+    pub mu_fit_main: Option<[(f64, f64); 2]>,
+    pub mu_fit_small: Option<[(f64, f64); 2]>,
+    /// |v(0)|/c of the main run (eq. 11).
+    pub speed: f64,
+    /// The main run's measured tilt of the wall against eq. (5), per Ψ1 (C17).
+    pub alpha: Option<Vec<AlphaRow>>,
+}
+
+/// A run's spec, its evidence and its failures counted by status.
+pub type RunEvidence = (RunSpec, Sweep, BTreeMap<String, usize>);
+
+/// The evidence of a run directory: every record, finished or failed, as a [`DiskImpact`].
+pub fn read_sweep(dir: &Path) -> Result<RunEvidence, EnsembleError> {
+    let spec = RunSpec::load(dir)?;
+    let records = read_records(dir, &spec)?.records;
+    let mut failed = BTreeMap::new();
+    let impacts: Vec<DiskImpact> = records
+        .iter()
+        .map(|r| {
+            if !r.is_ok() {
+                *failed.entry(r.status.clone()).or_insert(0) += 1;
+            }
+            DiskImpact {
+                psi1: r.psi1,
+                seed: r.seed,
+                observed: r.observables.as_ref().filter(|_| r.is_ok()).map(|o| Observed {
+                    e: o.e,
+                    mu: o.mu,
+                    omega: o.omega,
+                    tau_c: o.tau_c,
+                    xc_xa: o.x_c - o.x_a,
+                    energy_error: o.energy_error,
+                }),
+            }
+        })
+        .collect();
+    let sweep = Sweep::from_impacts(&spec.angles, &impacts).map_err(|e| EnsembleError::Corrupt {
+        path: dir.join(crate::ensemble::RECORDS_FILE).display().to_string(),
+        line: 0,
+        message: e.to_string(),
+    })?;
+    Ok((spec, sweep, failed))
+}
+
+/// What the verdicts take from the validation suite.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct ValidationInputs {
+    pub poisson_ratio: Option<Measured>,
+    pub youngs_modulus_default_reading: Option<Measured>,
+    pub order_fourth: Option<f64>,
+    pub order_verlet: Option<f64>,
+}
+
+/// The report's validation table out of the typed validation report: ν and E (default reading)
+/// of the free-edge, linear case of the first aspect ratio, the slopes of the free-disk order
+/// studies. The verdicts rule on the whole report, not on these.
+pub fn validation_inputs(v: &ValidationReport) -> ValidationInputs {
+    let headline = v
+        .moduli
+        .cases
+        .iter()
+        .find(|c| c.protocol == Protocol::FreeEdges && c.strain.is_none());
+    let youngs = headline.and_then(|c| v.moduli.youngs_disk(c, ModelParams::default().reading));
+    let slope = |integrator: IntegratorKind| {
+        v.conservation
+            .orders
+            .iter()
+            .find(|o| o.integrator == integrator && o.network == Network::FreeDisk)
+            .map(|o| o.slope)
+    };
+    ValidationInputs {
+        poisson_ratio: headline.map(|c| c.poisson),
+        youngs_modulus_default_reading: youngs,
+        order_fourth: slope(IntegratorKind::ForestRuth),
+        order_verlet: slope(IntegratorKind::Verlet),
+    }
+}
+
+/// Measured and predicted tilt at one Ψ1 (claim C17).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AlphaRow {
+    pub psi1: f64,
+    pub e: Stat,
+    pub mu: Stat,
+    pub tan_alpha_chord: Stat,
+    pub tan_alpha_fit: Stat,
+    pub xc_minus_xa: Stat,
+    /// Eq. (5) as printed at the measured μ and |x_c − x_a|, lattice ν and paper ν.
+    pub eq5_lattice: Option<f64>,
+    pub eq5_paper: Option<f64>,
+    /// Eqs. (6)–(9) at the measured tan α_fit (and tan α_chord), e_α = e(Ψ1 = 0).
+    pub e_theory_fit: Option<f64>,
+    pub e_theory_chord: Option<f64>,
+    /// (e_theory_fit − e_α)/(e − e_α), where e − e_α clears `sign_se` standard errors.
+    pub explained: Option<f64>,
+}
+
+/// The rows of C17 from a run's per-angle summaries, with `nu_lattice` for eq. (5) and `sign_se`
+/// standard errors for a rise e − e_α to count.
+pub fn alpha_rows(rows: &[AngleSummary], nu_lattice: f64, sign_se: f64) -> Vec<AlphaRow> {
+    let e_alpha = rows
+        .iter()
+        .find(|r| r.psi1 == 0.0)
+        .and_then(|r| r.e.checked_mean());
+    rows.iter()
+        .map(|r| {
+            let eq5 = |nu: f64| -> Option<f64> {
+                let (mu, xc) = (r.mu.checked_mean()?, r.xc_minus_xa.checked_mean()?);
+                let t = theory::tan_alpha(theory::theta(nu, mu), xc, TanAlphaSign::AsPrinted);
+                t.is_finite().then_some(t)
+            };
+            let e_th = |s: &Stat| -> Option<f64> {
+                let e = theory::restitution_at_tan_alpha(
+                    r.psi1,
+                    r.mu.checked_mean()?,
+                    e_alpha?,
+                    s.checked_mean()?,
+                    MuAlphaForm::AsPrinted,
+                );
+                e.is_finite().then_some(e)
+            };
+            let e_theory_fit = e_th(&r.tan_alpha_fit);
+            let explained = (|| {
+                let (ea, e, th) = (e_alpha?, r.e.checked_mean()?, e_theory_fit?);
+                let rise = e - ea;
+                (rise.abs() > sign_se * r.e.checked_sem()?).then(|| (th - ea) / rise)
+            })();
+            AlphaRow {
+                psi1: r.psi1,
+                e: r.e,
+                mu: r.mu,
+                tan_alpha_chord: r.tan_alpha_chord,
+                tan_alpha_fit: r.tan_alpha_fit,
+                xc_minus_xa: r.xc_minus_xa,
+                eq5_lattice: eq5(nu_lattice),
+                eq5_paper: eq5(NU_PAPER),
+                e_theory_fit,
+                e_theory_chord: e_th(&r.tan_alpha_chord),
+                explained,
+            }
+        })
+        .collect()
+}
+
+/// The per-angle summaries of a run directory (for [`alpha_rows`]).
+pub fn angle_summaries(dir: &Path) -> Result<(RunSpec, Vec<AngleSummary>), EnsembleError> {
+    let s = summary::load(dir)?;
+    Ok((s.spec, s.rows))
+}
