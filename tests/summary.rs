@@ -119,3 +119,46 @@ fn one_sample_has_a_mean_but_no_spread_and_none_has_nothing() {
         "NaN is written as null"
     );
 }
+
+/// The slip at release is v_t + ωR (R = 1) and its ratio to v_t(0); a record written before it
+/// was stored gets it when read back; the summary counts a contact that stopped sliding forward
+/// (ratio below 0.25) as gripped and one that reversed (below −0.25) as both; the transition
+/// table puts the full-stick μ beside the measured one.
+#[test]
+fn slip_grip_and_reversal_follow_from_the_final_velocities() {
+    use restitution::ensemble::transition;
+    let spec = RunSpec::new(ModelParams::default(), vec![1.0], 4, 7, None, None).unwrap();
+    // v_t(0) = 0.1; final v_t + ω: 0.08 (slid), 0.01 (gripped), −0.05 (reversed), 0.1 (free).
+    let finals = [(0.09, -0.01), (0.03, -0.02), (0.02, -0.07), (0.1, 0.0)];
+    let recs: Vec<ImpactRecord> = finals
+        .iter()
+        .enumerate()
+        .map(|(k, &(vt, omega))| {
+            let mut r = record(&spec, 0, k, Some(1.0));
+            let o = r.observables.as_mut().unwrap();
+            (o.vt_initial, o.vt_final, o.omega) = (0.1, vt, omega);
+            r.observables = r.observables.map(Observables::with_derived);
+            r
+        })
+        .collect();
+    let o = recs[2].observables.as_ref().unwrap();
+    assert!(close(o.slip.unwrap(), -0.05) && close(o.slip_ratio.unwrap(), -0.5));
+    // Stored and read back without the derived fields: the same values come back.
+    let mut bare = o.clone();
+    (bare.slip, bare.slip_ratio) = (None, None);
+    assert_eq!(&bare.with_derived(), o);
+    let s = summarize_records(&spec, &recs);
+    assert_eq!((s.rows[0].gripped, s.rows[0].reversed), (2, 1));
+    assert_eq!(s.rows[0].grip_shares(), Some((0.5, 0.25)));
+    let json = summary_json(&s.rows);
+    assert_eq!(json[0]["grip_share"], 0.5);
+    let t = transition::rows(&spec, &recs);
+    assert_eq!(t[0].grip_share, 0.5);
+    // e = 1 at Ψ1 = 1: a contact ending at rest takes μ = 1/(3 · 2).
+    assert!(close(t[0].mu_full_stick, 1.0 / 6.0));
+    // At normal incidence there is no ratio, so no grip share.
+    let normal = RunSpec::new(ModelParams::default(), vec![0.0], 1, 7, None, None).unwrap();
+    let r = record(&normal, 0, 0, Some(0.9));
+    let s = summarize_records(&normal, &[r]);
+    assert_eq!(s.rows[0].grip_shares(), None);
+}

@@ -167,6 +167,9 @@ pub struct CellResult {
     pub ours: BTreeMap<String, String>,
     /// Where e and μ peak, with the whole-disk intervals C4 and C5 rule on.
     pub peaks: CellPeaks,
+    /// Where the share of gripping contacts falls through one half
+    /// ([`crate::ensemble::transition::half_grip`]); `None` if it never does on the cell's grid.
+    pub half_grip: Option<f64>,
     /// C4's and C5's verdicts under the independence rule this version retired
     /// ([`crate::claims::peaks::independent_verdict`]), for the report's comparison.
     pub independent: BTreeMap<String, String>,
@@ -349,6 +352,7 @@ fn judge_cell(dir: &Path, ids: &[String]) -> Result<CellResult, SensitivityError
     let (_, mu_peak_paper) = theory::paper_curve_peak(|p| theory::paper_mu(p, speed));
     let (_, e_peak_paper) = theory::paper_curve_peak(|p| theory::paper_e(p, theory::paper_mu(p, speed)));
     let peaks = judged_peaks(&sweep)?;
+    let half_grip = crate::ensemble::transition::half_grip(&crate::ensemble::transition::read(dir)?.1);
     let ledger = claims();
     let mut independent = BTreeMap::new();
     for (id, of) in [("C4", PeakOf::E), ("C5", PeakOf::Mu)] {
@@ -395,6 +399,7 @@ fn judge_cell(dir: &Path, ids: &[String]) -> Result<CellResult, SensitivityError
         verdicts,
         ours,
         peaks,
+        half_grip,
         independent,
         distance,
         wall_seconds,
@@ -621,6 +626,7 @@ mod tests {
             verdicts,
             ours: BTreeMap::new(),
             peaks: CellPeaks { e: None, mu: None },
+            half_grip: None,
             independent: BTreeMap::new(),
             distance,
             wall_seconds: None,

@@ -211,8 +211,9 @@ pub struct ClaimInputs {
 /// A run's spec, its evidence and its failures counted by status.
 pub type RunEvidence = (RunSpec, Sweep, BTreeMap<String, usize>);
 
-/// The evidence of a run directory: every record, finished or failed, as a [`DiskImpact`].
-pub fn read_sweep(dir: &Path) -> Result<RunEvidence, EnsembleError> {
+/// Every record of a run directory, finished or failed, as a [`DiskImpact`], with the spec and
+/// the failures counted by status.
+fn impacts_of(dir: &Path) -> Result<(RunSpec, Vec<DiskImpact>, BTreeMap<String, usize>), EnsembleError> {
     let spec = RunSpec::load(dir)?;
     let records = read_records(dir, &spec)?.records;
     let mut failed = BTreeMap::new();
@@ -236,12 +237,38 @@ pub fn read_sweep(dir: &Path) -> Result<RunEvidence, EnsembleError> {
             }
         })
         .collect();
-    let sweep = Sweep::from_impacts(&spec.angles, &impacts).map_err(|e| EnsembleError::Corrupt {
+    Ok((spec, impacts, failed))
+}
+
+fn corrupt(dir: &Path, e: PairedError) -> EnsembleError {
+    EnsembleError::Corrupt {
         path: dir.join(crate::ensemble::RECORDS_FILE).display().to_string(),
         line: 0,
         message: e.to_string(),
-    })?;
+    }
+}
+
+/// The evidence of a run directory: every record, finished or failed, as a [`DiskImpact`].
+pub fn read_sweep(dir: &Path) -> Result<RunEvidence, EnsembleError> {
+    let (spec, impacts, failed) = impacts_of(dir)?;
+    let sweep = Sweep::from_impacts(&spec.angles, &impacts).map_err(|e| corrupt(dir, e))?;
     Ok((spec, sweep, failed))
+}
+
+/// Several run directories of the same disks on disjoint angle grids (a sweep and its extension
+/// past Ψ1 = 10) as one sweep: the seeds pair across the directories as they do across angles.
+/// The caller checks that the directories differ in their angles only.
+pub fn read_joined(dirs: &[&Path]) -> Result<Sweep, EnsembleError> {
+    let mut angles = Vec::new();
+    let mut impacts = Vec::new();
+    for dir in dirs {
+        let (spec, i, _) = impacts_of(dir)?;
+        angles.extend(spec.angles);
+        impacts.extend(i);
+    }
+    angles.sort_by(f64::total_cmp);
+    let first = dirs.first().copied().unwrap_or(Path::new("."));
+    Sweep::from_impacts(&angles, &impacts).map_err(|e| corrupt(first, e))
 }
 
 /// What the verdicts take from the validation suite.

@@ -11,7 +11,7 @@
 //! 5. [`cells`]: the scan cells judged, their distances from the paper, the best cell;
 //! 6. the reports: [`report`] (the verdict table), [`sensitivity`] (`SENSITIVITY.md`),
 //!    [`best`] (the report's second column), [`mechanism_report`] (C17's section and figure),
-//!    [`paired_report`] (what the paired rule changed);
+//!    [`paired_report`] (what the paired rule changed), [`range_report`] (past Ψ1 = 10);
 //! 7. [`reproduce`]: runs or reuses every stage and writes `REPRODUCTION.md`.
 
 pub mod best;
@@ -23,6 +23,7 @@ pub mod mechanism;
 pub mod mechanism_report;
 pub mod paired_report;
 pub mod peaks;
+pub mod range_report;
 pub mod report;
 pub mod reproduce;
 pub mod sensitivity;

@@ -21,9 +21,11 @@ use crate::claims::judge::judge;
 use crate::claims::ledger::{evidence_plan, ClaimResult, LedgerError};
 use crate::claims::mechanism_report as mechanism;
 use crate::claims::paired_report::{self, PairedComparison};
+use crate::claims::range_report;
 use crate::claims::report::{self, validation_verdicts_md};
 use crate::ensemble::presets;
 use crate::ensemble::run::{sweep, SweepOptions};
+use crate::ensemble::transition::{self, TransitionRow};
 use crate::ensemble::spec::RunSpec;
 use crate::ensemble::summary;
 use crate::ensemble::EnsembleError;
@@ -56,6 +58,8 @@ pub enum ReproduceError {
     Ledger(#[from] LedgerError),
     #[error("the best-matching scan cell: {0}")]
     Sensitivity(#[from] crate::claims::cells::SensitivityError),
+    #[error("past Ψ1 = 10: {0}")]
+    Range(#[from] range_report::RangeError),
     #[error("claim C17's report: {0}")]
     Mechanism(#[from] mechanism::MechanismError),
     #[error("cannot write {path}: {source}")]
@@ -117,7 +121,19 @@ pub struct Reproduction {
     pub best: Option<best::BestColumn>,
     /// The paired rule beside the independence rule it replaced (what changed, and why).
     pub paired: PairedComparison,
+    /// The sweeps joined with their extensions past Ψ1 = 10 (full mode).
+    pub extended: Vec<range_report::Extended>,
+    /// The stick–slip transition of the main run, and of the small-angle grid where it is there
+    /// ([`SMALL_ANGLE_DIR`]): (run directory, rows, Ψ1 where the grip share falls through 1/2).
+    pub transitions: Vec<(String, Vec<TransitionRow>, Option<f64>)>,
 }
+
+/// The small-angle grid of issue 22 (`paper/scan-small-angle.toml`): the s = 300, σ = 0.01R
+/// cell's 50 seeds at Ψ1 = 0.1:0.1:1.5.
+pub const SMALL_ANGLE_DIR: &str = "paper/results/scan-small-angle/s300-r0.01-segment-sum";
+/// The transition table shows the angles up to this Ψ1 (beyond it no disk of the committed runs
+/// grips).
+pub const TRANSITION_PSI_MAX: f64 = 4.0;
 
 /// Which validation run the report used.
 #[derive(Clone, Debug, Serialize)]
@@ -292,6 +308,19 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
     };
     let claims = judge(&inputs)?;
     let paired = paired_report::compare(&inputs, &claims, fit.as_ref(), small_fit.as_ref());
+    let mut transitions = Vec::new();
+    let small_angle = PathBuf::from(SMALL_ANGLE_DIR);
+    for dir in [main_dir.clone(), small_angle] {
+        if opts.full || dir == main_dir {
+            if dir.join("run.json").exists() {
+                let (_, rows) = transition::read(&dir)?;
+                let rows: Vec<TransitionRow> =
+                    rows.into_iter().filter(|r| r.psi1 <= TRANSITION_PSI_MAX).collect();
+                let half = transition::half_grip(&rows);
+                transitions.push((dir.display().to_string(), rows, half));
+            }
+        }
+    }
     // The second column: the best scan cell, against the main run's parameters.
     let best = match (opts.full, inputs.validation.as_deref()) {
         (true, Some(v)) if main_dir.join("run.json").exists() => {
@@ -322,6 +351,8 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         mechanism,
         best,
         paired,
+        extended: if opts.full { range_report::extended()? } else { Vec::new() },
+        transitions,
     };
     write_atomic(
         &opts.out.join("reproduction.json"),
@@ -472,6 +503,29 @@ pub fn markdown(r: &Reproduction) -> String {
             f.nu
         );
         let _ = writeln!(s, "![Fig. 2](fig2_e.svg)\n\n![Fig. 4](fig4_mu.svg)\n");
+    }
+    s.push_str(&range_report::markdown(&r.extended));
+    if !r.transitions.is_empty() {
+        let _ = writeln!(
+            s,
+            "## The stick–slip transition at small Ψ1\n\nAt release, the slip of the contact \
+             point is v_t + ωR; a contact *grips* when that slip is below {g} v_t(0) (its bottom \
+             stopped sliding forward, reversal included) and *reverses* below −{g} v_t(0). The \
+             full-stick value Ψ1/(3(1 + e)) is the μ of a uniform disk whose contact ends exactly \
+             at rest. Where most disks grip, μ follows it (stick, then elastic recoil: the \
+             tangential compliance of Maw, Barber & Fawcett 1976 and Walton 1993); where most \
+             slide, μ is the sliding value and stops rising (MODEL.md §9.2).\n",
+            g = crate::ensemble::records::GRIP_RATIO
+        );
+        for (dir, rows, half) in &r.transitions {
+            let _ = writeln!(
+                s,
+                "Run directory `{dir}` (Ψ1 ≤ {TRANSITION_PSI_MAX}); the grip share falls through \
+                 one half at {}.\n\n{}",
+                half.map_or("no angle of the grid".to_string(), |h| format!("Ψ1 ≈ {h:.2}")),
+                transition::markdown(rows)
+            );
+        }
     }
     let c17 = r.claims.iter().find(|c| c.id == "C17");
     if let (Some(m), Some(c17)) = (&r.mechanism, c17) {

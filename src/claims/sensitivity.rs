@@ -175,7 +175,9 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
          mean, its {:.0}% interval from the whole-disk bootstrap (seeds resampled with all their \
          angles), and the bootstrap probability P that it lies in the claim's window ([5, 7] for \
          e, [2, 4] for μ). \"last\" or \"first\": the largest mean sits at an end of the measured \
-         range (censored).\n\n| cell | e peak Ψ1 | interval | P(e peak in window) | μ peak Ψ1 | interval | P(μ peak in window) |\n|---|---|---|---|---|---|---|",
+         range (censored). Grip ½: the Ψ1 where the share of contacts that grip at release falls \
+         through one half (the stick–slip transition, REPRODUCTION.md; – where the grid's first \
+         oblique angle already has fewer).\n\n| cell | e peak Ψ1 | interval | P(e peak in window) | μ peak Ψ1 | interval | P(μ peak in window) | grip ½ at Ψ1 |\n|---|---|---|---|---|---|---|---|",
         100.0 * level
     );
     let peak_cells = |p: &Option<crate::claims::peaks::PeakFinding>| match p {
@@ -196,10 +198,11 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
     for c in &r.cells {
         let _ = writeln!(
             s,
-            "| {} | {} | {} |",
+            "| {} | {} | {} | {} |",
             c.name,
             peak_cells(&c.peaks.e),
-            peak_cells(&c.peaks.mu)
+            peak_cells(&c.peaks.mu),
+            c.half_grip.map_or("–".into(), |h| format!("{h:.2}"))
         );
     }
     if r.pairing_changes.is_empty() {

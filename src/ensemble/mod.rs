@@ -49,6 +49,7 @@ pub mod run;
 pub mod scan;
 pub mod spec;
 pub mod summary;
+pub mod transition;
 
 use crate::ensemble::presets::UnknownPreset;
 use crate::ensemble::spec::MAX_DISKS;

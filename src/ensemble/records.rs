@@ -115,6 +115,43 @@ pub struct Observables {
     /// Wall surface points in [x_a, x_b] behind `tan_alpha_fit`.
     #[serde(default)]
     pub fit_points: Option<usize>,
+    /// The slip of the contact point at release, v_t + ωR (c; R = 1): the final velocity along t
+    /// plus the spin, positive while the disk's bottom still slides forward along the motion
+    /// (MODEL.md §9.2). Derived from `vt_final` and `omega`; records written before it was stored
+    /// get it when read ([`Observables::with_derived`]).
+    #[serde(default)]
+    pub slip: Option<f64>,
+    /// slip / v_t(0): 1 for a contact that slid freely, below [`GRIP_RATIO`] for one that
+    /// stopped sliding forward (gripped), below −[`GRIP_RATIO`] for one that reversed; none at
+    /// normal incidence (v_t(0) = 0).
+    #[serde(default)]
+    pub slip_ratio: Option<f64>,
+}
+
+/// A contact whose slip ratio at release is below this gripped (issue 22: the contact stopped
+/// sliding forward, reversal included); below its negative it reversed.
+pub const GRIP_RATIO: f64 = 0.25;
+
+impl Observables {
+    /// The slip v_t + ωR at release and its ratio to v_t(0), from `vt_final`, `omega` and
+    /// `vt_initial` (R = 1 in the units of the model).
+    pub fn slip_of(vt_final: f64, omega: f64, vt_initial: f64) -> (Option<f64>, Option<f64>) {
+        let slip = vt_final + omega;
+        let ratio = slip / vt_initial;
+        (
+            slip.is_finite().then_some(slip),
+            (vt_initial != 0.0 && ratio.is_finite()).then_some(ratio),
+        )
+    }
+
+    /// The observables with the derived columns (`slip`, `slip_ratio`) filled in where a record
+    /// written before they were stored lacks them.
+    pub fn with_derived(mut self) -> Observables {
+        if self.slip.is_none() {
+            (self.slip, self.slip_ratio) = Self::slip_of(self.vt_final, self.omega, self.vt_initial);
+        }
+        self
+    }
 }
 
 impl From<&ImpactOutcome> for Observables {
@@ -156,7 +193,10 @@ impl From<&ImpactOutcome> for Observables {
             tan_alpha_chord: mc.and_then(|m| m.tan_alpha_chord).filter(|v| v.is_finite()),
             tan_alpha_fit: mc.and_then(|m| m.tan_alpha_fit).filter(|v| v.is_finite()),
             fit_points: mc.map(|m| m.fit_points),
+            slip: None,
+            slip_ratio: None,
         }
+        .with_derived()
     }
 }
 
@@ -292,7 +332,7 @@ pub fn read_records(dir: &Path, spec: &RunSpec) -> Result<Records, EnsembleError
         let parsed = std::str::from_utf8(line)
             .map_err(|e| e.to_string())
             .and_then(|s| serde_json::from_str::<ImpactRecord>(s).map_err(|e| e.to_string()));
-        let record = match (parsed, complete, last) {
+        let mut record = match (parsed, complete, last) {
             (Ok(r), true, _) => r,
             // A kill can cut the last write anywhere: drop it, even if it happens to parse.
             (_, false, _) | (Err(_), true, true) => {
@@ -307,6 +347,7 @@ pub fn read_records(dir: &Path, spec: &RunSpec) -> Result<Records, EnsembleError
                 })
             }
         };
+        record.observables = record.observables.map(Observables::with_derived);
         check_record(spec, &record).map_err(|reason| EnsembleError::Foreign {
             path: shown.clone(),
             line: line_no,
@@ -367,7 +408,7 @@ fn check_record(spec: &RunSpec, r: &ImpactRecord) -> Result<(), String> {
 }
 
 /// Header of `results.csv`.
-pub const RESULTS_HEADER: [&str; 41] = [
+pub const RESULTS_HEADER: [&str; 43] = [
     "psi1",
     "disk",
     "seed",
@@ -407,6 +448,8 @@ pub const RESULTS_HEADER: [&str; 41] = [
     "tan_alpha_chord",
     "tan_alpha_fit",
     "fit_points",
+    "slip",
+    "slip_ratio",
     "failure_step",
     "failure_message",
 ];
@@ -477,6 +520,8 @@ pub fn results_table(records: &[ImpactRecord]) -> Vec<u8> {
                     opt(o.tan_alpha_chord),
                     opt(o.tan_alpha_fit),
                     o.fit_points.map_or(String::new(), |n| n.to_string()),
+                    opt(o.slip),
+                    opt(o.slip_ratio),
                 ]);
             }
             None => row.extend((0..RESULTS_HEADER.len() - 6).map(|_| String::new())),

@@ -12,7 +12,9 @@
 //! [`load`] returns the rows and the per-disk samples (Ψ1, e, μ) that the fitter uses;
 //! `restitution summarize` prints the rows and writes `summary.csv` and `summary.json`.
 
-use crate::ensemble::records::{num, opt as num_opt, read_records, ImpactRecord, Observables};
+use crate::ensemble::records::{
+    num, opt as num_opt, read_records, ImpactRecord, Observables, GRIP_RATIO,
+};
 use crate::ensemble::spec::RunSpec;
 use crate::ensemble::EnsembleError;
 use crate::stats::Stat;
@@ -59,10 +61,17 @@ pub struct AngleSummary {
     pub tan_alpha_chord: Stat,
     pub tan_alpha_fit: Stat,
     pub xc_minus_xa: Stat,
+    /// The slip v_t + ωR at release (c) and its ratio to v_t(0) ([`Observables::slip`]).
+    pub slip: Stat,
+    pub slip_ratio: Stat,
+    /// Finished impacts whose slip ratio is below [`GRIP_RATIO`] (gripped: the contact stopped
+    /// sliding forward, reversal included) and below −[`GRIP_RATIO`] (reversed).
+    pub gripped: usize,
+    pub reversed: usize,
 }
 
 /// Names of the summarised observables, in column order.
-pub const OBSERVABLES: [&str; 9] = [
+pub const OBSERVABLES: [&str; 11] = [
     "e",
     "mu",
     "omega",
@@ -72,10 +81,12 @@ pub const OBSERVABLES: [&str; 9] = [
     "tan_alpha_chord",
     "tan_alpha_fit",
     "xc_minus_xa",
+    "slip",
+    "slip_ratio",
 ];
 
 impl AngleSummary {
-    fn stats(&self) -> [(&'static str, &Stat); 9] {
+    fn stats(&self) -> [(&'static str, &Stat); 11] {
         [
             ("e", &self.e),
             ("mu", &self.mu),
@@ -86,7 +97,16 @@ impl AngleSummary {
             ("tan_alpha_chord", &self.tan_alpha_chord),
             ("tan_alpha_fit", &self.tan_alpha_fit),
             ("xc_minus_xa", &self.xc_minus_xa),
+            ("slip", &self.slip),
+            ("slip_ratio", &self.slip_ratio),
         ]
+    }
+
+    /// The share of the impacts with a slip ratio that gripped (and that reversed), if any has
+    /// one (none at normal incidence).
+    pub fn grip_shares(&self) -> Option<(f64, f64)> {
+        let n = self.slip_ratio.n as f64;
+        (self.slip_ratio.n > 0).then(|| (self.gripped as f64 / n, self.reversed as f64 / n))
     }
 
     /// A flat JSON object: psi1, n_ok, n_failed, n_missing, then `<x>_mean`, `<x>_sd`,
@@ -108,6 +128,9 @@ impl AngleSummary {
             m.insert(format!("{name}_sem"), opt(s.checked_sem()));
             m.insert(format!("{name}_n"), s.n.into());
         }
+        let shares = self.grip_shares();
+        m.insert("grip_share".into(), opt(shares.map(|s| s.0)));
+        m.insert("reversed_share".into(), opt(shares.map(|s| s.1)));
         m.insert(
             "failures".into(),
             serde_json::to_value(&self.failures).expect("a map"),
@@ -209,6 +232,16 @@ pub fn summarize_records(spec: &RunSpec, records: &[ImpactRecord]) -> EnsembleSu
                 tan_alpha_chord: stat(|o| o.tan_alpha_chord.unwrap_or(f64::NAN)),
                 tan_alpha_fit: stat(|o| o.tan_alpha_fit.unwrap_or(f64::NAN)),
                 xc_minus_xa: stat(|o| o.xc_minus_xa.unwrap_or(f64::NAN)),
+                slip: stat(|o| o.slip.unwrap_or(f64::NAN)),
+                slip_ratio: stat(|o| o.slip_ratio.unwrap_or(f64::NAN)),
+                gripped: ok
+                    .iter()
+                    .filter(|(_, o)| o.slip_ratio.is_some_and(|r| r < GRIP_RATIO))
+                    .count(),
+                reversed: ok
+                    .iter()
+                    .filter(|(_, o)| o.slip_ratio.is_some_and(|r| r < -GRIP_RATIO))
+                    .count(),
             }
         })
         .collect();
@@ -243,6 +276,8 @@ pub fn summary_csv(rows: &[AngleSummary]) -> Vec<u8> {
             header.push(format!("{name}_{s}"));
         }
     }
+    header.push("grip_share".into());
+    header.push("reversed_share".into());
     header.push("failures".into());
     w.write_record(&header).expect("writing to memory");
     for r in rows {
@@ -261,6 +296,9 @@ pub fn summary_csv(rows: &[AngleSummary]) -> Vec<u8> {
                 s.n.to_string(),
             ]);
         }
+        let shares = r.grip_shares();
+        row.push(num_opt(shares.map(|s| s.0)));
+        row.push(num_opt(shares.map(|s| s.1)));
         let failures: Vec<String> = r.failures.iter().map(|(k, v)| format!("{k}:{v}")).collect();
         row.push(failures.join(";"));
         w.write_record(&row).expect("writing to memory");
@@ -353,7 +391,15 @@ pub fn summary_text(summary: &EnsembleSummary) -> String {
 /// `restitution summarize`: writes `summary.csv` and `summary.json` into the run directory `dir`
 /// and returns what to print (the JSON array with `json`, the table otherwise).
 pub fn summarize_dir(dir: &Path, json: bool) -> Result<String, EnsembleError> {
-    let summary = load(dir)?;
+    let spec = RunSpec::load(dir)?;
+    let records = read_records(dir, &spec)?;
+    let summary = summarize_records(&spec, &records.records);
+    // The per-pair table is derived from the records too: rewritten with the summaries, so a
+    // column added since the sweep ran (slip, slip_ratio) reaches it without rerunning anything.
+    crate::files::write_atomic(
+        &dir.join(crate::ensemble::RESULTS_FILE),
+        &crate::ensemble::records::results_table(&records.records),
+    )?;
     let rows_json = summary_json(&summary.rows);
     let pretty = serde_json::to_string_pretty(&rows_json).expect("serialisable") + "\n";
     crate::files::write_atomic(&dir.join(SUMMARY_CSV), &summary_csv(&summary.rows))?;

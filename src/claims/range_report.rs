@@ -1,0 +1,145 @@
+//! Past Ψ1 = 10 (issue 22, item 3), a report stage: does e have a maximum at all, and where?
+//! A sweep and its extension to Ψ1 = 11–14 run the same seeds with the same parameters, so they
+//! join into one sweep ([`crate::claims::evidence::read_joined`]) and e's peak is located over
+//! the whole range by C4's rule (the whole-disk interval, [`crate::claims::peaks::locate`]). The
+//! disks that slide off the paper's 8R wall, or stay on it, are counted per angle: the geometry
+//! is the paper's, and where most impacts fail the range it can test ends.
+
+use crate::claims::evidence::read_joined;
+use crate::claims::ledger::{claims, evidence_plan, find, LedgerError};
+use crate::claims::peaks::{locate, window, PeakFinding};
+use crate::ensemble::spec::RunSpec;
+use crate::ensemble::EnsembleError;
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The sweeps and their extensions past Ψ1 = 10: (name, sweep, extension).
+pub const EXTENSIONS: [(&str, &str, &str); 2] = [
+    ("main", "paper/results/main", "paper/results/main-past10"),
+    (
+        "s300-r0.01-segment-sum",
+        "paper/results/scan-refine/s300-r0.01-segment-sum",
+        "paper/results/scan-past10/s300-r0.01-segment-sum",
+    ),
+];
+
+/// One angle of the joined sweep.
+#[derive(Clone, Debug, Serialize)]
+pub struct RangeAngle {
+    pub psi1: f64,
+    pub n: usize,
+    pub n_failed: usize,
+    pub e_mean: f64,
+    pub e_se: f64,
+}
+
+/// A sweep joined with its extension.
+#[derive(Clone, Debug, Serialize)]
+pub struct Extended {
+    pub name: String,
+    pub dirs: [String; 2],
+    /// The angles from Ψ1 = 8 on.
+    pub tail: Vec<RangeAngle>,
+    /// e's peak over the whole range, by C4's rule.
+    pub peak: Option<PeakFinding>,
+    /// The last angle at which at least half the impacts finished.
+    pub testable_to: Option<f64>,
+}
+
+/// Errors of the section.
+#[derive(Debug, thiserror::Error)]
+pub enum RangeError {
+    #[error(transparent)]
+    Ensemble(#[from] EnsembleError),
+    #[error(transparent)]
+    Ledger(#[from] LedgerError),
+    #[error("{0} and its extension differ in more than their angles and disks")]
+    Mismatch(String),
+}
+
+/// The joined sweeps whose two directories both exist.
+pub fn extended() -> Result<Vec<Extended>, RangeError> {
+    let ledger = claims();
+    let c4 = find(&ledger, "C4")?;
+    let plan = evidence_plan();
+    let mut out = Vec::new();
+    for (name, base, ext) in EXTENSIONS {
+        let (a, b) = (Path::new(base), Path::new(ext));
+        if !(a.join("run.json").is_file() && b.join("run.json").is_file()) {
+            continue;
+        }
+        let (sa, sb) = (RunSpec::load(a)?, RunSpec::load(b)?);
+        if sa.params != sb.params || sa.seed_base != sb.seed_base {
+            return Err(RangeError::Mismatch(base.into()));
+        }
+        let joined = read_joined(&[a, b])?;
+        let testable_to = joined
+            .rows
+            .iter()
+            .filter(|r| r.n >= 2 && 2 * r.n >= r.n + r.n_failed)
+            .map(|r| r.psi1)
+            .fold(None, |m: Option<f64>, p| Some(m.map_or(p, |m| m.max(p))));
+        let peak = locate(&joined.with_min_impacts(2).e, &plan, window(c4)?);
+        out.push(Extended {
+            name: name.into(),
+            dirs: [base.into(), ext.into()],
+            tail: joined
+                .rows
+                .iter()
+                .filter(|r| r.psi1 >= 8.0)
+                .map(|r| RangeAngle {
+                    psi1: r.psi1,
+                    n: r.n,
+                    n_failed: r.n_failed,
+                    e_mean: r.e_mean,
+                    e_se: r.e_sem(),
+                })
+                .collect(),
+            peak,
+            testable_to,
+        });
+    }
+    Ok(out)
+}
+
+/// The section of REPRODUCTION.md.
+pub fn markdown(ext: &[Extended]) -> String {
+    if ext.is_empty() {
+        return String::new();
+    }
+    let level = evidence_plan().level;
+    let mut s = String::from(
+        "## Past Ψ1 = 10: does e have a maximum?\n\nEach sweep joined with its extension to \
+         Ψ1 = 11–14 (the same seeds and parameters, on the paper's 8R wall), and e's peak located \
+         over the whole range by C4's rule. Failed: impacts that slid off the wall, stayed on it \
+         (captured) or broke the energy bound.\n\n",
+    );
+    for x in ext {
+        let _ = writeln!(
+            s,
+            "**`{}`** (`{}` + `{}`): {}; at least half the impacts finish up to Ψ1 = {}.\n",
+            x.name,
+            x.dirs[0],
+            x.dirs[1],
+            x.peak
+                .as_ref()
+                .map_or("no peak located".into(), |p| format!(
+                    "e peaks at {}",
+                    p.text(level)
+                )),
+            x.testable_to.map_or("–".into(), |t| t.to_string())
+        );
+        let _ = writeln!(s, "| Ψ1 | finished | failed | e (mean ± SE) |\n|---|---|---|---|");
+        for a in &x.tail {
+            let e = if a.n > 1 {
+                format!("{:.3} ± {:.3}", a.e_mean, a.e_se)
+            } else {
+                "–".into()
+            };
+            let _ = writeln!(s, "| {} | {} | {} | {e} |", a.psi1, a.n, a.n_failed);
+        }
+        s.push('\n');
+    }
+    s
+}
