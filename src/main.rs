@@ -82,17 +82,21 @@ enum Command {
         /// body, position, velocity and surface flag, a frame every --every steps and at the end.
         #[arg(long)]
         trajectory: Option<PathBuf>,
-        /// Steps between trajectory frames.
+        /// Steps between trajectory frames and between trace rows.
         #[arg(
             long,
             default_value_t = restitution::record::trajectory::DEFAULT_EVERY,
-            value_parser = clap::value_parser!(u64).range(1..),
-            requires = "trajectory"
+            value_parser = clap::value_parser!(u64).range(1..)
         )]
         every: u64,
         /// Animate the collision into this GIF file: springs coloured by strain, near the contact.
         #[arg(long)]
         movie: Option<PathBuf>,
+        /// Write the contact's time series into this CSV file, a row every --every steps:
+        /// time, f_t, f_n (total contact force on the disk, m c²/R), slip (v_t + ωR, c) and
+        /// contact_points.
+        #[arg(long)]
+        trace: Option<PathBuf>,
     },
     /// Run every (Ψ1, disk) pair of a sweep in parallel; resumes an interrupted run.
     Sweep(cli::ensemble::SweepArgs),
@@ -107,6 +111,28 @@ enum Command {
     Fit(FitArgs),
     /// Run a grid of sweeps over model parameters (paper/scan.toml): the sensitivity scan.
     Scan(cli::scan::ScanArgs),
+    /// ν and E under each stretching protocol at five aspect ratios, on the full validation's
+    /// lattices (paper/elastic-protocols.csv).
+    ElasticProtocols {
+        /// The CSV file to write.
+        #[arg(long, default_value = "paper/elastic-protocols.csv")]
+        out: PathBuf,
+        /// The full validation whose k_a converts E into m c²/R² (default reading).
+        #[arg(long, default_value = "paper/validation.json")]
+        validation: PathBuf,
+    },
+    /// Draw F_t/F_n and the slip against time from trace files of `impact --trace`.
+    TraceFigure {
+        /// Each curve as LABEL=FILE.csv (a trace of `restitution impact … --trace`).
+        #[arg(required = true)]
+        traces: Vec<String>,
+        /// Base path of the figure: BASE.svg and BASE.png are written.
+        #[arg(long)]
+        out: PathBuf,
+        /// The figure's title.
+        #[arg(long, default_value = "contact force ratio")]
+        title: String,
+    },
     /// Judge every cell of a scan and write SENSITIVITY.md, sensitivity.json and the figures.
     Sensitivity(cli::scan::SensitivityArgs),
     /// Run the validation suite (elastic constants, energy conservation and integrator order, the
@@ -308,6 +334,50 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Command::ExportLammps(args) => cli::bench::run_export_lammps(args),
         Command::Bench(args) => cli::bench::run_bench(args),
         Command::Fit(args) => run_fit(args),
+        Command::ElasticProtocols { out, validation } => {
+            let v = restitution::claims::reproduce::read_validation(&validation)
+                .map_err(|e| Failure::Input(e.to_string()))?;
+            let params = restitution::model::params::ModelParams::default();
+            let rows = restitution::validation::protocols::protocol_table(&params, &v, params.reading)
+                .map_err(|e| Failure::Run(e.to_string()))?;
+            restitution::files::write_atomic(&out, &restitution::validation::protocols::csv(&rows))
+                .map_err(|e| Failure::Run(e.to_string()))?;
+            for r in &rows {
+                println!(
+                    "{:<14} aspect {:<5} ν = {:.4} ± {:.4}   E = {:.0} ± {:.0} m c²/R² (n = {})",
+                    r.protocol.to_string(),
+                    r.aspect,
+                    r.nu_mean,
+                    r.nu_sd,
+                    r.e_mean,
+                    r.e_sd,
+                    r.n
+                );
+            }
+            eprintln!("wrote {}", out.display());
+            Ok(())
+        }
+        Command::TraceFigure { traces, out, title } => {
+            let mut curves = Vec::new();
+            for t in &traces {
+                let Some((label, file)) = t.split_once('=') else {
+                    return Err(Failure::Input(format!(
+                        "{t}: give each trace as LABEL=FILE.csv"
+                    )));
+                };
+                let rows = plot::trace::read_trace(std::path::Path::new(file))
+                    .map_err(|e| Failure::Input(e.to_string()))?;
+                curves.push(plot::trace::TraceCurve {
+                    label: label.to_string(),
+                    rows,
+                });
+            }
+            let files = plot::trace::fig_trace(&curves, &title, &out).map_err(plot_failure)?;
+            for f in files {
+                eprintln!("wrote {}", f.display());
+            }
+            Ok(())
+        }
         Command::Scan(args) => cli::scan::run(&args).map_err(|e| {
             if e.is_input() {
                 Failure::Input(e.to_string())
@@ -387,6 +457,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             trajectory,
             every,
             movie,
+            trace,
         } => {
             let params = model.params().map_err(Failure::Input)?;
             let options = RunOptions {
@@ -396,6 +467,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 trajectory,
                 every,
                 movie,
+                trace,
             };
             let (outcome, snapshot, recorded) =
                 run_recorded(&params, psi, seed, options, &recording).map_err(|e| {
@@ -469,6 +541,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 if let (Some(path), Some(frames)) = (path, frames) {
                     eprintln!("{frames} frames written to {}", path.display());
                 }
+            }
+            if let (Some(path), Some(rows)) = (&recording.trace, recorded.trace_rows) {
+                eprintln!("{rows} trace rows written to {}", path.display());
             }
             Ok(())
         }

@@ -126,6 +126,7 @@ fn a_recorded_trajectory_reads_back_as_the_run_bit_for_bit() {
         trajectory: Some(path.clone()),
         every,
         movie: None,
+        trace: None,
     };
     let (outcome, _, recorded) =
         run_recorded(&params, psi, seed, RunOptions::default(), &recording).unwrap();
@@ -256,4 +257,51 @@ fn an_unwritable_trajectory_says_the_write_failed() {
         "cannot write the trajectory /no/such/dir/t.xyz",
     );
     assert!(out.stdout.is_empty());
+}
+
+/// The trace of a recorded impact: a row every `every` steps, its forces integrate to the
+/// impulse the run measured (the change of the disk's momentum), its last slip is the record's
+/// v_t + ωR, and recording it leaves the run's bits alone.
+#[test]
+fn a_trace_integrates_to_the_impulse_and_ends_at_the_records_slip() {
+    let params = tiny();
+    let (psi, seed, every) = (1.0, 2, 50);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("trace.csv");
+    let recording = Recording {
+        trace: Some(path.clone()),
+        every,
+        ..Recording::default()
+    };
+    let (outcome, _, recorded) =
+        run_recorded(&params, psi, seed, RunOptions::default(), &recording).unwrap();
+    let (plain, _) = run_impact_with(&params, psi, seed, RunOptions::default()).unwrap();
+    assert!(same(&plain, &outcome), "the trace changed the run");
+    let mut reader = csv::Reader::from_path(&path).unwrap();
+    assert_eq!(
+        reader.headers().unwrap().iter().collect::<Vec<_>>(),
+        restitution::record::trace::TRACE_HEADER
+    );
+    let rows: Vec<Vec<f64>> = reader
+        .records()
+        .map(|r| r.unwrap().iter().map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(Some(rows.len()), recorded.trace_rows);
+    assert!(rows.len() > 10, "{} rows", rows.len());
+    // Σ f Δt over the rows = M (v_final − v_initial), along t and along n.
+    let (mut jt, mut jn) = (0.0, 0.0);
+    for w in rows.windows(2) {
+        let dt = w[1][0] - w[0][0];
+        jt += w[1][1] * dt;
+        jn += w[1][2] * dt;
+    }
+    let mass = params.disk_points as f64;
+    let (dvt, dvn) = (
+        outcome.v_final[0] - outcome.v_initial[0],
+        outcome.v_final[1] - outcome.v_initial[1],
+    );
+    assert!((jt - mass * dvt).abs() <= 1e-9 * (mass * dvt).abs().max(1.0), "{jt} vs {}", mass * dvt);
+    assert!((jn - mass * dvn).abs() <= 1e-9 * (mass * dvn).abs().max(1.0), "{jn} vs {}", mass * dvn);
+    let slip = rows.last().unwrap()[3];
+    assert!((slip - (outcome.v_final[0] + outcome.omega)).abs() < 1e-12, "{slip}");
 }

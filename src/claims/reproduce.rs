@@ -331,7 +331,18 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
     };
     // The validation report, headed by the same rulings as REPRODUCTION.md.
     if let Some(v) = inputs.validation.as_deref() {
-        validate::write_report(v, &opts.out, &validation_verdicts_md(&claims))
+        let mut head = validation_verdicts_md(&claims);
+        let protocols = Path::new(PROTOCOLS_CSV);
+        if opts.full && protocols.is_file() {
+            let rows = crate::validation::protocols::read_csv(protocols)
+                .map_err(ReproduceError::Validation)?;
+            head.push_str(&crate::validation::protocols::markdown(
+                &rows,
+                crate::validation::validate::PAPER_NU.0,
+                crate::validation::validate::PAPER_E.0,
+            ));
+        }
+        validate::write_report(v, &opts.out, &head)
             .map_err(|e| ReproduceError::Validation(e.to_string()))?;
     }
     let params = presets::preset(&main_name)
@@ -363,6 +374,9 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
     write_atomic(&opts.out.join("REPRODUCTION.md"), markdown(&rep).as_bytes())?;
     Ok(rep)
 }
+
+/// The table of `restitution elastic-protocols`, shown in VALIDATION.md when present.
+pub const PROTOCOLS_CSV: &str = "paper/elastic-protocols.csv";
 
 /// Where a full reproduction finds the last `validate --full`.
 pub const STORED_VALIDATION: &str = "paper/validation.json";

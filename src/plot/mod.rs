@@ -21,6 +21,7 @@
 pub mod scan;
 
 pub mod alpha;
+pub mod trace;
 
 use crate::ensemble::summary::{self, AngleSummary};
 use crate::ensemble::EnsembleError;

@@ -7,6 +7,7 @@
 //! run itself fails, what was recorded up to then is still written (a trajectory up to the
 //! failing step, a movie of the frames kept), and the run's error is returned.
 
+pub mod trace;
 pub mod trajectory;
 
 use crate::model::impact::{
@@ -16,6 +17,7 @@ use crate::model::integrator::Scheme;
 use crate::model::params::ModelParams;
 use crate::plot::movie::{Movie, MovieError};
 use std::path::PathBuf;
+use trace::{TraceError, TraceWriter};
 use trajectory::{TrajectoryError, TrajectoryWriter};
 
 /// What to record of one run.
@@ -27,6 +29,8 @@ pub struct Recording {
     pub every: u64,
     /// The GIF movie.
     pub movie: Option<PathBuf>,
+    /// The contact's time series (CSV), a row every `every` steps ([`trace`]).
+    pub trace: Option<PathBuf>,
 }
 
 /// What the recordings hold.
@@ -34,6 +38,7 @@ pub struct Recording {
 pub struct Recorded {
     pub trajectory_frames: Option<usize>,
     pub movie_frames: Option<usize>,
+    pub trace_rows: Option<usize>,
 }
 
 /// Why a recorded run failed.
@@ -45,6 +50,8 @@ pub enum RecordError {
     Trajectory(#[from] TrajectoryError),
     #[error(transparent)]
     Movie(#[from] MovieError),
+    #[error(transparent)]
+    Trace(#[from] TraceError),
 }
 
 impl RecordError {
@@ -85,9 +92,14 @@ pub fn run_recorded(
         .as_deref()
         .map(|path| Movie::create(path, psi1, seed))
         .transpose()?;
-    let mut observers = (trajectory, movie);
+    let trace = recording
+        .trace
+        .as_deref()
+        .map(|path| TraceWriter::create(path, recording.every))
+        .transpose()?;
+    let mut observers = ((trajectory, movie), trace);
     let run = run_impact_observed(params, psi1, seed, options, &mut observers);
-    let (trajectory, movie) = observers;
+    let ((trajectory, movie), trace) = observers;
     // A write error is why the run stopped, if it did: report it before the run's.
     let trajectory_frames = trajectory
         .map(|t| {
@@ -96,6 +108,7 @@ pub fn run_recorded(
         })
         .transpose()?;
     let movie_frames = movie.map(Movie::finish).transpose()?;
+    let trace_rows = trace.map(TraceWriter::finish).transpose()?;
     let (outcome, snapshot) = run?;
     Ok((
         outcome,
@@ -103,6 +116,7 @@ pub fn run_recorded(
         Recorded {
             trajectory_frames,
             movie_frames,
+            trace_rows,
         },
     ))
 }

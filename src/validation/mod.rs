@@ -10,5 +10,6 @@ pub mod conservation;
 pub mod elastic;
 pub mod markdown;
 pub mod network;
+pub mod protocols;
 pub mod referee;
 pub mod validate;
