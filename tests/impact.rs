@@ -172,3 +172,23 @@ fn the_hard_wall_variant_keeps_the_disk() {
     assert!((b.wall_springs.ka / b.disk_springs.ka - 10.0).abs() < 1e-12);
     assert!((a.wall_springs.ka / a.disk_springs.ka - 0.01).abs() < 1e-15);
 }
+
+/// The tilt of the wall's displacement under the contact (C17): recorded at maximum
+/// compression; on a smooth wall, whose surface at rest is flat, it is the tilt of the surface
+/// itself, and on the rough wall the two differ by the slope the roughness carries.
+#[test]
+fn the_displacement_tilt_is_the_surface_tilt_less_the_surfaces_own_slope() {
+    let smooth = ModelParams {
+        roughness: 0.0,
+        ..reduced(UnitsReading::WallSound, ContactForm::SegmentSum)
+    };
+    let m = run_impact(&smooth, 2.0, 1).unwrap().max_compression.unwrap();
+    let (c, d) = (m.tan_alpha_chord.unwrap(), m.tan_alpha_deform_chord.unwrap());
+    assert!((c - d).abs() < 1e-12, "smooth wall: surface {c}, displacement {d}");
+    let (f, g) = (m.tan_alpha_fit.unwrap(), m.tan_alpha_deform_fit.unwrap());
+    assert!((f - g).abs() < 1e-12, "smooth wall: surface fit {f}, displacement fit {g}");
+    let rough = reduced(UnitsReading::WallSound, ContactForm::SegmentSum);
+    let r = run_impact(&rough, 2.0, 1).unwrap().max_compression.unwrap();
+    let (c, d) = (r.tan_alpha_chord.unwrap(), r.tan_alpha_deform_chord.unwrap());
+    assert!(d.is_finite() && (c - d).abs() > 1e-6, "rough wall: surface {c}, displacement {d}");
+}

@@ -48,6 +48,27 @@ pub struct AngleStats {
     pub energy_error_max: f64,
 }
 
+impl AlphaRow {
+    /// The tilt C17 is judged on: the least-squares slope of the surface's displacement where
+    /// the run measured it, else that of the deformed (rough) surface itself.
+    pub fn tilt(&self) -> &Stat {
+        if self.tan_alpha_deform_fit.n > 0 {
+            &self.tan_alpha_deform_fit
+        } else {
+            &self.tan_alpha_fit
+        }
+    }
+
+    /// Which tilt [`AlphaRow::tilt`] is.
+    pub fn tilt_name(&self) -> &'static str {
+        if self.tan_alpha_deform_fit.n > 0 {
+            "the displacement's fit"
+        } else {
+            "the surface's fit"
+        }
+    }
+}
+
 impl AngleStats {
     pub fn e_sem(&self) -> f64 {
         self.e_sd / (self.n as f64).sqrt()
@@ -314,10 +335,16 @@ pub struct AlphaRow {
     pub tan_alpha_chord: Stat,
     pub tan_alpha_fit: Stat,
     pub xc_minus_xa: Stat,
+    /// The slopes of the surface's displacement under load (n = 0 in runs made before it was
+    /// measured): the rotation eq. (5) describes, without the rough surface's own slope.
+    #[serde(default)]
+    pub tan_alpha_deform_chord: Stat,
+    #[serde(default)]
+    pub tan_alpha_deform_fit: Stat,
     /// Eq. (5) as printed at the measured μ and |x_c − x_a|, lattice ν and paper ν.
     pub eq5_lattice: Option<f64>,
     pub eq5_paper: Option<f64>,
-    /// Eqs. (6)–(9) at the measured tan α_fit (and tan α_chord), e_α = e(Ψ1 = 0).
+    /// Eqs. (6)–(9) at the judged tilt ([`AlphaRow::tilt`]; and at tan α_chord), e_α = e(Ψ1 = 0).
     pub e_theory_fit: Option<f64>,
     pub e_theory_chord: Option<f64>,
     /// (e_theory_fit − e_α)/(e − e_α), where e − e_α clears `sign_se` standard errors.
@@ -348,7 +375,13 @@ pub fn alpha_rows(rows: &[AngleSummary], nu_lattice: f64, sign_se: f64) -> Vec<A
                 );
                 e.is_finite().then_some(e)
             };
-            let e_theory_fit = e_th(&r.tan_alpha_fit);
+            // The tilt C17 judges (the displacement's where measured, AlphaRow::tilt).
+            let judged = if r.tan_alpha_deform_fit.n > 0 {
+                &r.tan_alpha_deform_fit
+            } else {
+                &r.tan_alpha_fit
+            };
+            let e_theory_fit = e_th(judged);
             let explained = (|| {
                 let (ea, e, th) = (e_alpha?, r.e.checked_mean()?, e_theory_fit?);
                 let rise = e - ea;
@@ -361,6 +394,8 @@ pub fn alpha_rows(rows: &[AngleSummary], nu_lattice: f64, sign_se: f64) -> Vec<A
                 tan_alpha_chord: r.tan_alpha_chord,
                 tan_alpha_fit: r.tan_alpha_fit,
                 xc_minus_xa: r.xc_minus_xa,
+                tan_alpha_deform_chord: r.tan_alpha_deform_chord,
+                tan_alpha_deform_fit: r.tan_alpha_deform_fit,
                 eq5_lattice: eq5(nu_lattice),
                 eq5_paper: eq5(NU_PAPER),
                 e_theory_fit,

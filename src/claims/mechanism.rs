@@ -92,13 +92,13 @@ impl SignFinding {
 /// The oblique rows the rule judges: Ψ1 ≥ `psi1_min` with at least `min_n` fitted tilts.
 fn judged<'a>(rows: &'a [AlphaRow], rule: &C17Rule) -> Vec<&'a AlphaRow> {
     rows.iter()
-        .filter(|r| r.psi1 >= rule.psi1_min && r.tan_alpha_fit.n >= rule.min_n)
+        .filter(|r| r.psi1 >= rule.psi1_min && r.tilt().n >= rule.min_n)
         .collect()
 }
 
 /// +1 or −1 when the mean tan α_fit clears `sign_se` standard errors, 0 otherwise.
 fn significant_sign(r: &AlphaRow, rule: &C17Rule) -> i8 {
-    let s = &r.tan_alpha_fit;
+    let s = r.tilt();
     match s.checked_sem() {
         Some(se) if s.mean > rule.sign_se * se => 1,
         Some(se) if s.mean < -rule.sign_se * se => -1,
@@ -129,7 +129,7 @@ pub fn sign_finding(rows: &[AlphaRow], rule: &C17Rule) -> SignFinding {
 /// `sign_se` standard errors either way.
 fn magnitude_agrees(r: &AlphaRow, rule: &C17Rule) -> Option<bool> {
     let p = r.eq5_lattice?.abs();
-    let (m, se) = (r.tan_alpha_fit.mean.abs(), r.tan_alpha_fit.checked_sem()?);
+    let (m, se) = (r.tilt().mean.abs(), r.tilt().checked_sem()?);
     let f = rule.magnitude_factor;
     Some(m + rule.sign_se * se >= p / f && m - rule.sign_se * se <= p * f)
 }
@@ -152,7 +152,7 @@ fn result(c: &Claim, ours: String, verdict: Verdict, reason: String) -> ClaimRes
 /// there or the sign agrees but the magnitude does not, inconclusive otherwise (and for a run
 /// without the α columns).
 pub fn judge_c17(rows: &[AlphaRow], claim: &Claim, rule: &C17Rule) -> ClaimResult {
-    if rows.iter().all(|r| r.tan_alpha_fit.n == 0) {
+    if rows.iter().all(|r| r.tilt().n == 0) {
         return result(
             claim,
             "not measured".into(),
@@ -185,16 +185,17 @@ pub fn judge_c17(rows: &[AlphaRow], claim: &Claim, rule: &C17Rule) -> ClaimResul
     let too_small = j
         .iter()
         .filter(|r| {
-            let (Some(p), Some(se)) = (r.eq5_lattice, r.tan_alpha_fit.checked_sem()) else {
+            let (Some(p), Some(se)) = (r.eq5_lattice, r.tilt().checked_sem()) else {
                 return false;
             };
-            r.tan_alpha_fit.mean.abs() + rule.sign_se * se < p.abs() / rule.magnitude_factor
+            r.tilt().mean.abs() + rule.sign_se * se < p.abs() / rule.magnitude_factor
         })
         .count();
-    let mean_fit = j.iter().map(|r| r.tan_alpha_fit.mean).sum::<f64>() / j.len() as f64;
+    let mean_fit = j.iter().map(|r| r.tilt().mean).sum::<f64>() / j.len() as f64;
+    let which = j[0].tilt_name();
     let mean_eq5 = j.iter().filter_map(|r| r.eq5_lattice).sum::<f64>() / j.len() as f64;
     let ours = format!(
-        "tan α_fit averages {mean_fit:+.3} over Ψ1 ≥ {} (eq. (5), lattice ν: {mean_eq5:+.3}); \
+        "tan α ({which}) averages {mean_fit:+.3} over Ψ1 ≥ {} (eq. (5), lattice ν: {mean_eq5:+.3}); \
          printed sign at {same}, opposite at {opposite} of {} angles",
         rule.psi1_min,
         j.len()

@@ -125,7 +125,7 @@ pub fn evaluate(
         rows,
     };
     let mut files = Vec::new();
-    if m.rows.iter().any(|r| r.tan_alpha_fit.n > 0) {
+    if m.rows.iter().any(|r| r.tilt().n > 0) {
         let about = format!(
             "{}+{} points, {} disks/angle",
             s.spec.params.disk_points, s.spec.params.wall_points, s.spec.disks
@@ -161,7 +161,10 @@ pub fn markdown(m: &Mechanism, c17: &ClaimResult) -> String {
         "## C17: the tilt of the wall under the contact (eq. 5), measured\n\n\
          Run directory: `{}`. At maximum compression, tan α along the motion from the deformed \
          wall surface over the contact [x_a, x_b]: the chord between the interpolated heights and \
-         the least-squares slope of the surface points (mean ± SE over disks). Eq. (5) as printed \
+         the least-squares slope of the surface points (mean ± SE over disks), and the same two \
+         slopes of the surface's displacement y − y₀ from its rest heights (the rotation under \
+         load, without the rough surface's own slope; C17 is judged on the displacement's fit \
+         where the run measured it, on the surface's fit otherwise). Eq. (5) as printed \
          (A the trailing end, tan α ≤ 0) at the measured mean μ and |x_c − x_a|, for the \
          lattice's ν = {:.3} ({}) and the paper's ν = {}. e_th: eqs. (6)–(9) at the measured \
          tan α_fit and μ with e_α = e(Ψ1 = 0) = {}; share = (e_th − e_α)/(e − e_α), shown where \
@@ -175,19 +178,21 @@ pub fn markdown(m: &Mechanism, c17: &ClaimResult) -> String {
     );
     let _ = writeln!(
         s,
-        "| Ψ1 | n | μ | x_c − x_a (R) | tan α chord | tan α fit | eq. (5), lattice ν | eq. (5), ν = 0.075 | e | e_th(α_fit) | share of e − e_α |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|"
+        "| Ψ1 | n | μ | x_c − x_a (R) | tan α chord | tan α fit | displacement chord | displacement fit | eq. (5), lattice ν | eq. (5), ν = 0.075 | e | e_th(judged α) | share of e − e_α |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for r in &m.rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             r.psi1,
-            r.tan_alpha_fit.n,
+            r.tilt().n,
             o(r.mu.checked_mean(), 3),
             pm(&r.xc_minus_xa, 3),
             pm(&r.tan_alpha_chord, 3),
             pm(&r.tan_alpha_fit, 3),
+            pm(&r.tan_alpha_deform_chord, 3),
+            pm(&r.tan_alpha_deform_fit, 3),
             r.eq5_lattice.map_or("–".into(), |v| format!("{v:+.3}")),
             r.eq5_paper.map_or("–".into(), |v| format!("{v:+.3}")),
             pm(&r.e, 3),

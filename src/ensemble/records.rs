@@ -115,6 +115,13 @@ pub struct Observables {
     /// Wall surface points in [x_a, x_b] behind `tan_alpha_fit`.
     #[serde(default)]
     pub fit_points: Option<usize>,
+    /// tan α of the wall surface's displacement y − y₀ over [x_a, x_b] at maximum compression:
+    /// chord and least-squares slope ([`crate::model::impact::MaxCompression`]); absent in
+    /// records written before it was measured.
+    #[serde(default)]
+    pub tan_alpha_deform_chord: Option<f64>,
+    #[serde(default)]
+    pub tan_alpha_deform_fit: Option<f64>,
     /// The slip of the contact point at release, v_t + ωR (c; R = 1): the final velocity along t
     /// plus the spin, positive while the disk's bottom still slides forward along the motion
     /// (MODEL.md §9.2). Derived from `vt_final` and `omega`; records written before it was stored
@@ -193,6 +200,8 @@ impl From<&ImpactOutcome> for Observables {
             tan_alpha_chord: mc.and_then(|m| m.tan_alpha_chord).filter(|v| v.is_finite()),
             tan_alpha_fit: mc.and_then(|m| m.tan_alpha_fit).filter(|v| v.is_finite()),
             fit_points: mc.map(|m| m.fit_points),
+            tan_alpha_deform_chord: mc.and_then(|m| m.tan_alpha_deform_chord).filter(|v| v.is_finite()),
+            tan_alpha_deform_fit: mc.and_then(|m| m.tan_alpha_deform_fit).filter(|v| v.is_finite()),
             slip: None,
             slip_ratio: None,
         }
@@ -408,7 +417,7 @@ fn check_record(spec: &RunSpec, r: &ImpactRecord) -> Result<(), String> {
 }
 
 /// Header of `results.csv`.
-pub const RESULTS_HEADER: [&str; 43] = [
+pub const RESULTS_HEADER: [&str; 45] = [
     "psi1",
     "disk",
     "seed",
@@ -448,6 +457,8 @@ pub const RESULTS_HEADER: [&str; 43] = [
     "tan_alpha_chord",
     "tan_alpha_fit",
     "fit_points",
+    "tan_alpha_deform_chord",
+    "tan_alpha_deform_fit",
     "slip",
     "slip_ratio",
     "failure_step",
@@ -520,6 +531,8 @@ pub fn results_table(records: &[ImpactRecord]) -> Vec<u8> {
                     opt(o.tan_alpha_chord),
                     opt(o.tan_alpha_fit),
                     o.fit_points.map_or(String::new(), |n| n.to_string()),
+                    opt(o.tan_alpha_deform_chord),
+                    opt(o.tan_alpha_deform_fit),
                     opt(o.slip),
                     opt(o.slip_ratio),
                 ]);

@@ -61,6 +61,10 @@ pub struct AngleSummary {
     pub tan_alpha_chord: Stat,
     pub tan_alpha_fit: Stat,
     pub xc_minus_xa: Stat,
+    /// tan α of the surface's displacement under load (chord, fit); n = 0 for records made
+    /// before it was measured.
+    pub tan_alpha_deform_chord: Stat,
+    pub tan_alpha_deform_fit: Stat,
     /// The slip v_t + ωR at release (c) and its ratio to v_t(0) ([`Observables::slip`]).
     pub slip: Stat,
     pub slip_ratio: Stat,
@@ -71,7 +75,7 @@ pub struct AngleSummary {
 }
 
 /// Names of the summarised observables, in column order.
-pub const OBSERVABLES: [&str; 11] = [
+pub const OBSERVABLES: [&str; 13] = [
     "e",
     "mu",
     "omega",
@@ -81,12 +85,14 @@ pub const OBSERVABLES: [&str; 11] = [
     "tan_alpha_chord",
     "tan_alpha_fit",
     "xc_minus_xa",
+    "tan_alpha_deform_chord",
+    "tan_alpha_deform_fit",
     "slip",
     "slip_ratio",
 ];
 
 impl AngleSummary {
-    fn stats(&self) -> [(&'static str, &Stat); 11] {
+    fn stats(&self) -> [(&'static str, &Stat); 13] {
         [
             ("e", &self.e),
             ("mu", &self.mu),
@@ -97,6 +103,8 @@ impl AngleSummary {
             ("tan_alpha_chord", &self.tan_alpha_chord),
             ("tan_alpha_fit", &self.tan_alpha_fit),
             ("xc_minus_xa", &self.xc_minus_xa),
+            ("tan_alpha_deform_chord", &self.tan_alpha_deform_chord),
+            ("tan_alpha_deform_fit", &self.tan_alpha_deform_fit),
             ("slip", &self.slip),
             ("slip_ratio", &self.slip_ratio),
         ]
@@ -232,6 +240,8 @@ pub fn summarize_records(spec: &RunSpec, records: &[ImpactRecord]) -> EnsembleSu
                 tan_alpha_chord: stat(|o| o.tan_alpha_chord.unwrap_or(f64::NAN)),
                 tan_alpha_fit: stat(|o| o.tan_alpha_fit.unwrap_or(f64::NAN)),
                 xc_minus_xa: stat(|o| o.xc_minus_xa.unwrap_or(f64::NAN)),
+                tan_alpha_deform_chord: stat(|o| o.tan_alpha_deform_chord.unwrap_or(f64::NAN)),
+                tan_alpha_deform_fit: stat(|o| o.tan_alpha_deform_fit.unwrap_or(f64::NAN)),
                 slip: stat(|o| o.slip.unwrap_or(f64::NAN)),
                 slip_ratio: stat(|o| o.slip_ratio.unwrap_or(f64::NAN)),
                 gripped: ok

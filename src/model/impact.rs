@@ -129,6 +129,11 @@ pub struct MaxCompression {
     pub tan_alpha_fit: Option<f64>,
     /// Wall surface points in [x_a, x_b] that entered the fit.
     pub fit_points: usize,
+    /// The same two slopes of the surface's displacement y − y₀ from its rest heights: the
+    /// rotation of the surface under load, which eq. (5) describes, without the slope of the
+    /// rough surface itself (claim C17).
+    pub tan_alpha_deform_chord: Option<f64>,
+    pub tan_alpha_deform_fit: Option<f64>,
 }
 
 /// Everything measured in one impact.
@@ -315,6 +320,14 @@ fn run_prepared<O: Observer + ?Sized>(
     let cutoff = sys.contact.cutoff;
     let half_width = params.wall_width / 2.0;
     let initial = sys.disk_motion();
+    // The wall's surface at rest (the lattice starts undeformed), for the tilt of its
+    // displacement at maximum compression.
+    let surface_rest_y: Vec<f64> = sys
+        .contact
+        .wall_surface
+        .iter()
+        .map(|&k| sys.y[k as usize])
+        .collect();
     let e0 = sys.energy().total();
     let mut energy_error: f64 = 0.0;
     let mut end_margin = half_width - initial.x.abs();
@@ -349,7 +362,7 @@ fn run_prepared<O: Observer + ?Sized>(
         if first_contact.is_some() && max_compression.is_none() {
             let vy = sys.vy[..sys.n_disk].iter().sum::<f64>() / nd;
             if vy >= 0.0 {
-                max_compression = Some(compression_state(&mut sys, time, initial.vx));
+                max_compression = Some(compression_state(&mut sys, time, initial.vx, &surface_rest_y));
                 if options.keep_snapshot {
                     snapshot = Some(Snapshot {
                         x: sys.x.clone(),
@@ -425,7 +438,7 @@ fn run_prepared<O: Observer + ?Sized>(
     }
 }
 
-fn compression_state(sys: &mut System, time: f64, vt: f64) -> MaxCompression {
+fn compression_state(sys: &mut System, time: f64, vt: f64, surface_rest_y: &[f64]) -> MaxCompression {
     let points = sys.contact.points_within_cutoff(&sys.x, &sys.y);
     let xs: Vec<f64> = points.iter().map(|&k| sys.x[k as usize]).collect();
     let lowest = points
@@ -442,6 +455,10 @@ fn compression_state(sys: &mut System, time: f64, vt: f64) -> MaxCompression {
         .map(|&k| (sys.x[k as usize], sys.y[k as usize]))
         .unzip();
     let tilt = surface_tilt(&wx, &wy, x_a, x_b, vt);
+    // The same slopes of the surface's displacement y − y₀ under load: the rotation of the
+    // surface that eq. (5) describes, without the rough surface's own slope.
+    let dy: Vec<f64> = wy.iter().zip(surface_rest_y).map(|(y, y0)| y - y0).collect();
+    let deform = surface_tilt(&wx, &dy, x_a, x_b, vt);
     MaxCompression {
         time,
         x_a,
@@ -453,6 +470,8 @@ fn compression_state(sys: &mut System, time: f64, vt: f64) -> MaxCompression {
         tan_alpha_chord: tilt.map(|t| t.chord),
         tan_alpha_fit: tilt.and_then(|t| t.fit),
         fit_points: tilt.map_or(0, |t| t.fit_points),
+        tan_alpha_deform_chord: deform.map(|t| t.chord),
+        tan_alpha_deform_fit: deform.and_then(|t| t.fit),
     }
 }
 
