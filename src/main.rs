@@ -299,19 +299,28 @@ fn run_fit(args: FitArgs) -> Result<(), Failure> {
             "fit of {} angles (|v(0)| = {speed} c, ν = {})",
             fitted.points, args.nu
         );
+        // The errors shown are the refit's own (whole-disk bootstrap, or the Jacobian scaled by
+        // √χ²_red with too few disks), as fit.json's top-level estimates carry them.
         println!(
             "  eq. (11):  η0ρR = {:.4} ± {:.4}   β = {:.4} ± {:.4}   χ²_red = {:.3}   ({}, {})",
-            m.eta0_rho_r.value,
-            m.eta0_rho_r.stderr,
-            m.beta.value,
-            m.beta.stderr,
+            fitted.eta0_rho_r.value,
+            fitted.eta0_rho_r.stderr,
+            fitted.beta.value,
+            fitted.beta.stderr,
             m.chi2_reduced,
             m.solver,
             m.termination
         );
         println!(
             "  eqs. (4)-(9), derived sign:  e_α = {:.4} ± {:.4}   χ²_red = {:.3}",
-            e.e_alpha.value, e.e_alpha.stderr, e.chi2_reduced
+            fitted.e_alpha.value, fitted.e_alpha.stderr, e.chi2_reduced
+        );
+        println!(
+            "  standard errors: {}",
+            match fitted.stderr_source {
+                refit::StderrSource::WholeDiskBootstrap => "refits of whole-disk resamples",
+                refit::StderrSource::ScaledJacobian => "the Jacobian × √χ²_red (too few disks to resample)",
+            }
         );
         if let Some(p) = &fitted.e_fit_as_printed {
             println!(

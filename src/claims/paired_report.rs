@@ -9,7 +9,7 @@
 //! errors from the unscaled Jacobian. It is recomputed here, never read from an old report.
 
 use crate::claims::evidence::{ClaimInputs, Sweep};
-use crate::claims::ledger::{ClaimResult, Verdict};
+use crate::claims::ledger::{Claim, ClaimResult, LedgerError, Verdict};
 use crate::claims::ledger::{claims as ledger_claims, find};
 use crate::claims::peaks::{independent_tied_set, independent_verdict, window, PeakOf};
 use crate::stats::paired::{line_fit, SAME_ANGLE};
@@ -48,21 +48,30 @@ fn span(tied: &[f64]) -> String {
     }
 }
 
+/// The number `field` of claim `id`'s rule; a missing one is the ledger's error.
+fn number(ledger: &[Claim], id: &str, field: &str) -> Result<f64, LedgerError> {
+    let c = find(ledger, id)?;
+    c.numbers
+        .get(field)
+        .and_then(|v| v.as_float())
+        .ok_or_else(|| c.bad_numbers(format!("{field} is missing or not a number")))
+}
+
 /// Both rules on the inputs; `claims` the paired verdicts, `main_fit`/`small_fit` the refits.
 pub fn compare(
     x: &ClaimInputs,
     claims: &[ClaimResult],
     main_fit: Option<&Refit>,
     small_fit: Option<&Refit>,
-) -> PairedComparison {
+) -> Result<PairedComparison, LedgerError> {
+    let ledger = ledger_claims();
     let mut out = Vec::new();
     if let Some(main) = x.main.as_ref().map(|s| s.with_min_impacts(2)) {
-        let ledger = ledger_claims();
         for (id, of) in [("C4", PeakOf::E), ("C5", PeakOf::Mu)] {
-            let (Some(now), Ok(Some((old, tied)))) = (
-                verdict_of(claims, id),
-                find(&ledger, id).and_then(window).map(|w| independent_verdict(&main, of, w)),
-            ) else {
+            let w = window(find(&ledger, id)?)?;
+            let (Some(now), Some((old, tied))) =
+                (verdict_of(claims, id), independent_verdict(&main, of, w))
+            else {
                 continue;
             };
             out.push(Compared {
@@ -151,9 +160,7 @@ pub fn compare(
         verdict_of(claims, "C12"),
         claims.iter().find(|c| c.id == "C12"),
     ) {
-        let ratio_max = find(&ledger_claims(), "C12")
-            .ok()
-            .and_then(|c| c.numbers.get("ratio_max").and_then(|v| v.as_float()));
+        let ratio_max = number(&ledger, "C12", "ratio_max")?;
         let worst = smooth
             .rows
             .iter()
@@ -163,7 +170,8 @@ pub fn compare(
                 Some((s.psi1, s.omega_abs_mean / m.omega_abs_mean))
             })
             .max_by(|a, b| a.1.total_cmp(&b.1));
-        if let (Some((psi, r)), Some(k)) = (worst, ratio_max) {
+        if let Some((psi, r)) = worst {
+            let k = ratio_max;
             let old = Verdict::holds(r < k);
             out.push(Compared {
                 id: "C12".into(),
@@ -177,12 +185,8 @@ pub fn compare(
             });
         }
     }
-    let agreement_se = find(&ledger_claims(), "C11")
-        .ok()
-        .and_then(|c| c.numbers.get("agreement_se").and_then(|v| v.as_float()));
-    if let (Some(m), Some(s), Some(now), Some(k)) =
-        (main_fit, small_fit, verdict_of(claims, "C11"), agreement_se)
-    {
+    let k = number(&ledger, "C11", "agreement_se")?;
+    if let (Some(m), Some(s), Some(now)) = (main_fit, small_fit, verdict_of(claims, "C11")) {
         let jac = |f: &Refit| [f.mu_fit.eta0_rho_r.stderr, f.mu_fit.beta.stderr];
         let (jm, js) = (jac(m), jac(s));
         let z = |a: f64, b: f64, sa: f64, sb: f64| (a - b).abs() / (sa * sa + sb * sb).sqrt();
@@ -211,7 +215,7 @@ pub fn compare(
             ),
         });
     }
-    PairedComparison { claims: out }
+    Ok(PairedComparison { claims: out })
 }
 
 /// The section of REPRODUCTION.md, with `scans` the scan folders' changed cell verdicts (one

@@ -307,7 +307,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         ..inputs
     };
     let claims = judge(&inputs)?;
-    let paired = paired_report::compare(&inputs, &claims, fit.as_ref(), small_fit.as_ref());
+    let paired = paired_report::compare(&inputs, &claims, fit.as_ref(), small_fit.as_ref())?;
     let mut transitions = Vec::new();
     let small_angle = PathBuf::from(SMALL_ANGLE_DIR);
     for dir in [main_dir.clone(), small_angle] {
