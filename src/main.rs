@@ -395,6 +395,13 @@ fn run(cli: Cli) -> Result<(), Failure> {
             }
         }),
         Command::Sensitivity(args) => {
+            // A scan folder that is not there is the user's input: one sentence, exit 2.
+            if !args.scan_dir.is_dir() {
+                return Err(Failure::Input(format!(
+                    "the scan folder {} does not exist; run `restitution scan` first or give --scan-dir",
+                    args.scan_dir.display()
+                )));
+            }
             let validation = if args.validation.is_file() {
                 Some(
                     restitution::claims::reproduce::read_validation(&args.validation)

@@ -38,6 +38,16 @@ fn bad_input_gets_one_sentence_and_exit_status_2() {
         "cannot read config",
     );
     assert_refused(&["impact", "--frobnicate"], "unexpected argument");
+    // A bench of no steps has no time a step; a scan folder that is not there says so.
+    assert_refused(&["bench", "--steps", "0"], "steps");
+    assert_refused(
+        &["sensitivity", "--scan-dir", "/no/such/scan"],
+        "does not exist",
+    );
+    assert_refused(
+        &["trace-figure", "no-equals-sign.csv", "--out", "/tmp/x"],
+        "LABEL=FILE",
+    );
     let dir = tempfile::tempdir().unwrap();
     let cases = [
         ("disk_points = 3", "disk_points"),

@@ -24,8 +24,8 @@ pub struct ExportLammpsArgs {
 /// Arguments of `restitution bench`.
 #[derive(clap::Args)]
 pub struct BenchArgs {
-    /// Steps to time (and as many bare force evaluations).
-    #[arg(long)]
+    /// Steps to time (and as many bare force evaluations), at least 1.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub steps: u64,
     /// Realisation seed, as for export-lammps.
     #[arg(long, default_value_t = 1)]

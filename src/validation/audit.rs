@@ -403,9 +403,15 @@ pub fn run_audit(spec: &AuditSpec, progress: bool) -> Result<AuditResult, Elasti
                     }
                 }
                 if progress {
+                    let show = |v: Option<f64>, d: usize| v.map_or("–".to_string(), |v| format!("{v:.d$}"));
                     eprintln!(
-                        "audit {} Ψ1={psi} seed {seed}: {} e={:?} μ={:?} τc={:?} ({:.1} s)",
-                        row.variant, row.status, row.e, row.mu, row.tau_c, row.wall_seconds
+                        "audit {} Ψ1={psi} seed {seed}: {} e={} μ={} τc={} ({:.1} s)",
+                        row.variant,
+                        row.status,
+                        show(row.e, 4),
+                        show(row.mu, 4),
+                        show(row.tau_c, 2),
+                        row.wall_seconds
                     );
                 }
                 rows.push(row);
