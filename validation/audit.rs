@@ -11,7 +11,8 @@ use restitution::validation::audit::{
     pulse_sound_speed, run_audit, sound_speed, tau_c_formula, AuditSpec, Variant,
 };
 use restitution::validation::elastic::Specimen;
-use restitution::validation::validate::{json_summary, run_validation, write_report, Plan};
+use restitution::validation::markdown::write_report;
+use restitution::validation::validate::{json_summary, run_validation, Plan};
 
 /// The pulse front is timed at half height between two stations; lattice dispersion and the
 /// finite band shift it by a few percent.

@@ -342,7 +342,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
                 crate::validation::validate::PAPER_E.0,
             ));
         }
-        validate::write_report(v, &opts.out, &head)
+        crate::validation::markdown::write_report(v, &opts.out, &head)
             .map_err(|e| ReproduceError::Validation(e.to_string()))?;
     }
     let params = presets::preset(&main_name)

@@ -6,8 +6,9 @@ use restitution::claims::evidence::ClaimInputs;
 use restitution::claims::ledger::LedgerError;
 use restitution::claims::report::validation_verdicts_md;
 use restitution::claims::suite::VALIDATION_CLAIMS;
+use restitution::validation::markdown::write_report;
 use restitution::validation::validate::{
-    case_label, headline, json_summary, rerun_referee, run_validation, write_report, Plan,
+    case_label, headline, json_summary, rerun_referee, run_validation, Plan,
     ValidateError,
 };
 use std::path::PathBuf;

@@ -23,13 +23,10 @@ use crate::model::lattice::{self, Body, LatticeError};
 use crate::model::params::ModelParams;
 use crate::stats::Stat;
 use crate::validation::network::{
+    NetworkError,
     affine_fit, solve_constrained, stiffness_matrix, AffineFit, SparseMatrix,
 };
 use serde::{Deserialize, Serialize};
-
-/// Relative residual ‖f - K u‖/‖f‖ at which the linear conjugate-gradient solve stops: well
-/// below the 10⁻⁴ level at which E and ν are reported.
-pub const CG_TOLERANCE: f64 = 1e-10;
 
 /// Gradient norm, relative to the norm of the applied load, at which the nonlinear relaxation
 /// stops: enough for strains good to ~10⁻⁷ relative.
@@ -56,12 +53,10 @@ const EDGE_TOLERANCE: f64 = 1e-9;
 pub enum ElasticError {
     #[error(transparent)]
     Lattice(#[from] LatticeError),
-    #[error("conjugate gradients did not converge: relative residual {residual:.2e} after {iterations} iterations")]
-    NotConverged { iterations: usize, residual: f64 },
+    #[error(transparent)]
+    Network(#[from] NetworkError),
     #[error("nonlinear relaxation did not converge: relative gradient {gradient:.2e} after {iterations} iterations")]
     RelaxNotConverged { iterations: usize, gradient: f64 },
-    #[error("the affine fit has too few interior points ({0})")]
-    TooFewFitPoints(usize),
     #[error("the specimen has no points on its {0} edge")]
     NoEdge(&'static str),
 }

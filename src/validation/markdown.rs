@@ -5,7 +5,9 @@
 
 use crate::stats::Stat;
 use crate::validation::conservation::ImpactEnergy;
-use crate::validation::validate::{case_label, ValidationReport, PAPER_E, PAPER_NU};
+use crate::files::write_atomic;
+use crate::validation::validate::{case_label, ValidateError, ValidationReport, PAPER_E, PAPER_NU};
+use std::path::Path;
 use std::fmt::Write as _;
 
 fn contact_span(i: &ImpactEnergy) -> String {
@@ -378,4 +380,26 @@ default of `ModelParams` is not changed by the report.",
         crate::validation::audit::MU_RANGE.0,
         crate::validation::audit::MU_RANGE.1
     );
+}
+
+/// Writes `validation.json` and `VALIDATION.md` under `dir` (created if missing), each
+/// atomically; `verdicts_md` is the verdict section, the claims judge's rulings
+/// (`crate::claims::suite::validation_verdicts_md`).
+pub fn write_report(
+    r: &ValidationReport,
+    dir: &Path,
+    verdicts_md: &str,
+) -> Result<(), ValidateError> {
+    let json = serde_json::to_string_pretty(r).expect("the report serialises");
+    let json_path = dir.join("validation.json");
+    std::fs::create_dir_all(dir).map_err(|source| ValidateError::Write {
+        path: json_path.display().to_string(),
+        source,
+    })?;
+    write_atomic(&json_path, json.as_bytes())?;
+    write_atomic(
+        &dir.join("VALIDATION.md"),
+        markdown(r, verdicts_md).as_bytes(),
+    )?;
+    Ok(())
 }

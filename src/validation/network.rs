@@ -4,9 +4,22 @@
 //! freedom, and the least-squares affine fit u = u0 + ∇u · r whose strains give E and ν
 //! ([`crate::validation::elastic`]).
 
-use crate::validation::elastic::{ElasticError, CG_TOLERANCE};
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
+
+/// Relative residual ‖f - K u‖/‖f‖ at which the linear conjugate-gradient solve stops: well
+/// below the 10⁻⁴ level at which E and ν are reported.
+pub const CG_TOLERANCE: f64 = 1e-10;
+
+/// A linear solve or an affine fit of the network that cannot be done (wrapped by
+/// [`crate::validation::elastic::ElasticError`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NetworkError {
+    #[error("conjugate gradients did not converge: relative residual {residual:.2e} after {iterations} iterations")]
+    NotConverged { iterations: usize, residual: f64 },
+    #[error("the affine fit has too few interior points ({0})")]
+    TooFewFitPoints(usize),
+}
 
 /// A symmetric sparse matrix in compressed rows (both triangles stored).
 #[derive(Clone, Debug)]
@@ -104,7 +117,7 @@ pub fn solve_constrained(
     f: &[f64],
     free: &[bool],
     u: &mut [f64],
-) -> Result<CgReport, ElasticError> {
+) -> Result<CgReport, NetworkError> {
     let n = k.n;
     // r = f - K u over the free dofs (prescribed values move to the right-hand side).
     let mut ku = vec![0.0; n];
@@ -167,7 +180,7 @@ pub fn solve_constrained(
         }
     }
     let res = r.iter().map(|v| v * v).sum::<f64>().sqrt() / fnorm;
-    Err(ElasticError::NotConverged {
+    Err(NetworkError::NotConverged {
         iterations: max_iter,
         residual: res,
     })
@@ -195,9 +208,9 @@ pub fn affine_fit(
     ux: &[f64],
     uy: &[f64],
     sel: &[usize],
-) -> Result<AffineFit, ElasticError> {
+) -> Result<AffineFit, NetworkError> {
     if sel.len() < 6 {
-        return Err(ElasticError::TooFewFitPoints(sel.len()));
+        return Err(NetworkError::TooFewFitPoints(sel.len()));
     }
     // Centre the coordinates for a well-conditioned normal matrix.
     let m = sel.len() as f64;
@@ -214,7 +227,7 @@ pub fn affine_fit(
     let lu = a.lu();
     let (cxs, cys) = match (lu.solve(&bx), lu.solve(&by)) {
         (Some(p), Some(q)) => (p, q),
-        _ => return Err(ElasticError::TooFewFitPoints(sel.len())),
+        _ => return Err(NetworkError::TooFewFitPoints(sel.len())),
     };
     let (mut res2, mut mag2) = (0.0, 0.0);
     for &k in sel {

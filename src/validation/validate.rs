@@ -2,14 +2,14 @@
 //! order (C14), and the audit of the units reading (MODEL.md §6); the report.
 //!
 //! [`run_validation`] measures everything of a [`Plan`] (the default plan is sized for minutes,
-//! [`Plan::full`] for the report); [`write_report`] writes `VALIDATION.md` and
+//! [`Plan::full`] for the report); [`crate::validation::markdown::write_report`] writes `VALIDATION.md` and
 //! `validation.json` atomically (temporary file, then rename). This stage measures and does not
 //! rule: the verdicts on C1, C2 and C14 are the claims judge's (`crate::claims::suite`, with the
-//! numbers of `paper/claims.toml`), handed to [`write_report`] as the report's verdict section.
+//! numbers of `paper/claims.toml`), handed to [`crate::validation::markdown::write_report`] as the report's verdict section.
 //! [`ValidationReport`] reads back from `validation.json` (serde), so a report can be judged and
 //! rewritten without measuring again.
 
-use crate::files::{write_atomic, WriteError};
+use crate::files::WriteError;
 use crate::model::impact::ImpactError;
 use crate::model::lattice::Lattice;
 use crate::model::params::{ContactForm, IntegratorKind, ModelParams, UnitsReading};
@@ -20,9 +20,7 @@ use crate::validation::conservation::{
     DriftResult, ImpactEnergy, Network, OrderResult, OrderSpec,
 };
 use crate::validation::elastic::{survey, CaseResult, ElasticError, Protocol, SurveySpec};
-use crate::validation::markdown::markdown;
 use serde::{Deserialize, Serialize};
-use std::path::Path;
 
 /// Paper: ν = (7.50 ± 0.11)×10⁻², as the ledger's C1 `paper_value` (tests/report.rs checks they
 /// agree); shown beside our values and used to express E relative to the paper's, never to rule.
@@ -504,24 +502,3 @@ impl From<WriteError> for ValidateError {
     }
 }
 
-/// Writes `validation.json` and `VALIDATION.md` under `dir` (created if missing), each
-/// atomically; `verdicts_md` is the verdict section, the claims judge's rulings
-/// (`crate::claims::suite::validation_verdicts_md`).
-pub fn write_report(
-    r: &ValidationReport,
-    dir: &Path,
-    verdicts_md: &str,
-) -> Result<(), ValidateError> {
-    let json = serde_json::to_string_pretty(r).expect("the report serialises");
-    let json_path = dir.join("validation.json");
-    std::fs::create_dir_all(dir).map_err(|source| ValidateError::Write {
-        path: json_path.display().to_string(),
-        source,
-    })?;
-    write_atomic(&json_path, json.as_bytes())?;
-    write_atomic(
-        &dir.join("VALIDATION.md"),
-        markdown(r, verdicts_md).as_bytes(),
-    )?;
-    Ok(())
-}
