@@ -398,16 +398,6 @@ impl Frame {
         }
     }
 
-    /// Frame from a normal (normalised here); t = n rotated by −90°, so (0,1) gives t = (1,0).
-    pub fn from_normal(n: Vec2) -> Frame {
-        let norm = dot(n, n).sqrt();
-        let n = [n[0] / norm, n[1] / norm];
-        Frame {
-            n,
-            t: [n[1], -n[0]],
-        }
-    }
-
     /// Eq. (6) rotation: n_α = cos α n − sin α t, t_α = sin α n + cos α t.
     pub fn rotated(&self, alpha: f64) -> Frame {
         let (s, c) = alpha.sin_cos();

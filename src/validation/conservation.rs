@@ -23,7 +23,6 @@ use crate::model::integrator::Scheme;
 use crate::model::lattice::{body_rng, Lattice};
 use crate::model::params::{ContactForm, IntegratorKind, ModelParams, UnitsReading};
 use crate::model::system::System;
-use crate::stats::Stat;
 use crate::validation::network::stiffness_matrix;
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
@@ -498,7 +497,3 @@ pub fn contact_order(
     })
 }
 
-/// Summary statistic of several impact errors.
-pub fn error_stat(runs: &[ImpactEnergy]) -> Stat {
-    Stat::of(runs.iter().map(|r| r.max_error))
-}

@@ -112,11 +112,6 @@ pub struct PairedRuns {
 }
 
 impl PairedRuns {
-    /// Whether the mean difference of e is within `k` standard errors of zero.
-    pub fn e_consistent(&self, k: f64) -> bool {
-        self.de.n > 1 && self.de.mean.abs() <= k * self.de.sem()
-    }
-
     /// |mean Δe| and |mean Δμ| in units of the reference's sampling SE of e and of μ.
     pub fn shift_in_sampling_se(&self) -> (f64, f64) {
         (
