@@ -319,7 +319,8 @@ fn run_fit(args: FitArgs) -> Result<(), Failure> {
             "  standard errors: {}",
             match fitted.stderr_source {
                 refit::StderrSource::WholeDiskBootstrap => "refits of whole-disk resamples",
-                refit::StderrSource::ScaledJacobian => "the Jacobian × √χ²_red (too few disks to resample)",
+                refit::StderrSource::ScaledJacobian =>
+                    "the Jacobian × √χ²_red (too few disks to resample)",
             }
         );
         if let Some(p) = &fitted.e_fit_as_printed {
@@ -347,8 +348,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let v = restitution::claims::reproduce::read_validation(&validation)
                 .map_err(|e| Failure::Input(e.to_string()))?;
             let params = restitution::model::params::ModelParams::default();
-            let rows = restitution::validation::protocols::protocol_table(&params, &v, params.reading)
-                .map_err(|e| Failure::Run(e.to_string()))?;
+            let rows =
+                restitution::validation::protocols::protocol_table(&params, &v, params.reading)
+                    .map_err(|e| Failure::Run(e.to_string()))?;
             restitution::files::write_atomic(&out, &restitution::validation::protocols::csv(&rows))
                 .map_err(|e| Failure::Run(e.to_string()))?;
             for r in &rows {

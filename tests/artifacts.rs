@@ -89,7 +89,10 @@ fn the_sensitivity_distances_use_the_judges_peaks() {
                 let peak = &c["peaks"][of];
                 let num = |k: &str| peak[k].as_f64().unwrap();
                 let (psi, lo, hi, p) = (num("psi1"), num("lo"), num("hi"), num("p_in_window"));
-                assert!(lo <= psi + 1e-9 && psi <= hi + 1e-9, "{path} {name} {id}: {peak}");
+                assert!(
+                    lo <= psi + 1e-9 && psi <= hi + 1e-9,
+                    "{path} {name} {id}: {peak}"
+                );
                 assert!((0.0..=1.0).contains(&p), "{path} {name} {id}: {peak}");
                 // The verdict's text names the same peak ("… Ψ1 = 9.5 with 95% interval …").
                 let ours = c["ours"][id].as_str().unwrap();
@@ -104,8 +107,16 @@ fn the_sensitivity_distances_use_the_judges_peaks() {
                     .unwrap();
                 assert!((named - psi).abs() < 5e-3, "{path} {name} {id}: {ours}");
                 let d = &c["distance"];
-                assert_eq!(d[psi_key]["ours"].as_f64().unwrap(), psi, "{path} {name} {id}");
-                assert_eq!(d[value_key]["ours"].as_f64().unwrap(), num("value"), "{path} {name} {id}");
+                assert_eq!(
+                    d[psi_key]["ours"].as_f64().unwrap(),
+                    psi,
+                    "{path} {name} {id}"
+                );
+                assert_eq!(
+                    d[value_key]["ours"].as_f64().unwrap(),
+                    num("value"),
+                    "{path} {name} {id}"
+                );
             }
         }
     }

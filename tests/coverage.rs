@@ -57,7 +57,10 @@ fn study(estimator: PeakEstimator, truth: f64, make: impl Fn(u64) -> Sweep) -> (
         covered += (p.lo - 1e-9 <= truth && truth <= p.hi + 1e-9) as usize;
         width += p.hi - p.lo;
     }
-    (covered as f64 / REPLICATIONS as f64, width / REPLICATIONS as f64)
+    (
+        covered as f64 / REPLICATIONS as f64,
+        width / REPLICATIONS as f64,
+    )
 }
 
 #[test]
@@ -83,7 +86,9 @@ fn coverage_of_a_peak_between_grid_angles_is_measured_for_both_estimators() {
     };
     let (q, qw) = study(PeakEstimator::Quadratic, 6.25, between);
     let (a, aw) = study(PeakEstimator::Argmax, 6.25, between);
-    println!("peak at 6.25: quadratic coverage {q:.3} (width {qw:.2}), argmax {a:.3} (width {aw:.2})");
+    println!(
+        "peak at 6.25: quadratic coverage {q:.3} (width {qw:.2}), argmax {a:.3} (width {aw:.2})"
+    );
     assert!(q >= MIN_COVERAGE, "quadratic coverage {q}");
     // The argmax names 6 or 6.5; its interval covers 6.25 whenever it holds both.
     assert!(a >= MIN_COVERAGE, "argmax coverage {a}");
@@ -169,5 +174,8 @@ fn coverage_bootstrap_is_deterministic_for_its_seed() {
     let m = s.e.means();
     let plain = m.0.iter().find(|x| x.psi1 == 6.0).unwrap().sem().unwrap();
     let ratio = a.se().unwrap() / plain;
-    assert!((0.9..1.1).contains(&ratio), "bootstrap SE / plain SE = {ratio}");
+    assert!(
+        (0.9..1.1).contains(&ratio),
+        "bootstrap SE / plain SE = {ratio}"
+    );
 }

@@ -186,7 +186,11 @@ fn a_run_grows_to_more_disks_without_running_an_impact_twice() {
             .find(|r| r.psi_index == old.psi_index && r.disk == old.disk)
             .unwrap();
         assert_eq!(kept.observables, old.observables);
-        assert_eq!(kept.wall_seconds.to_bits(), old.wall_seconds.to_bits(), "not rerun");
+        assert_eq!(
+            kept.wall_seconds.to_bits(),
+            old.wall_seconds.to_bits(),
+            "not rerun"
+        );
     }
     assert!(matches!(
         sweep(&small, &dir, &quiet(1)),

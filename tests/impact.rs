@@ -182,13 +182,31 @@ fn the_displacement_tilt_is_the_surface_tilt_less_the_surfaces_own_slope() {
         roughness: 0.0,
         ..reduced(UnitsReading::WallSound, ContactForm::SegmentSum)
     };
-    let m = run_impact(&smooth, 2.0, 1).unwrap().max_compression.unwrap();
-    let (c, d) = (m.tan_alpha_chord.unwrap(), m.tan_alpha_deform_chord.unwrap());
-    assert!((c - d).abs() < 1e-12, "smooth wall: surface {c}, displacement {d}");
+    let m = run_impact(&smooth, 2.0, 1)
+        .unwrap()
+        .max_compression
+        .unwrap();
+    let (c, d) = (
+        m.tan_alpha_chord.unwrap(),
+        m.tan_alpha_deform_chord.unwrap(),
+    );
+    assert!(
+        (c - d).abs() < 1e-12,
+        "smooth wall: surface {c}, displacement {d}"
+    );
     let (f, g) = (m.tan_alpha_fit.unwrap(), m.tan_alpha_deform_fit.unwrap());
-    assert!((f - g).abs() < 1e-12, "smooth wall: surface fit {f}, displacement fit {g}");
+    assert!(
+        (f - g).abs() < 1e-12,
+        "smooth wall: surface fit {f}, displacement fit {g}"
+    );
     let rough = reduced(UnitsReading::WallSound, ContactForm::SegmentSum);
     let r = run_impact(&rough, 2.0, 1).unwrap().max_compression.unwrap();
-    let (c, d) = (r.tan_alpha_chord.unwrap(), r.tan_alpha_deform_chord.unwrap());
-    assert!(d.is_finite() && (c - d).abs() > 1e-6, "rough wall: surface {c}, displacement {d}");
+    let (c, d) = (
+        r.tan_alpha_chord.unwrap(),
+        r.tan_alpha_deform_chord.unwrap(),
+    );
+    assert!(
+        d.is_finite() && (c - d).abs() > 1e-6,
+        "rough wall: surface {c}, displacement {d}"
+    );
 }

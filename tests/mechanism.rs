@@ -2,8 +2,8 @@
 //! known slope, records written before the tilt was measured still read (the fields are absent,
 //! the judge says so), and the judge's verdicts follow the ledger's numbers on synthetic rows.
 
-use restitution::claims::ledger::Verdict;
 use restitution::claims::evidence::alpha_rows;
+use restitution::claims::ledger::Verdict;
 use restitution::claims::mechanism::{judge_c17, ledger_claim, sign_finding, C17Rule, SignFinding};
 use restitution::ensemble::records::{ImpactRecord, Observables};
 use restitution::ensemble::spec::RunSpec;

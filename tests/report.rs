@@ -6,12 +6,9 @@
 
 mod synthetic;
 
-use synthetic::{sweep, Pairing};
 use restitution::claims::evidence::{read_sweep, AngleStats, ClaimInputs, Sweep};
 use restitution::claims::judge::{judge, judge_with, JUDGES};
-use restitution::claims::ledger::{
-    claims, parse, ClaimResult, LedgerError, Verdict, CLAIMS_TOML,
-};
+use restitution::claims::ledger::{claims, parse, ClaimResult, LedgerError, Verdict, CLAIMS_TOML};
 use restitution::claims::report::{markdown_table, validation_verdicts_md};
 use restitution::claims::reproduce::read_validation;
 use restitution::claims::suite::VALIDATION_CLAIMS;
@@ -19,6 +16,7 @@ use restitution::validation::elastic::Protocol;
 use restitution::validation::validate::{ValidationReport, PAPER_E, PAPER_NU};
 use std::collections::BTreeSet;
 use std::path::Path;
+use synthetic::{sweep, Pairing};
 
 /// A sweep of per-disk offsets (each disk the same quantile of the spread at every angle).
 fn paired(rows: Vec<AngleStats>) -> Sweep {
@@ -132,8 +130,17 @@ fn a_peak_is_placed_by_the_pairing_of_the_disks() {
             .unwrap()
     };
     let scrambled = c4(sweep(&bump, Pairing::Scrambled));
-    assert_eq!(scrambled.verdict, Verdict::Inconclusive, "{}", scrambled.reason);
-    assert!(scrambled.ours.contains("P(peak in [5, 7])"), "{}", scrambled.ours);
+    assert_eq!(
+        scrambled.verdict,
+        Verdict::Inconclusive,
+        "{}",
+        scrambled.reason
+    );
+    assert!(
+        scrambled.ours.contains("P(peak in [5, 7])"),
+        "{}",
+        scrambled.ours
+    );
     let offsets = c4(sweep(&bump, Pairing::Offsets));
     assert_eq!(offsets.verdict, Verdict::Reproduced, "{}", offsets.reason);
     assert!(offsets.ours.contains("Ψ1 = 6 "), "{}", offsets.ours);

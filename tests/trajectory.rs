@@ -300,8 +300,19 @@ fn a_trace_integrates_to_the_impulse_and_ends_at_the_records_slip() {
         outcome.v_final[0] - outcome.v_initial[0],
         outcome.v_final[1] - outcome.v_initial[1],
     );
-    assert!((jt - mass * dvt).abs() <= 1e-9 * (mass * dvt).abs().max(1.0), "{jt} vs {}", mass * dvt);
-    assert!((jn - mass * dvn).abs() <= 1e-9 * (mass * dvn).abs().max(1.0), "{jn} vs {}", mass * dvn);
+    assert!(
+        (jt - mass * dvt).abs() <= 1e-9 * (mass * dvt).abs().max(1.0),
+        "{jt} vs {}",
+        mass * dvt
+    );
+    assert!(
+        (jn - mass * dvn).abs() <= 1e-9 * (mass * dvn).abs().max(1.0),
+        "{jn} vs {}",
+        mass * dvn
+    );
     let slip = rows.last().unwrap()[3];
-    assert!((slip - (outcome.v_final[0] + outcome.omega)).abs() < 1e-12, "{slip}");
+    assert!(
+        (slip - (outcome.v_final[0] + outcome.omega)).abs() < 1e-12,
+        "{slip}"
+    );
 }

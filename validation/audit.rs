@@ -2,8 +2,8 @@
 //! lattice against the continuum value, the τc formula, a tiny audit whose table and choice are
 //! computed, and a smoke run of the whole report.
 
-use restitution::claims::judge::judge;
 use restitution::claims::evidence::ClaimInputs;
+use restitution::claims::judge::judge;
 use restitution::claims::ledger::Verdict;
 use restitution::claims::report::validation_verdicts_md;
 use restitution::model::params::{ContactForm, ModelParams, UnitsReading};

@@ -209,9 +209,7 @@ pub fn tensions(cells: &[(&CellResult, f64)]) -> Vec<String> {
     let measures: [(&str, f64, Get); 4] = [
         ("E", PAPER_E.0, |c| Some(c.1)),
         ("τc(0)", tau_paper, |c| c.0.distance.tau_c0.map(|d| d.ours)),
-        ("e(0)", cells::PAPER_E0, |c| {
-            c.0.distance.e0.map(|d| d.ours)
-        }),
+        ("e(0)", cells::PAPER_E0, |c| c.0.distance.e0.map(|d| d.ours)),
         ("μ's peak", mu_paper, |c| {
             c.0.distance.mu_peak_value.map(|d| d.ours)
         }),

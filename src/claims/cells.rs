@@ -350,9 +350,11 @@ fn judge_cell(dir: &Path, ids: &[String]) -> Result<CellResult, SensitivityError
         .collect();
     let at0 = rows.iter().find(|r| r.psi1 == 0.0 && r.n > 0);
     let (_, mu_peak_paper) = theory::paper_curve_peak(|p| theory::paper_mu(p, speed));
-    let (_, e_peak_paper) = theory::paper_curve_peak(|p| theory::paper_e(p, theory::paper_mu(p, speed)));
+    let (_, e_peak_paper) =
+        theory::paper_curve_peak(|p| theory::paper_e(p, theory::paper_mu(p, speed)));
     let peaks = judged_peaks(&sweep)?;
-    let half_grip = crate::ensemble::transition::half_grip(&crate::ensemble::transition::read(dir)?.1);
+    let half_grip =
+        crate::ensemble::transition::half_grip(&crate::ensemble::transition::read(dir)?.1);
     let ledger = claims();
     let mut independent = BTreeMap::new();
     for (id, of) in [("C4", PeakOf::E), ("C5", PeakOf::Mu)] {
@@ -589,7 +591,6 @@ fn answer_text(
     }
     s
 }
-
 
 #[cfg(test)]
 mod tests {

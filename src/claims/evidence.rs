@@ -234,7 +234,9 @@ pub type RunEvidence = (RunSpec, Sweep, BTreeMap<String, usize>);
 
 /// Every record of a run directory, finished or failed, as a [`DiskImpact`], with the spec and
 /// the failures counted by status.
-fn impacts_of(dir: &Path) -> Result<(RunSpec, Vec<DiskImpact>, BTreeMap<String, usize>), EnsembleError> {
+fn impacts_of(
+    dir: &Path,
+) -> Result<(RunSpec, Vec<DiskImpact>, BTreeMap<String, usize>), EnsembleError> {
     let spec = RunSpec::load(dir)?;
     let records = read_records(dir, &spec)?.records;
     let mut failed = BTreeMap::new();
@@ -247,14 +249,18 @@ fn impacts_of(dir: &Path) -> Result<(RunSpec, Vec<DiskImpact>, BTreeMap<String, 
             DiskImpact {
                 psi1: r.psi1,
                 seed: r.seed,
-                observed: r.observables.as_ref().filter(|_| r.is_ok()).map(|o| Observed {
-                    e: o.e,
-                    mu: o.mu,
-                    omega: o.omega,
-                    tau_c: o.tau_c,
-                    xc_xa: o.x_c - o.x_a,
-                    energy_error: o.energy_error,
-                }),
+                observed: r
+                    .observables
+                    .as_ref()
+                    .filter(|_| r.is_ok())
+                    .map(|o| Observed {
+                        e: o.e,
+                        mu: o.mu,
+                        omega: o.omega,
+                        tau_c: o.tau_c,
+                        xc_xa: o.x_c - o.x_a,
+                        energy_error: o.energy_error,
+                    }),
             }
         })
         .collect();
@@ -263,7 +269,10 @@ fn impacts_of(dir: &Path) -> Result<(RunSpec, Vec<DiskImpact>, BTreeMap<String, 
 
 fn corrupt(dir: &Path, e: PairedError) -> EnsembleError {
     EnsembleError::Corrupt {
-        path: dir.join(crate::ensemble::RECORDS_FILE).display().to_string(),
+        path: dir
+            .join(crate::ensemble::RECORDS_FILE)
+            .display()
+            .to_string(),
         line: 0,
         message: e.to_string(),
     }

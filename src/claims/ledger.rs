@@ -118,8 +118,9 @@ impl Claim {
 
     /// The ledger's evidence plan (set by [`parse`]).
     pub fn evidence(&self) -> Result<EvidencePlan, LedgerError> {
-        self.evidence
-            .ok_or_else(|| LedgerError::Evidence(format!("claim {} was not read by parse", self.id)))
+        self.evidence.ok_or_else(|| {
+            LedgerError::Evidence(format!("claim {} was not read by parse", self.id))
+        })
     }
 
     /// The paper's value as the report shows it, with its uncertainty where the ledger gives one.
@@ -137,7 +138,13 @@ impl Claim {
     }
 
     /// This claim judged: the paper's value as `paper`, ours, the verdict and why.
-    pub fn result(&self, paper: String, ours: String, verdict: Verdict, reason: String) -> ClaimResult {
+    pub fn result(
+        &self,
+        paper: String,
+        ours: String,
+        verdict: Verdict,
+        reason: String,
+    ) -> ClaimResult {
         ClaimResult {
             id: self.id.clone(),
             statement: self.statement.clone(),
@@ -254,7 +261,6 @@ pub struct ClaimResult {
     pub verdict: Verdict,
     pub reason: String,
 }
-
 
 /// The evidence plan of the compiled-in ledger.
 pub fn evidence_plan() -> EvidencePlan {

@@ -266,4 +266,3 @@ pub fn without_run(claim: &Claim) -> ClaimResult {
         ),
     )
 }
-

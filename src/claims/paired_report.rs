@@ -9,8 +9,8 @@
 //! errors from the unscaled Jacobian. It is recomputed here, never read from an old report.
 
 use crate::claims::evidence::{ClaimInputs, Sweep};
-use crate::claims::ledger::{Claim, ClaimResult, LedgerError, Verdict};
 use crate::claims::ledger::{claims as ledger_claims, find};
+use crate::claims::ledger::{Claim, ClaimResult, LedgerError, Verdict};
 use crate::claims::peaks::{independent_tied_set, independent_verdict, window, PeakOf};
 use crate::stats::paired::{line_fit, SAME_ANGLE};
 use crate::theory::refit::Refit;
@@ -103,8 +103,15 @@ pub fn compare(
         if let (Some(w), Some(c3)) = (wls, claims.iter().find(|c| c.id == "C3")) {
             out.push(Compared {
                 id: "C3".into(),
-                independent: format!("slope {:.4} ± {:.4} (weighted least squares)", w.slope, w.slope_se),
-                paired: c3.ours.split("slope").nth(1).map_or(c3.ours.clone(), |t| format!("slope{t}")),
+                independent: format!(
+                    "slope {:.4} ± {:.4} (weighted least squares)",
+                    w.slope, w.slope_se
+                ),
+                paired: c3
+                    .ours
+                    .split("slope")
+                    .nth(1)
+                    .map_or(c3.ours.clone(), |t| format!("slope{t}")),
                 changed: false,
                 why: "neighbouring angles of one disk are correlated, so the angle means scatter \
                       about the line less than their own errors say, and the line's error is \
@@ -145,12 +152,17 @@ pub fn compare(
             };
             out.push(Compared {
                 id: "C10".into(),
-                independent: format!("{old} (tied: 0.1c Ψ1 = {}, 0.01c Ψ1 = {})", span(&tm), span(&ts)),
+                independent: format!(
+                    "{old} (tied: 0.1c Ψ1 = {}, 0.01c Ψ1 = {})",
+                    span(&tm),
+                    span(&ts)
+                ),
                 paired: now.to_string(),
                 changed: old != now,
-                why: "the two sweeps run the same seeds, so the shift of the peak is resampled with \
+                why:
+                    "the two sweeps run the same seeds, so the shift of the peak is resampled with \
                       both sweeps' disks drawn together"
-                    .into(),
+                        .into(),
             });
         }
     }
@@ -166,7 +178,10 @@ pub fn compare(
             .iter()
             .filter(|s| s.psi1 > 0.0 && s.n >= 2)
             .filter_map(|s| {
-                let m = main.rows.iter().find(|m| (m.psi1 - s.psi1).abs() < SAME_ANGLE && m.n >= 2)?;
+                let m = main
+                    .rows
+                    .iter()
+                    .find(|m| (m.psi1 - s.psi1).abs() < SAME_ANGLE && m.n >= 2)?;
                 Some((s.psi1, s.omega_abs_mean / m.omega_abs_mean))
             })
             .max_by(|a, b| a.1.total_cmp(&b.1));
@@ -175,7 +190,9 @@ pub fn compare(
             let old = Verdict::holds(r < k);
             out.push(Compared {
                 id: "C12".into(),
-                independent: format!("{old} (largest ratio {r:.3} at Ψ1 = {psi}, point value against {k})"),
+                independent: format!(
+                    "{old} (largest ratio {r:.3} at Ψ1 = {psi}, point value against {k})"
+                ),
                 paired: format!("{now}: {}", c12.ours),
                 changed: old != now,
                 why: "the ratio of the two sweeps' mean spins has a whole-disk interval (the same \
@@ -191,7 +208,12 @@ pub fn compare(
         let (jm, js) = (jac(m), jac(s));
         let z = |a: f64, b: f64, sa: f64, sb: f64| (a - b).abs() / (sa * sa + sb * sb).sqrt();
         let zj = z(m.eta0_rho_r.value, s.eta0_rho_r.value, jm[0], js[0]);
-        let zp = z(m.eta0_rho_r.value, s.eta0_rho_r.value, m.eta0_rho_r.stderr, s.eta0_rho_r.stderr);
+        let zp = z(
+            m.eta0_rho_r.value,
+            s.eta0_rho_r.value,
+            m.eta0_rho_r.stderr,
+            s.eta0_rho_r.stderr,
+        );
         let zb_j = z(m.beta.value, s.beta.value, jm[1], js[1]);
         let zb_p = z(m.beta.value, s.beta.value, m.beta.stderr, s.beta.stderr);
         // C11's agreement test: both parameters within the ledger's agreement_se combined SE.

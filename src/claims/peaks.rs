@@ -144,13 +144,7 @@ pub fn locate(table: &DiskTable, plan: &EvidencePlan, window: [f64; 2]) -> Optio
     let full = position(&table.means(), est, plan)?;
     let (lo, hi) = r[0].interval()?;
     let (olo, ohi) = r[1].interval()?;
-    let disks = table
-        .means()
-        .0
-        .iter()
-        .map(|a| a.n)
-        .min()
-        .unwrap_or(0);
+    let disks = table.means().0.iter().map(|a| a.n).min().unwrap_or(0);
     Some(PeakFinding {
         estimator: est,
         psi1: full.psi1,
@@ -197,10 +191,18 @@ pub fn window(c: &Claim) -> Result<[f64; 2], LedgerError> {
 /// The peak the rule of C4 or C5 (entry `c`) finds in `sweep`: for the sensitivity report's
 /// `peaks` and distances, so that they name the peak the verdicts judge. `None` with too few
 /// angles.
-pub fn judged_peak(c: &Claim, sweep: &Sweep, of: PeakOf) -> Result<Option<PeakFinding>, LedgerError> {
+pub fn judged_peak(
+    c: &Claim,
+    sweep: &Sweep,
+    of: PeakOf,
+) -> Result<Option<PeakFinding>, LedgerError> {
     let p = PeakNumbers::read(c)?;
     let plan = c.evidence()?;
-    Ok(locate(of.table(&sweep.with_min_impacts(p.min_impacts)), &plan, p.window))
+    Ok(locate(
+        of.table(&sweep.with_min_impacts(p.min_impacts)),
+        &plan,
+        p.window,
+    ))
 }
 
 /// C4 and C5: the peak's interval against the window (module docs).
@@ -223,7 +225,12 @@ fn peak_in_window(c: &Claim, x: &ClaimInputs, of: PeakOf) -> Result<ClaimResult,
     );
     let inside = pk.lo >= w0 - SAME_ANGLE && pk.hi <= w1 + SAME_ANGLE;
     let outside = pk.hi < w0 - SAME_ANGLE || pk.lo > w1 + SAME_ANGLE;
-    let interval = format!("the {:.0}% interval [{}, {}]", 100.0 * plan.level, g(pk.lo), g(pk.hi));
+    let interval = format!(
+        "the {:.0}% interval [{}, {}]",
+        100.0 * plan.level,
+        g(pk.lo),
+        g(pk.hi)
+    );
     let censored = match pk.censored {
         Some(Censored::Last) => ", with the largest mean at the last angle",
         Some(Censored::First) => ", with the largest mean at the first angle",
@@ -299,7 +306,10 @@ pub fn slow_peak_moves(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledger
     let (Some(main), Some(slow)) = (x.main.as_ref(), x.slow.as_ref()) else {
         return Ok(c.missing("the main or the slow sweep"));
     };
-    let (main, slow) = (main.with_min_impacts(p.min_impacts), slow.with_min_impacts(p.min_impacts));
+    let (main, slow) = (
+        main.with_min_impacts(p.min_impacts),
+        slow.with_min_impacts(p.min_impacts),
+    );
     let (Some(step), true) = (main.step(), main.rows.len() >= 3 && slow.rows.len() >= 3) else {
         return Ok(c.missing("sweeps with at least 3 angles"));
     };
@@ -315,7 +325,11 @@ pub fn slow_peak_moves(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledger
     };
     let peak_text = |q: &PeakPosition, r: &Replicates| {
         let (a, b) = r.interval().unwrap_or((f64::NAN, f64::NAN));
-        let end = if q.at_last { ", at the last angle (censored)" } else { "" };
+        let end = if q.at_last {
+            ", at the last angle (censored)"
+        } else {
+            ""
+        };
         format!("peak at Ψ1 = {} [{}, {}]{end}", g(q.psi1), g(a), g(b))
     };
     let need = p.min_grid_steps * step;
@@ -325,12 +339,24 @@ pub fn slow_peak_moves(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledger
     let (verdict, why) = if disks < plan.min_disks {
         (
             Verdict::Inconclusive,
-            format!("too few disks: {disks} at the thinnest angle, {} needed", plan.min_disks),
+            format!(
+                "too few disks: {disks} at the thinnest angle, {} needed",
+                plan.min_disks
+            ),
         )
     } else if moved {
-        (Verdict::Reproduced, format!("the shift's interval lies at or beyond {} (one grid step {step})", g(need)))
+        (
+            Verdict::Reproduced,
+            format!(
+                "the shift's interval lies at or beyond {} (one grid step {step})",
+                g(need)
+            ),
+        )
     } else if stayed {
-        (Verdict::NotReproduced, "the shift's interval lies at or below 0".to_string())
+        (
+            Verdict::NotReproduced,
+            "the shift's interval lies at or below 0".to_string(),
+        )
     } else if pm.at_last {
         (
             Verdict::Inconclusive,
@@ -339,7 +365,12 @@ pub fn slow_peak_moves(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledger
     } else {
         (
             Verdict::Inconclusive,
-            format!("the shift's interval [{}, {}] neither clears {} nor stays at or below 0", g(lo), g(hi), g(need)),
+            format!(
+                "the shift's interval [{}, {}] neither clears {} nor stays at or below 0",
+                g(lo),
+                g(hi),
+                g(need)
+            ),
         )
     };
     Ok(c.judged(
@@ -402,7 +433,11 @@ pub fn independent_tied_set(sweep: &Sweep, of: PeakOf) -> Option<Vec<f64>> {
 /// The retired independence rule's verdict on a peak claim with `window` (for the report's
 /// comparison): reproduced if every angle of [`independent_tied_set`] lies in the window and
 /// neither end of the sweep is tied, not reproduced if none lies in it; with the tied angles.
-pub fn independent_verdict(sweep: &Sweep, of: PeakOf, window: [f64; 2]) -> Option<(Verdict, Vec<f64>)> {
+pub fn independent_verdict(
+    sweep: &Sweep,
+    of: PeakOf,
+    window: [f64; 2],
+) -> Option<(Verdict, Vec<f64>)> {
     let tied = independent_tied_set(sweep, of)?;
     let inside = in_window(window);
     let ends = [sweep.rows.first(), sweep.rows.last()];

@@ -130,7 +130,10 @@ pub fn markdown(ext: &[Extended]) -> String {
                 )),
             x.testable_to.map_or("–".into(), |t| t.to_string())
         );
-        let _ = writeln!(s, "| Ψ1 | finished | failed | e (mean ± SE) |\n|---|---|---|---|");
+        let _ = writeln!(
+            s,
+            "| Ψ1 | finished | failed | e (mean ± SE) |\n|---|---|---|---|"
+        );
         for a in &x.tail {
             let e = if a.n > 1 {
                 format!("{:.3} ± {:.3}", a.e_mean, a.e_se)

@@ -25,9 +25,9 @@ use crate::claims::range_report;
 use crate::claims::report::{self, validation_verdicts_md};
 use crate::ensemble::presets;
 use crate::ensemble::run::{sweep, SweepOptions};
-use crate::ensemble::transition::{self, TransitionRow};
 use crate::ensemble::spec::RunSpec;
 use crate::ensemble::summary;
+use crate::ensemble::transition::{self, TransitionRow};
 use crate::ensemble::EnsembleError;
 use crate::files::{write_atomic, WriteError};
 use crate::theory::refit;
@@ -176,17 +176,20 @@ fn part(name: &str, dir: &Path) -> Result<Option<(SweepPart, Sweep)>, ReproduceE
     let rows = sweep.rows.clone();
     // The run directory's own summary files follow its impacts (tests/artifacts.rs).
     summary::summarize_dir(dir, false)?;
-    Ok(Some((SweepPart {
-        preset: name.to_string(),
-        dir: dir.display().to_string(),
-        points: [spec.params.disk_points, spec.params.wall_points],
-        version: spec.version.clone(),
-        disks: spec.disks,
-        angles: spec.angles.len(),
-        finished: rows.iter().map(|r| r.n).sum::<usize>() + failed.values().sum::<usize>(),
-        failed,
-        rows,
-    }, sweep)))
+    Ok(Some((
+        SweepPart {
+            preset: name.to_string(),
+            dir: dir.display().to_string(),
+            points: [spec.params.disk_points, spec.params.wall_points],
+            version: spec.version.clone(),
+            disks: spec.disks,
+            angles: spec.angles.len(),
+            finished: rows.iter().map(|r| r.n).sum::<usize>() + failed.values().sum::<usize>(),
+            failed,
+            rows,
+        },
+        sweep,
+    )))
 }
 
 impl From<WriteError> for ReproduceError {
@@ -314,8 +317,10 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         if opts.full || dir == main_dir {
             if dir.join("run.json").exists() {
                 let (_, rows) = transition::read(&dir)?;
-                let rows: Vec<TransitionRow> =
-                    rows.into_iter().filter(|r| r.psi1 <= TRANSITION_PSI_MAX).collect();
+                let rows: Vec<TransitionRow> = rows
+                    .into_iter()
+                    .filter(|r| r.psi1 <= TRANSITION_PSI_MAX)
+                    .collect();
                 let half = transition::half_grip(&rows);
                 transitions.push((dir.display().to_string(), rows, half));
             }
@@ -362,7 +367,11 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         mechanism,
         best,
         paired,
-        extended: if opts.full { range_report::extended()? } else { Vec::new() },
+        extended: if opts.full {
+            range_report::extended()?
+        } else {
+            Vec::new()
+        },
         transitions,
     };
     write_atomic(
@@ -532,7 +541,8 @@ pub fn markdown(r: &Reproduction) -> String {
             g = crate::ensemble::records::GRIP_RATIO
         );
         for (dir, rows, half) in &r.transitions {
-            let _ = writeln!(
+            let _ =
+                writeln!(
                 s,
                 "Run directory `{dir}` (Ψ1 ≤ {TRANSITION_PSI_MAX}); the grip share falls through \
                  one half at {}.\n\n{}",

@@ -8,9 +8,9 @@ pub use crate::claims::cells::SensitivityError;
 use crate::claims::cells::{
     analyse, Distance, PerAngle, Sensitivity, DISTANCE_CAP, DISTANCE_COLUMNS, TOGETHER,
 };
-use crate::theory;
 use crate::files::write_atomic;
 use crate::plot::scan::{heat_map, small_multiples, HeatRow, Panel};
+use crate::theory;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -387,4 +387,3 @@ pub fn write_report(
         summary,
     })
 }
-

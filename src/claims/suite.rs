@@ -50,12 +50,10 @@ fn judge_constant(
     };
     let within = |m: &Stat| (m.mean - pv).abs() <= tolerance(m);
     let Some(named) = candidates.iter().find(|k| k.named) else {
-        return Ok(c.missing(
-            &format!(
-                "the elastic-constant measurement of the named case ({}, aspect {}, linear)",
-                p.protocol, p.aspect
-            ),
-        ));
+        return Ok(c.missing(&format!(
+            "the elastic-constant measurement of the named case ({}, aspect {}, linear)",
+            p.protocol, p.aspect
+        )));
     };
     let m = named.stat;
     let miss = m.mean - pv;
@@ -182,11 +180,12 @@ pub fn energy_conservation(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Le
     let Some(v) = x.validation.as_deref() else {
         return Ok(c.missing("the conservation check"));
     };
-    let Some(sweep_worst) = x
-        .main
-        .as_ref()
-        .map(|s| s.rows.iter().map(|a| a.energy_error_max).fold(0.0, f64::max))
-    else {
+    let Some(sweep_worst) = x.main.as_ref().map(|s| {
+        s.rows
+            .iter()
+            .map(|a| a.energy_error_max)
+            .fold(0.0, f64::max)
+    }) else {
         return Ok(c.missing("the main sweep"));
     };
     let cons = &v.conservation;

@@ -68,7 +68,11 @@ pub fn e_rises_past_one(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledge
         return Ok(c.missing("the main sweep"));
     };
     let rows = &sweep.rows;
-    let Some(top) = rows.iter().max_by(|a, b| a.e_mean.total_cmp(&b.e_mean)).copied() else {
+    let Some(top) = rows
+        .iter()
+        .max_by(|a, b| a.e_mean.total_cmp(&b.e_mean))
+        .copied()
+    else {
         return Ok(c.missing("the main sweep"));
     };
     let full = sweep.e.means();
@@ -206,9 +210,7 @@ pub fn asperity_friction(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledg
     };
     let pts: Vec<&AngleStats> = rows.iter().filter(|r| r.mu_sem() > 0.0).collect();
     if pts.len() < p.min_angles {
-        return Ok(c.missing(
-            &format!("a sweep with at least {} angles", p.min_angles),
-        ));
+        return Ok(c.missing(&format!("a sweep with at least {} angles", p.min_angles)));
     }
     let chi2: f64 = pts
         .iter()
@@ -521,20 +523,37 @@ pub fn smooth_no_spin(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerE
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .expect("at least one common angle");
     let all_below = bounds.iter().all(|b| b.3 < p.ratio_max);
-    let some_above: Vec<f64> = bounds.iter().filter(|b| b.2 > p.ratio_max).map(|b| b.0).collect();
+    let some_above: Vec<f64> = bounds
+        .iter()
+        .filter(|b| b.2 > p.ratio_max)
+        .map(|b| b.0)
+        .collect();
     let thin = main.fewest_disks().min(smooth.fewest_disks()) < plan.min_disks;
     let level = 100.0 * plan.level;
     let (verdict, why) = if thin {
-        (Verdict::Inconclusive, format!("too few disks: fewer than {} at an angle", plan.min_disks))
+        (
+            Verdict::Inconclusive,
+            format!("too few disks: fewer than {} at an angle", plan.min_disks),
+        )
     } else if all_below {
-        (Verdict::Reproduced, format!("the {level:.0}% interval of the ratio lies below {} at every common angle", p.ratio_max))
+        (
+            Verdict::Reproduced,
+            format!(
+                "the {level:.0}% interval of the ratio lies below {} at every common angle",
+                p.ratio_max
+            ),
+        )
     } else if !some_above.is_empty() {
         (
             Verdict::NotReproduced,
             format!(
                 "the {level:.0}% interval of the ratio lies above {} at Ψ1 = {}",
                 p.ratio_max,
-                some_above.iter().map(|q| q.to_string()).collect::<Vec<_>>().join(", ")
+                some_above
+                    .iter()
+                    .map(|q| q.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ),
         )
     } else {
@@ -579,7 +598,10 @@ pub fn rear_extent(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerErro
         let v = cv.points();
         (!v.is_empty()).then(|| v.iter().map(|q| q.1).sum::<f64>() / v.len() as f64)
     };
-    let Some(r) = plan.bootstrap().replicate_one(&[&oblique], |cv| average(&cv[0])) else {
+    let Some(r) = plan
+        .bootstrap()
+        .replicate_one(&[&oblique], |cv| average(&cv[0]))
+    else {
         return Ok(c.missing("maximum-compression data"));
     };
     let n = oblique.means().points().len();

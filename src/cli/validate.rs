@@ -1,15 +1,14 @@
 //! `restitution validate`: runs the validation suite, has the claims judge rule on C1, C2 and
 //! C14, writes the report and prints a summary.
 
-use restitution::claims::judge::judge;
 use restitution::claims::evidence::ClaimInputs;
+use restitution::claims::judge::judge;
 use restitution::claims::ledger::LedgerError;
 use restitution::claims::report::validation_verdicts_md;
 use restitution::claims::suite::VALIDATION_CLAIMS;
 use restitution::validation::markdown::write_report;
 use restitution::validation::validate::{
-    case_label, headline, json_summary, rerun_referee, run_validation, Plan,
-    ValidateError,
+    case_label, headline, json_summary, rerun_referee, run_validation, Plan, ValidateError,
 };
 use std::path::PathBuf;
 

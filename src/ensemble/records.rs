@@ -155,7 +155,8 @@ impl Observables {
     /// written before they were stored lacks them.
     pub fn with_derived(mut self) -> Observables {
         if self.slip.is_none() {
-            (self.slip, self.slip_ratio) = Self::slip_of(self.vt_final, self.omega, self.vt_initial);
+            (self.slip, self.slip_ratio) =
+                Self::slip_of(self.vt_final, self.omega, self.vt_initial);
         }
         self
     }
@@ -200,8 +201,12 @@ impl From<&ImpactOutcome> for Observables {
             tan_alpha_chord: mc.and_then(|m| m.tan_alpha_chord).filter(|v| v.is_finite()),
             tan_alpha_fit: mc.and_then(|m| m.tan_alpha_fit).filter(|v| v.is_finite()),
             fit_points: mc.map(|m| m.fit_points),
-            tan_alpha_deform_chord: mc.and_then(|m| m.tan_alpha_deform_chord).filter(|v| v.is_finite()),
-            tan_alpha_deform_fit: mc.and_then(|m| m.tan_alpha_deform_fit).filter(|v| v.is_finite()),
+            tan_alpha_deform_chord: mc
+                .and_then(|m| m.tan_alpha_deform_chord)
+                .filter(|v| v.is_finite()),
+            tan_alpha_deform_fit: mc
+                .and_then(|m| m.tan_alpha_deform_fit)
+                .filter(|v| v.is_finite()),
             slip: None,
             slip_ratio: None,
         }

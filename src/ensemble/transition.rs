@@ -50,7 +50,8 @@ pub fn rows(spec: &RunSpec, records: &[ImpactRecord]) -> Vec<TransitionRow> {
             }
             let n = obs.len();
             let gripped = |r: f64| r < GRIP_RATIO;
-            let share = |f: &dyn Fn(f64) -> bool| obs.iter().filter(|o| f(o.0)).count() as f64 / n as f64;
+            let share =
+                |f: &dyn Fn(f64) -> bool| obs.iter().filter(|o| f(o.0)).count() as f64 / n as f64;
             let e = Stat::of(obs.iter().map(|o| o.2)).mean;
             Some(TransitionRow {
                 psi1,

@@ -362,7 +362,12 @@ fn run_prepared<O: Observer + ?Sized>(
         if first_contact.is_some() && max_compression.is_none() {
             let vy = sys.vy[..sys.n_disk].iter().sum::<f64>() / nd;
             if vy >= 0.0 {
-                max_compression = Some(compression_state(&mut sys, time, initial.vx, &surface_rest_y));
+                max_compression = Some(compression_state(
+                    &mut sys,
+                    time,
+                    initial.vx,
+                    &surface_rest_y,
+                ));
                 if options.keep_snapshot {
                     snapshot = Some(Snapshot {
                         x: sys.x.clone(),
@@ -438,7 +443,12 @@ fn run_prepared<O: Observer + ?Sized>(
     }
 }
 
-fn compression_state(sys: &mut System, time: f64, vt: f64, surface_rest_y: &[f64]) -> MaxCompression {
+fn compression_state(
+    sys: &mut System,
+    time: f64,
+    vt: f64,
+    surface_rest_y: &[f64],
+) -> MaxCompression {
     let points = sys.contact.points_within_cutoff(&sys.x, &sys.y);
     let xs: Vec<f64> = points.iter().map(|&k| sys.x[k as usize]).collect();
     let lowest = points
@@ -457,7 +467,11 @@ fn compression_state(sys: &mut System, time: f64, vt: f64, surface_rest_y: &[f64
     let tilt = surface_tilt(&wx, &wy, x_a, x_b, vt);
     // The same slopes of the surface's displacement y − y₀ under load: the rotation of the
     // surface that eq. (5) describes, without the rough surface's own slope.
-    let dy: Vec<f64> = wy.iter().zip(surface_rest_y).map(|(y, y0)| y - y0).collect();
+    let dy: Vec<f64> = wy
+        .iter()
+        .zip(surface_rest_y)
+        .map(|(y, y0)| y - y0)
+        .collect();
     let deform = surface_tilt(&wx, &dy, x_a, x_b, vt);
     MaxCompression {
         time,

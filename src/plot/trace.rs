@@ -44,7 +44,12 @@ pub fn read_trace(path: &Path) -> Result<Vec<[f64; 4]>, PlotError> {
 }
 
 fn colour(k: usize) -> RGBColor {
-    [RGBColor(200, 40, 40), RGBColor(230, 130, 0), RGBColor(30, 80, 200), RGBColor(0, 140, 60)][k % 4]
+    [
+        RGBColor(200, 40, 40),
+        RGBColor(230, 130, 0),
+        RGBColor(30, 80, 200),
+        RGBColor(0, 140, 60),
+    ][k % 4]
 }
 
 fn panel<DB: DrawingBackend>(
@@ -96,7 +101,11 @@ fn panel<DB: DrawingBackend>(
         .map_err(e)
 }
 
-fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, curves: &[TraceCurve], title: &str) -> Result<(), String> {
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    curves: &[TraceCurve],
+    title: &str,
+) -> Result<(), String> {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let (top, bottom) = root.split_vertically(TRACE_FIGURE_SIZE.1 / 2);
     let ratio: Vec<(String, Vec<(f64, f64)>)> = curves
@@ -114,7 +123,12 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, curves: &[TraceCurve],
         .collect();
     let slip: Vec<(String, Vec<(f64, f64)>)> = curves
         .iter()
-        .map(|c| (c.label.clone(), c.rows.iter().map(|r| (r[0], r[3])).collect()))
+        .map(|c| {
+            (
+                c.label.clone(),
+                c.rows.iter().map(|r| (r[0], r[3])).collect(),
+            )
+        })
         .collect();
     panel(&top, &ratio, title, "F_t / F_n (contact force on the disk)")?;
     panel(&bottom, &slip, "slip of the contact point", "v_t + ωR (c)")?;
@@ -122,14 +136,28 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, curves: &[TraceCurve],
 }
 
 /// Draws the figure as `<base>.svg` and `<base>.png`; returns the files written.
-pub fn fig_trace(curves: &[TraceCurve], title: &str, base: &Path) -> Result<Vec<PathBuf>, PlotError> {
+pub fn fig_trace(
+    curves: &[TraceCurve],
+    title: &str,
+    base: &Path,
+) -> Result<Vec<PathBuf>, PlotError> {
     if curves.iter().all(|c| c.rows.is_empty()) {
         return Err(PlotError::NoData);
     }
     register_fonts();
     let svg = base.with_extension("svg");
     let png = base.with_extension("png");
-    draw(SVGBackend::new(&svg, TRACE_FIGURE_SIZE).into_drawing_area(), curves, title).map_err(draw_err(&svg))?;
-    draw(BitMapBackend::new(&png, TRACE_FIGURE_SIZE).into_drawing_area(), curves, title).map_err(draw_err(&png))?;
+    draw(
+        SVGBackend::new(&svg, TRACE_FIGURE_SIZE).into_drawing_area(),
+        curves,
+        title,
+    )
+    .map_err(draw_err(&svg))?;
+    draw(
+        BitMapBackend::new(&png, TRACE_FIGURE_SIZE).into_drawing_area(),
+        curves,
+        title,
+    )
+    .map_err(draw_err(&png))?;
     Ok(vec![svg, png])
 }

@@ -88,7 +88,9 @@ impl Observer for TraceWriter {
         let m = frame.system.disk_motion();
         let (px, py) = (m.mass * m.vx, m.mass * m.vy);
         let (f_t, f_n) = match self.last {
-            Some((t, qx, qy)) if frame.time > t => ((px - qx) / (frame.time - t), (py - qy) / (frame.time - t)),
+            Some((t, qx, qy)) if frame.time > t => {
+                ((px - qx) / (frame.time - t), (py - qy) / (frame.time - t))
+            }
             // The end may repeat the last row's step: nothing new to write.
             Some(_) => return ControlFlow::Continue(()),
             None => (0.0, 0.0),

@@ -453,7 +453,10 @@ pub fn paper_curve_peak(f: impl Fn(f64) -> f64) -> (f64, f64) {
         .map(|k| k as f64 * PAPER_CURVE_STEP)
         .map(|p| (p, f(p)))
         .filter(|(_, v)| v.is_finite())
-        .fold((0.0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a })
+        .fold(
+            (0.0, f64::NEG_INFINITY),
+            |a, b| if b.1 > a.1 { b } else { a },
+        )
 }
 
 /// The peak (Ψ1, value) of the paper's eq. (11) μ at impact speed `speed` (e = 1).
@@ -468,5 +471,12 @@ pub fn paper_mu(psi: f64, speed: f64) -> f64 {
 
 /// The paper's e(Ψ1) for a given μ: eqs. (4)–(9) with e_α = 0.95 and the derived sign.
 pub fn paper_e(psi: f64, mu: f64) -> f64 {
-    theory_restitution(psi, mu, NU_PAPER, E_ALPHA_PAPER, XC_XA_PAPER, TanAlphaSign::Derived)
+    theory_restitution(
+        psi,
+        mu,
+        NU_PAPER,
+        E_ALPHA_PAPER,
+        XC_XA_PAPER,
+        TanAlphaSign::Derived,
+    )
 }

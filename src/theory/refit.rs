@@ -151,7 +151,12 @@ pub fn refit(
             mu_fit.chi2_reduced,
             mu_fit.weighted,
         ),
-        beta: with(mu_fit.beta, mb.map(|b| b.beta.sd), mu_fit.chi2_reduced, mu_fit.weighted),
+        beta: with(
+            mu_fit.beta,
+            mb.map(|b| b.beta.sd),
+            mu_fit.chi2_reduced,
+            mu_fit.weighted,
+        ),
         e_alpha: with(
             e_fit.e_alpha,
             eb.map(|b| b.e_alpha.sd),

@@ -403,7 +403,9 @@ pub fn run_audit(spec: &AuditSpec, progress: bool) -> Result<AuditResult, Elasti
                     }
                 }
                 if progress {
-                    let show = |v: Option<f64>, d: usize| v.map_or("–".to_string(), |v| format!("{v:.d$}"));
+                    let show = |v: Option<f64>, d: usize| {
+                        v.map_or("–".to_string(), |v| format!("{v:.d$}"))
+                    };
                     eprintln!(
                         "audit {} Ψ1={psi} seed {seed}: {} e={} μ={} τc={} ({:.1} s)",
                         row.variant,

@@ -496,4 +496,3 @@ pub fn contact_order(
         runs,
     })
 }
-

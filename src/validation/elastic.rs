@@ -23,8 +23,7 @@ use crate::model::lattice::{self, Body, LatticeError};
 use crate::model::params::ModelParams;
 use crate::stats::Stat;
 use crate::validation::network::{
-    NetworkError,
-    affine_fit, solve_constrained, stiffness_matrix, AffineFit, SparseMatrix,
+    affine_fit, solve_constrained, stiffness_matrix, AffineFit, NetworkError, SparseMatrix,
 };
 use serde::{Deserialize, Serialize};
 

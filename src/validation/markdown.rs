@@ -3,12 +3,12 @@
 //! integrator order (C14), and the audit of the units reading (MODEL.md §6). Every number is
 //! taken from the [`ValidationReport`].
 
+use crate::files::write_atomic;
 use crate::stats::Stat;
 use crate::validation::conservation::ImpactEnergy;
-use crate::files::write_atomic;
 use crate::validation::validate::{case_label, ValidateError, ValidationReport, PAPER_E, PAPER_NU};
-use std::path::Path;
 use std::fmt::Write as _;
+use std::path::Path;
 
 fn contact_span(i: &ImpactEnergy) -> String {
     match (i.contact_start, i.contact_end) {

@@ -501,4 +501,3 @@ impl From<WriteError> for ValidateError {
         }
     }
 }
-

@@ -4,6 +4,7 @@
 //! paired, and resampling within each angle would treat them as independent (the standard
 //! errors of eq. (11)'s parameters come out about 3× too small on the main sweep).
 
+use crate::stats::paired::Bootstrap;
 use crate::stats::Stat;
 use crate::theory::fit::{
     fit_e_alpha, fit_mu, AnglePoint, BootstrapSummary, DiskSample, EBootstrap, EFit, FitError,
@@ -11,7 +12,6 @@ use crate::theory::fit::{
     MAX_BOOT_FAIL_FRACTION,
 };
 use crate::theory::TanAlphaSign;
-use crate::stats::paired::Bootstrap;
 use statrs::statistics::{Data, OrderStatistics};
 
 // ---------------------------------------------------------------------------------------------
