@@ -1,6 +1,6 @@
 //! Output files are written atomically: to a temporary file beside the target, then renamed, so
 //! a killed run never leaves a half-written result. This is the one writer of every stage's
-//! result files; each stage's error type converts a [`WriteError`] with `From`.
+//! result files; each stage's error type holds a [`WriteError`] as its `Write` variant (`#[from]`).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -12,6 +12,17 @@ pub struct WriteError {
     /// The file that was to be written.
     pub path: PathBuf,
     pub source: std::io::Error,
+}
+
+impl WriteError {
+    /// The error of writing `path`, for `map_err` on an I/O call that prepares or writes it
+    /// (creating its folder, say).
+    pub fn at(path: &Path) -> impl FnOnce(std::io::Error) -> WriteError + '_ {
+        move |source| WriteError {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so a

@@ -20,6 +20,7 @@ pub mod bench;
 pub mod claims;
 pub mod ensemble;
 pub mod files;
+pub mod format;
 pub mod model;
 pub mod plot;
 pub mod record;

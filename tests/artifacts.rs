@@ -121,3 +121,115 @@ fn the_sensitivity_distances_use_the_judges_peaks() {
         }
     }
 }
+
+/// GitHub's anchor of a Markdown heading: lower case, punctuation dropped (but `-` and `_`),
+/// spaces as hyphens.
+fn heading_anchor(heading: &str) -> String {
+    heading
+        .trim()
+        .to_lowercase()
+        .chars()
+        .filter(|c| c.is_alphanumeric() || *c == ' ' || *c == '-' || *c == '_')
+        .map(|c| if c == ' ' { '-' } else { c })
+        .collect()
+}
+
+/// The relative link targets `[text](target)` of a Markdown text (images included), without
+/// web addresses.
+fn relative_links(text: &str) -> Vec<String> {
+    text.split("](")
+        .skip(1)
+        .filter_map(|rest| rest.split(')').next())
+        .map(|t| t.trim().to_string())
+        .filter(|t| !t.is_empty() && !t.contains("://") && !t.starts_with("mailto:"))
+        .collect()
+}
+
+/// Every relative link of the README and of the documents behind it resolves: the file exists,
+/// and an anchor names a heading of it.
+#[test]
+fn the_documents_links_resolve() {
+    let docs = [
+        "README.md",
+        "paper/FINDINGS.md",
+        "paper/PERFORMANCE.md",
+        "paper/FORMATS.md",
+        "paper/cluster.md",
+    ];
+    let mut broken = Vec::new();
+    for doc in docs {
+        let text = std::fs::read_to_string(doc).unwrap();
+        let base = Path::new(doc).parent().unwrap();
+        for link in relative_links(&text) {
+            let (file, anchor) = link.split_once('#').unwrap_or((&link, ""));
+            let target = if file.is_empty() {
+                PathBuf::from(doc)
+            } else {
+                base.join(file)
+            };
+            if !target.exists() {
+                broken.push(format!("{doc}: {link} (no {})", target.display()));
+                continue;
+            }
+            if !anchor.is_empty() {
+                let headings = std::fs::read_to_string(&target).unwrap();
+                let found = headings
+                    .lines()
+                    .filter_map(|l| l.strip_prefix('#'))
+                    .map(|l| heading_anchor(l.trim_start_matches('#')))
+                    .any(|a| a == anchor);
+                if !found {
+                    broken.push(format!("{doc}: {link} (no heading #{anchor})"));
+                }
+            }
+        }
+    }
+    assert!(broken.is_empty(), "broken links: {broken:#?}");
+}
+
+/// The README stays a front door (issue 24: about 200 lines), and its source map names every
+/// source file of the crate.
+#[test]
+fn the_readme_is_short_and_its_source_map_is_complete() {
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    let lines = readme.lines().count();
+    assert!(
+        lines <= 200,
+        "README.md has {lines} lines; keep it to about 200"
+    );
+    let map = readme
+        .split("\n## Source map")
+        .nth(1)
+        .and_then(|s| s.split("\n## ").next())
+        .expect("a Source map section");
+    let mut missing = Vec::new();
+    let mut stack = vec![PathBuf::from("src")];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                let name = path.file_name().unwrap().to_string_lossy().to_string();
+                if !map.contains(&format!("{name}/")) && !map.contains(&format!("`{name}`")) {
+                    missing.push(path.display().to_string());
+                }
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                let stem = path.file_stem().unwrap().to_string_lossy().to_string();
+                if ["mod", "lib", "main"].contains(&stem.as_str()) {
+                    continue;
+                }
+                let named = map.contains(&format!("`{stem}`"))
+                    || map.contains(&format!("`{stem}/`"))
+                    || map.contains(&format!("{stem}.rs"));
+                if !named {
+                    missing.push(path.display().to_string());
+                }
+            }
+        }
+    }
+    missing.sort();
+    assert!(
+        missing.is_empty(),
+        "the README's source map leaves out {missing:?}"
+    );
+}

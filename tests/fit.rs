@@ -51,7 +51,7 @@ fn synthetic_mu(eta: f64, beta: f64, weighted: bool, seed: u64) -> Vec<AnglePoin
         .into_iter()
         .map(|psi| {
             let e = e_profile(psi);
-            let mu = toy_friction(psi, e, eta, beta, V0_PAPER);
+            let mu = asperity_friction(psi, e, eta, beta, V0_PAPER);
             let sigma = if weighted { 0.03 * mu + 5e-4 } else { 2e-3 };
             AnglePoint {
                 psi1: psi,
@@ -75,7 +75,7 @@ fn synthetic_e(
     psi_grid()
         .into_iter()
         .map(|psi| {
-            let mu = toy_friction(psi, 1.0, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER);
+            let mu = asperity_friction(psi, 1.0, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER);
             let e = theory_restitution(psi, mu, NU_PAPER, e_alpha, xc, sign);
             AnglePoint {
                 psi1: psi,
@@ -150,11 +150,11 @@ proptest! {
         mu in 0.0f64..0.3, xc in 0.2f64..1.0, derived in any::<bool>()
     ) {
         let h = 1e-5;
-        let g = toy_friction_gradient(psi, e, eta, beta, V0_PAPER);
-        let d_eta = (toy_friction(psi, e, eta + h, beta, V0_PAPER)
-            - toy_friction(psi, e, eta - h, beta, V0_PAPER)) / (2.0 * h);
-        let d_beta = (toy_friction(psi, e, eta, beta + h, V0_PAPER)
-            - toy_friction(psi, e, eta, beta - h, V0_PAPER)) / (2.0 * h);
+        let g = asperity_friction_gradient(psi, e, eta, beta, V0_PAPER);
+        let d_eta = (asperity_friction(psi, e, eta + h, beta, V0_PAPER)
+            - asperity_friction(psi, e, eta - h, beta, V0_PAPER)) / (2.0 * h);
+        let d_beta = (asperity_friction(psi, e, eta, beta + h, V0_PAPER)
+            - asperity_friction(psi, e, eta, beta - h, V0_PAPER)) / (2.0 * h);
         prop_assert!((g[0] - d_eta).abs() <= DERIVATIVE_TOL * (1.0 + d_eta.abs()));
         prop_assert!((g[1] - d_beta).abs() <= DERIVATIVE_TOL * (1.0 + d_beta.abs()));
         let sign = if derived { TanAlphaSign::Derived } else { TanAlphaSign::AsPrinted };
@@ -169,7 +169,7 @@ proptest! {
 fn noiseless_data_give_the_truth() {
     let mut pts = synthetic_mu(ETA0_RHO_R_PAPER, BETA_PAPER, false, 1);
     for (p, psi) in pts.iter_mut().zip(psi_grid()) {
-        p.mu = toy_friction(psi, p.e, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER);
+        p.mu = asperity_friction(psi, p.e, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER);
     }
     let fit = fit_mu(&pts, V0_PAPER).unwrap();
     assert!((fit.eta0_rho_r.value - ETA0_RHO_R_PAPER).abs() < NOISELESS_TOL);
@@ -229,7 +229,7 @@ fn disk_samples(seed: u64) -> Vec<DiskSample> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut out = Vec::new();
     for psi in (1..=12).map(|k| 0.8 * k as f64) {
-        let mu = toy_friction(psi, 1.0, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER);
+        let mu = asperity_friction(psi, 1.0, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER);
         let e = theory_restitution(psi, mu, NU_PAPER, 0.95, XC_XA_PAPER, TanAlphaSign::Derived);
         for disk in 0..30 {
             out.push(DiskSample {

@@ -9,7 +9,8 @@ use restitution::ensemble::records::{ImpactRecord, Observables};
 use restitution::ensemble::spec::RunSpec;
 use restitution::ensemble::summary::summarize_records;
 use restitution::model::params::ModelParams;
-use restitution::model::tilt::{fit_slope, height_at, surface_tilt};
+use restitution::model::tilt::{height_at, surface_tilt};
+use restitution::stats::ols_slope as fit_slope;
 use restitution::theory::{tan_alpha, theta, TanAlphaSign};
 
 /// Slopes of exact lines agree to a few ulps.

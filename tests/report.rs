@@ -101,6 +101,40 @@ fn a_flat_sweep_does_not_reproduce_them() {
     assert_eq!(verdict("C16"), Verdict::NotReproduced);
 }
 
+/// C3 needs evidence either way: e rising to a largest mean half a standard error above 1 is
+/// neither shown above 1 by the family-wise bound nor shown below it, so it is inconclusive; the
+/// same curve lowered by 0.1, below 1 at every angle by the bound, is not reproduced.
+#[test]
+fn c3_is_inconclusive_when_e_is_not_shown_above_1_nor_below_it() {
+    let rising = |top: f64| -> Vec<AngleStats> {
+        (0..=20)
+            .map(|k| {
+                let p = 0.5 * k as f64;
+                row(p, top - 0.1 + 0.01 * p, 0.05)
+            })
+            .collect()
+    };
+    let c3 = |rows: Vec<AngleStats>| {
+        let inputs = ClaimInputs {
+            main: Some(paired(rows)),
+            speed: 0.1,
+            ..ClaimInputs::default()
+        };
+        judge(&inputs)
+            .unwrap()
+            .into_iter()
+            .find(|r| r.id == "C3")
+            .unwrap()
+    };
+    // SE = 0.1/√100 = 0.01: the largest mean, at Ψ1 = 10, is 1.005.
+    let near = c3(rising(1.005));
+    assert_eq!(near.verdict, Verdict::Inconclusive, "{}", near.reason);
+    let low = c3(rising(0.9));
+    assert_eq!(low.verdict, Verdict::NotReproduced, "{}", low.reason);
+    let high = c3(rising(1.1));
+    assert_eq!(high.verdict, Verdict::Reproduced, "{}", high.reason);
+}
+
 /// A peak is located by resampling whole disks: the same per-angle means and spreads place a
 /// small bump near 6 when each disk is the same offset at every angle (the differences between
 /// angles are then exact), and leave it open when the disks do not pair (each angle's scatter

@@ -277,7 +277,7 @@ fn eq11_small_psi1_is_quadratic() {
     let (e, eta, beta, v0) = (0.9, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER);
     let c = std::f64::consts::PI * eta * (4.0 / v0).ln().sqrt() * v0 / (1.0 + e);
     for psi in [1e-4, 1e-5] {
-        let mu = toy_friction(psi, e, eta, beta, v0);
+        let mu = asperity_friction(psi, e, eta, beta, v0);
         assert!(
             close(mu / (psi * psi), c, SMALL_PSI_TOL),
             "{} vs {c}",
@@ -285,7 +285,7 @@ fn eq11_small_psi1_is_quadratic() {
         );
         assert!(mu / psi < 2.0 * c * psi, "mu/psi1 vanishes with psi1");
     }
-    assert_eq!(toy_friction(0.0, e, eta, beta, v0), 0.0);
+    assert_eq!(asperity_friction(0.0, e, eta, beta, v0), 0.0);
 }
 
 /// The generalised 4/(|v(0)|/c) reduces to the printed 40 at |v(0)| = 0.1c.
@@ -297,7 +297,7 @@ fn eq11_reduces_to_the_printed_40() {
         let printed = pi * ETA0_RHO_R_PAPER / (1.0 + e) * psi / (1.0 + BETA_PAPER * psi * psi)
             * (psi * psi / (1.0 + psi * psi) * (40.0 * (1.0 + psi * psi).sqrt()).ln()).sqrt()
             * 0.1;
-        let ours = toy_friction(psi, e, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER);
+        let ours = asperity_friction(psi, e, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER);
         assert!(close(ours, printed, ALGEBRA_TOL));
     }
 }
@@ -351,7 +351,7 @@ fn sign_of_eq5_decides_whether_e_exceeds_one() {
     }
     // Same conclusion with the crude placeholder e = 1 inside eq. (11).
     for psi in [2.0, 5.0, 10.0] {
-        let mu = toy_friction(psi, 1.0, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER);
+        let mu = asperity_friction(psi, 1.0, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER);
         let both = theory_restitution_both(psi, mu, NU_PAPER, E_ALPHA_PAPER, XC_XA_PAPER);
         assert!(
             both.as_printed < E_ALPHA_PAPER && both.derived > 1.0,
@@ -384,7 +384,7 @@ fn paper_curves_use_both_inputs() {
         assert_eq!(r.e_theory, e);
         assert_eq!(
             r.mu_theory,
-            toy_friction(r.psi1, r.e_input, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER)
+            asperity_friction(r.psi1, r.e_input, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER)
         );
     }
     // e = −1 makes eq. (11) blow up: an error, not a NaN row

@@ -76,7 +76,7 @@ fn tiny_audit_computes_its_table_and_prefers_a_reading_whose_impacts_complete() 
         // time of the formula, so its failure to release is the reading's, not the cap's.
         literal_max_time: 40.0,
     };
-    let a = run_audit(&spec, false).expect("audit");
+    let a = run_audit(&spec, restitution::validation::quiet).expect("audit");
     assert_eq!(a.rows.len(), 2);
     assert_eq!(a.lines.len(), 2);
     let literal = &a.lines[0];
@@ -119,7 +119,7 @@ fn smoke_report_has_the_summary_keys_and_is_written_atomically() {
         }],
         ..AuditSpec::standard(100, 500, 1)
     };
-    let r = run_validation(&plan, false).expect("runs");
+    let r = run_validation(&plan, restitution::validation::quiet).expect("runs");
     let j = json_summary(&r);
     for key in [
         "youngs_modulus",

@@ -19,8 +19,15 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Scan folders whose complete cells compete for the second column (full mode).
-pub const SCAN_DIRS: [&str; 2] = ["paper/results/scan", "paper/results/scan-refine"];
+/// Scan folders whose complete cells compete for the second column (full mode): the scan, its
+/// refinement, and the deciding cells grown to 100 disks (issue 22). A cell that a later folder
+/// repeats with more disks stands for the earlier copy ([`cells::most_disks_of_each`]), so the
+/// 50-disk refinement of a cell never outranks its own 100-disk growth.
+pub const SCAN_DIRS: [&str; 3] = [
+    "paper/results/scan",
+    "paper/results/scan-refine",
+    "paper/results/scan-decide",
+];
 
 /// The paper's stated numbers a cell may depart from: σ = 0.03R, Δτ = 10⁻³ R/c, 100 disks per
 /// angle, k_a^(d) = 1.0 m c²/R² (MODEL.md §1–§6).
@@ -79,14 +86,7 @@ fn stiffness(params: &ModelParams, v: &ValidationReport) -> (f64, f64) {
     (ka, ka * headline(&m.cases).youngs.mean)
 }
 
-/// A value with digits fit to its size: whole numbers from 100 up, 3 decimals below.
-fn num(v: f64) -> String {
-    if v.abs() >= 100.0 {
-        format!("{v:.0}")
-    } else {
-        format!("{v:.3}")
-    }
-}
+use crate::format::sized as num;
 
 fn rel(ours: f64, paper: f64) -> String {
     if ours == paper {

@@ -31,10 +31,10 @@ pub const SWEEP_CLAIMS: [&str; 9] = ["C3", "C4", "C5", "C6", "C7", "C13", "C15",
 /// The claims the report asks to hold together in one cell.
 pub const TOGETHER: [&str; 6] = ["C3", "C4", "C5", "C7", "C15", "C16"];
 /// Position of e's peak by claim C4, and of μ's by C5 (Ψ1).
-pub const PAPER_E_PEAK_PSI: f64 = 6.0;
-pub const PAPER_MU_PEAK_PSI: f64 = 3.0;
+pub const PAPER_E_PEAK_PSI: f64 = theory::E_PEAK_PSI_PAPER;
+pub const PAPER_MU_PEAK_PSI: f64 = theory::MU_PEAK_PSI_PAPER;
 /// The paper's e(0): e_α of eq. (6) (C16).
-pub const PAPER_E0: f64 = 0.95;
+pub const PAPER_E0: f64 = theory::E_ALPHA_PAPER;
 /// The columns of the distance table and heat map.
 pub const DISTANCE_COLUMNS: [&str; 6] = [
     "τc(0)",
@@ -61,20 +61,8 @@ pub enum SensitivityError {
     },
     #[error("{0} holds no cell (no sub-folder with a run.json); run `restitution scan` first")]
     Empty(String),
-    #[error("cannot write {path}: {source}")]
-    Write {
-        path: String,
-        source: std::io::Error,
-    },
-}
-
-impl From<crate::files::WriteError> for SensitivityError {
-    fn from(e: crate::files::WriteError) -> Self {
-        Self::Write {
-            path: e.path.display().to_string(),
-            source: e.source,
-        }
-    }
+    #[error(transparent)]
+    Write(#[from] crate::files::WriteError),
 }
 
 /// The one adapter to the judge: every ledger claim on one sweep's evidence (the sweep standing

@@ -147,9 +147,7 @@ fn pm(s: &Stat, d: usize) -> String {
     }
 }
 
-fn o(v: Option<f64>, d: usize) -> String {
-    v.map_or("–".into(), |v| format!("{v:.d$}"))
-}
+use crate::format::fixed_opt as o;
 
 /// The C17 section of `REPRODUCTION.md`: the per-Ψ1 table (measured tan α chord and fit, mean ±
 /// SE; eq. (5) as printed for both ν; e, e_theory(α_fit) and the share of e − e_α explained) and
@@ -178,7 +176,7 @@ pub fn markdown(m: &Mechanism, c17: &ClaimResult) -> String {
     );
     let _ = writeln!(
         s,
-        "| Ψ1 | n | μ | x_c − x_a (R) | tan α chord | tan α fit | displacement chord | displacement fit | eq. (5), lattice ν | eq. (5), ν = 0.075 | e | e_th(judged α) | share of e − e_α |\n\
+        "| Ψ1 | n | μ | x_c − x_a (R) | tan α chord | tan α fit | displacement chord | displacement fit | eq. (5), lattice ν | eq. (5), ν = {NU_PAPER} | e | e_th(judged α) | share of e − e_α |\n\
          |---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for r in &m.rows {

@@ -111,8 +111,7 @@ fn estimator_name(e: PeakEstimator) -> &'static str {
 
 /// Ψ1 to two decimals, trailing zeros dropped.
 fn g(v: f64) -> String {
-    let s = format!("{v:.2}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
+    crate::format::trimmed(v, 2)
 }
 
 fn position(c: &Curve, est: PeakEstimator, plan: &EvidencePlan) -> Option<PeakPosition> {

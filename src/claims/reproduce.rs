@@ -62,11 +62,8 @@ pub enum ReproduceError {
     Range(#[from] range_report::RangeError),
     #[error("claim C17's report: {0}")]
     Mechanism(#[from] mechanism::MechanismError),
-    #[error("cannot write {path}: {source}")]
-    Write {
-        path: String,
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Write(#[from] WriteError),
     #[error("cannot read {path}: {source}")]
     Read {
         path: String,
@@ -82,7 +79,10 @@ pub struct ReproduceOptions {
     pub reuse: bool,
     pub out: PathBuf,
     pub threads: Option<usize>,
+    /// No progress bars on the sweeps.
     pub quiet: bool,
+    /// Where the validation run reports its steps ([`crate::validation::quiet`] for none).
+    pub progress: crate::validation::Progress,
 }
 
 /// One sweep's part of the report.
@@ -126,11 +126,16 @@ pub struct Reproduction {
     /// The stick–slip transition of the main run, and of the small-angle grid where it is there
     /// ([`SMALL_ANGLE_DIR`]): (run directory, rows, Ψ1 where the grip share falls through 1/2).
     pub transitions: Vec<(String, Vec<TransitionRow>, Option<f64>)>,
+    /// The cells of [`DECIDING_DIR`], judged (full mode; partial cells marked by `complete`).
+    pub deciding: Vec<crate::claims::cells::CellResult>,
 }
 
 /// The small-angle grid of issue 22 (`paper/scan-small-angle.toml`): the s = 300, σ = 0.01R
 /// cell's 50 seeds at Ψ1 = 0.1:0.1:1.5.
 pub const SMALL_ANGLE_DIR: &str = "paper/results/scan-small-angle/s300-r0.01-segment-sum";
+
+/// The deciding cells of issue 22 (100 disks each), whose peaks the full report tabulates.
+pub const DECIDING_DIR: &str = "paper/results/scan-decide";
 /// The transition table shows the angles up to this Ψ1 (beyond it no disk of the committed runs
 /// grips).
 pub const TRANSITION_PSI_MAX: f64 = 4.0;
@@ -192,21 +197,9 @@ fn part(name: &str, dir: &Path) -> Result<Option<(SweepPart, Sweep)>, ReproduceE
     )))
 }
 
-impl From<WriteError> for ReproduceError {
-    fn from(e: WriteError) -> Self {
-        ReproduceError::Write {
-            path: e.path.display().to_string(),
-            source: e.source,
-        }
-    }
-}
-
 /// Runs the reproduction and writes the report; returns it.
 pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError> {
-    std::fs::create_dir_all(&opts.out).map_err(|source| ReproduceError::Write {
-        path: opts.out.display().to_string(),
-        source,
-    })?;
+    std::fs::create_dir_all(&opts.out).map_err(WriteError::at(&opts.out))?;
     let (main_name, main_dir) = if opts.full {
         ("main".to_string(), variant_dir("main"))
     } else {
@@ -326,6 +319,11 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
             }
         }
     }
+    let deciding = if opts.full && Path::new(DECIDING_DIR).is_dir() {
+        crate::claims::cells::analyse(Path::new(DECIDING_DIR))?.cells
+    } else {
+        Vec::new()
+    };
     // The second column: the best scan cell, against the main run's parameters.
     let best = match (opts.full, inputs.validation.as_deref()) {
         (true, Some(v)) if main_dir.join("run.json").exists() => {
@@ -373,6 +371,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
             Vec::new()
         },
         transitions,
+        deciding,
     };
     write_atomic(
         &opts.out.join("reproduction.json"),
@@ -413,17 +412,11 @@ pub fn validation_for(opts: &ReproduceOptions) -> Result<ValidationReport, Repro
     } else {
         validate::Plan::default_run()
     };
-    validate::run_validation(&plan, !opts.quiet)
+    validate::run_validation(&plan, opts.progress)
         .map_err(|e| ReproduceError::Validation(e.to_string()))
 }
 
-fn fmt(v: f64, d: usize) -> String {
-    if v.is_finite() {
-        format!("{v:.d$}")
-    } else {
-        "–".into()
-    }
-}
+use crate::format::fixed as fmt;
 
 /// The report as Markdown.
 pub fn markdown(r: &Reproduction) -> String {
@@ -502,11 +495,16 @@ pub fn markdown(r: &Reproduction) -> String {
         let _ = writeln!(s);
     }
     if let Some(f) = &r.fit {
+        let (eta_p, beta_p, e_alpha_p) = (
+            crate::theory::ETA0_RHO_R_PAPER,
+            crate::theory::BETA_PAPER,
+            crate::theory::E_ALPHA_PAPER,
+        );
         let _ = writeln!(
             s,
             "## Fitted parameters (main run)\n\n| parameter | paper | this project |\n|---|---|---|\n\
-             | η0ρR (eq. 11) | 0.18 | {} ± {} |\n| β (eq. 11) | 0.21 | {} ± {} |\n\
-             | e_α (eqs. 4–9, derived sign of tan α) | 0.95 | {} ± {} |\n\
+             | η0ρR (eq. 11) | {eta_p} | {} ± {} |\n| β (eq. 11) | {beta_p} | {} ± {} |\n\
+             | e_α (eqs. 4–9, derived sign of tan α) | {e_alpha_p} | {} ± {} |\n\
              | e_α (sign of eq. 5 as printed) | – | {} |\n\
              | χ²_red of the eq. (11) fit | – | {} |\n\n\
              Standard errors {}; ν = {} in eq. (4). Theory curves: `curves.csv`; figures: \
@@ -551,6 +549,38 @@ pub fn markdown(r: &Reproduction) -> String {
             );
         }
     }
+    if !r.deciding.is_empty() {
+        let _ = writeln!(
+            s,
+            "## The deciding cells\n\nThe cells where the scan found the paper's peak positions \
+             or its contact time within reach, grown to 100 disks (`{DECIDING_DIR}`; judged in \
+             full in `decide/SENSITIVITY.md`, made by `restitution sensitivity --scan-dir \
+             {DECIDING_DIR} --out paper/decide`). A cell still running is marked partial and \
+             rests on the impacts so far.\n\n| cell | disks | complete | C3 | C4 | C5 | C15 | C16 |\n\
+             |---|---|---|---|---|---|---|---|"
+        );
+        for c in &r.deciding {
+            let v = |id: &str| c.verdicts.get(id).map_or("–", String::as_str).to_string();
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                c.name,
+                c.disks,
+                if c.complete { "yes" } else { "partial" },
+                v("C3"),
+                v("C4"),
+                v("C5"),
+                v("C15"),
+                v("C16")
+            );
+        }
+        let _ = writeln!(s);
+        s.push_str(&crate::claims::sensitivity::peaks_markdown(
+            &r.deciding,
+            "###",
+        ));
+        let _ = writeln!(s);
+    }
     let c17 = r.claims.iter().find(|c| c.id == "C17");
     if let (Some(m), Some(c17)) = (&r.mechanism, c17) {
         s.push_str(&mechanism::markdown(m, c17));
@@ -561,12 +591,18 @@ pub fn markdown(r: &Reproduction) -> String {
             format!("{} ± {} (sd, n = {})", fmt(m.mean, d), fmt(m.sd, d), m.n)
         })
     };
+    let (nu_p, nu_p_sd, young_p, young_p_sd) = (
+        crate::theory::NU_PAPER,
+        crate::theory::NU_PAPER_SD,
+        crate::theory::YOUNG_PAPER,
+        crate::theory::YOUNG_PAPER_SD,
+    );
     let _ = writeln!(
         s,
         "## Validation\n\nFrom `VALIDATION.md` ({} run; its tables hold every protocol and reading):\n\n\
          | quantity | paper | this project |\n|---|---|---|\n\
-         | ν (free edges, aspect 4, linear) | 0.0750 ± 0.0011 | {} |\n\
-         | E (same, default reading, m c²/R²) | 9540 ± 231 | {} |\n\
+         | ν (free edges, aspect 4, linear) | {nu_p:.4} ± {nu_p_sd} | {} |\n\
+         | E (same, default reading, m c²/R²) | {young_p} ± {young_p_sd} | {} |\n\
          | energy-error order, fourth-order scheme | 4 | {} |\n\
          | energy-error order, Verlet | 2 | {} |\n\
          | recommended units reading (audit) | – | {} |\n",

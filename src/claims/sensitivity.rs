@@ -6,7 +6,7 @@
 
 pub use crate::claims::cells::SensitivityError;
 use crate::claims::cells::{
-    analyse, Distance, PerAngle, Sensitivity, DISTANCE_CAP, DISTANCE_COLUMNS, TOGETHER,
+    analyse, CellResult, Distance, PerAngle, Sensitivity, DISTANCE_CAP, DISTANCE_COLUMNS, TOGETHER,
 };
 use crate::files::write_atomic;
 use crate::plot::scan::{heat_map, small_multiples, HeatRow, Panel};
@@ -168,43 +168,7 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
         "\n✅ reproduced, ❌ not reproduced, ❔ inconclusive. What each verdict measured is in \
          `sensitivity.json` (`ours`).\n"
     );
-    let level = crate::claims::ledger::evidence_plan().level;
-    let _ = writeln!(
-        s,
-        "## Where e and μ peak\n\nThe peak as C4 (e) and C5 (μ) locate it: the largest per-angle \
-         mean, its {:.0}% interval from the whole-disk bootstrap (seeds resampled with all their \
-         angles), and the bootstrap probability P that it lies in the claim's window ([5, 7] for \
-         e, [2, 4] for μ). \"last\" or \"first\": the largest mean sits at an end of the measured \
-         range (censored). Grip ½: the Ψ1 where the share of contacts that grip at release falls \
-         through one half (the stick–slip transition, REPRODUCTION.md; – where the grid's first \
-         oblique angle already has fewer).\n\n| cell | e peak Ψ1 | interval | P(e peak in window) | μ peak Ψ1 | interval | P(μ peak in window) | grip ½ at Ψ1 |\n|---|---|---|---|---|---|---|---|",
-        100.0 * level
-    );
-    let peak_cells = |p: &Option<crate::claims::peaks::PeakFinding>| match p {
-        None => "– | – | –".to_string(),
-        Some(p) => format!(
-            "{}{} | [{:.2}, {:.2}] | {:.2}",
-            p.psi1,
-            match p.censored {
-                Some(crate::claims::peaks::Censored::Last) => " (last)",
-                Some(crate::claims::peaks::Censored::First) => " (first)",
-                None => "",
-            },
-            p.lo,
-            p.hi,
-            p.p_in_window
-        ),
-    };
-    for c in &r.cells {
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {} |",
-            c.name,
-            peak_cells(&c.peaks.e),
-            peak_cells(&c.peaks.mu),
-            c.half_grip.map_or("–".into(), |h| format!("{h:.2}"))
-        );
-    }
+    s.push_str(&peaks_markdown(&r.cells, "##"));
     if r.pairing_changes.is_empty() {
         let _ = writeln!(
             s,
@@ -232,14 +196,21 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
         let _ = writeln!(s);
     }
     let speed_note = theory::contact_duration(theory::V0_PAPER);
+    let (v0, e_alpha, eta, beta) = (
+        theory::V0_PAPER,
+        theory::E_ALPHA_PAPER,
+        theory::ETA0_RHO_R_PAPER,
+        theory::BETA_PAPER,
+    );
+    let (e_peak, mu_peak) = (theory::E_PEAK_PSI_PAPER, theory::MU_PEAK_PSI_PAPER);
     let _ = writeln!(
         s,
         "\n## Distance from the paper\n\nEach entry: this cell's value and its relative distance \
          from the paper's (🟩 within {:.0}%, 🟨 within {:.0}%, 🟥 beyond). The paper's values: \
-         τc(0) = π √ln(4c/v_n) R/c (eq. 10; {speed_note:.2} at 0.1c, C15); e(0) = 0.95 (C16); the \
-         peak of μ at Ψ1 = 3 (C5) with the value of the paper's eq. (11) curve (η0ρR = 0.18, \
-         β = 0.21, e = 1); the peak of e at Ψ1 = 6 (C4) with the value of eqs. (4)–(9) \
-         (e_α = 0.95) fed with that μ. A peak here is the one the verdicts judge: the \
+         τc(0) = π √ln(4c/v_n) R/c (eq. 10; {speed_note:.2} at {v0}c, C15); e(0) = {e_alpha} (C16); \
+         the peak of μ at Ψ1 = {mu_peak} (C5) with the value of the paper's eq. (11) curve \
+         (η0ρR = {eta}, β = {beta}, e = 1); the peak of e at Ψ1 = {e_peak} (C4) with the value of \
+         eqs. (4)–(9) (e_α = {e_alpha}) fed with that μ. A peak here is the one the verdicts judge: the \
          largest per-angle mean, as C4's (e) and C5's (μ) rule locate it (its interval is in the \
          table of peaks above).\n",
         100.0 * CLOSE,
@@ -274,8 +245,8 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
         let _ = writeln!(
             s,
             "\n## e(Ψ1) and μ(Ψ1) of every cell\n\nRed: the cell's mean ± standard error; green: \
-             the paper's theory (eqs. (4)–(9) with e_α = 0.95 and the cell's μ for e; eq. (11) \
-             with η0ρR = 0.18, β = 0.21 and the cell's e for μ). Panels in the order of the \
+             the paper's theory (eqs. (4)–(9) with e_α = {e_alpha} and the cell's μ for e; \
+             eq. (11) with η0ρR = {eta}, β = {beta} and the cell's e for μ). Panels in the order of the \
              tables.\n\n![e of every cell]({FIG_E})\n\n![μ of every cell]({FIG_MU})\n"
         );
     }
@@ -307,7 +278,7 @@ fn panels(r: &Sensitivity, mu: bool) -> Vec<Panel> {
                 .iter()
                 .filter_map(|a| {
                     let v = if mu {
-                        theory::toy_friction(
+                        theory::asperity_friction(
                             a.psi1,
                             a.e_mean?,
                             theory::ETA0_RHO_R_PAPER,
@@ -351,10 +322,7 @@ pub fn write_report(
     if let Some(v) = validation {
         r.tensions = crate::claims::best::tensions_of(&r.cells, v)?;
     }
-    std::fs::create_dir_all(out).map_err(|source| SensitivityError::Write {
-        path: out.display().to_string(),
-        source,
-    })?;
+    std::fs::create_dir_all(out).map_err(crate::files::WriteError::at(out))?;
     let (fig_e, fig_mu) = (out.join(FIG_E), out.join(FIG_MU));
     small_multiples(&panels(&r, false), &fig_e, "e", true)?;
     small_multiples(&panels(&r, true), &fig_mu, "μ", false)?;
@@ -386,4 +354,50 @@ pub fn write_report(
         files: vec![json_path, md_path, fig_e, fig_mu, fig_heat],
         summary,
     })
+}
+
+/// The table of peaks of `cells` under a heading of level `heading` ("##"): e's and μ's peak as
+/// C4 and C5 locate it, with its whole-disk interval and P(in the window), and the Ψ1 where the
+/// grip share falls through one half. `SENSITIVITY.md` and `REPRODUCTION.md` (the deciding
+/// cells) both print it.
+pub fn peaks_markdown(cells: &[CellResult], heading: &str) -> String {
+    let mut s = String::new();
+    let level = crate::claims::ledger::evidence_plan().level;
+    let _ = writeln!(
+        s,
+        "{heading} Where e and μ peak\n\nThe peak as C4 (e) and C5 (μ) locate it: the largest per-angle \
+         mean, its {:.0}% interval from the whole-disk bootstrap (seeds resampled with all their \
+         angles), and the bootstrap probability P that it lies in the claim's window ([5, 7] for \
+         e, [2, 4] for μ). \"last\" or \"first\": the largest mean sits at an end of the measured \
+         range (censored). Grip ½: the Ψ1 where the share of contacts that grip at release falls \
+         through one half (the stick–slip transition, REPRODUCTION.md; – where the grid's first \
+         oblique angle already has fewer).\n\n| cell | e peak Ψ1 | interval | P(e peak in window) | μ peak Ψ1 | interval | P(μ peak in window) | grip ½ at Ψ1 |\n|---|---|---|---|---|---|---|---|",
+        100.0 * level,
+    );
+    let peak_cells = |p: &Option<crate::claims::peaks::PeakFinding>| match p {
+        None => "– | – | –".to_string(),
+        Some(p) => format!(
+            "{}{} | [{:.2}, {:.2}] | {:.2}",
+            p.psi1,
+            match p.censored {
+                Some(crate::claims::peaks::Censored::Last) => " (last)",
+                Some(crate::claims::peaks::Censored::First) => " (first)",
+                None => "",
+            },
+            p.lo,
+            p.hi,
+            p.p_in_window
+        ),
+    };
+    for c in cells {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} |",
+            c.name,
+            peak_cells(&c.peaks.e),
+            peak_cells(&c.peaks.mu),
+            c.half_grip.map_or("–".into(), |h| format!("{h:.2}"))
+        );
+    }
+    s
 }

@@ -58,6 +58,12 @@ struct RisesNumbers {
 /// (1 − α) quantile over whole-disk resamples of max over angles of (ē*(Ψ1) − ē(Ψ1))/SE(Ψ1),
 /// e exceeds 1 where ē − c·SE > 1 (simultaneous over the angles, and less conservative than
 /// Bonferroni where neighbouring angles of one disk correlate, as they do).
+///
+/// The verdict is symmetric in the evidence: not reproduced needs evidence against the claim,
+/// either e below 1 at every angle by the same simultaneous bound (ē + c·SE < 1 everywhere) or the
+/// slope's interval at or below 0. A largest mean above 1 by fewer than c standard errors, with
+/// e rising, is inconclusive: the sweep has too few disks to tell, which is not evidence that e
+/// stays below 1.
 pub fn e_rises_past_one(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: RisesNumbers = c.numbers()?;
     if !(p.family_alpha > 0.0 && p.family_alpha < 1.0) {
@@ -89,6 +95,7 @@ pub fn e_rises_past_one(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledge
         statrs::statistics::OrderStatistics::quantile(&mut d, 1.0 - p.family_alpha)
     });
     let above = rows.iter().any(|r| r.e_mean - 1.0 > z * r.e_sem());
+    let below = rows.iter().all(|r| r.e_mean + z * r.e_sem() < 1.0);
     let boot = plan.bootstrap();
     let slope = boot.replicate_one(&[&sweep.e], |cv| slope_of(&cv[0], top.psi1));
     let interval = slope.as_ref().and_then(|r| r.interval());
@@ -109,11 +116,13 @@ pub fn e_rises_past_one(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledge
         }
     );
     let rises = interval.is_some_and(|(lo, _)| lo > 0.0);
+    let falls = interval.is_some_and(|(_, hi)| hi <= 0.0);
     let thin = sweep.fewest_disks() < plan.min_disks;
     let verdict = match (above, rises) {
         _ if interval.is_none() || thin => Verdict::Inconclusive,
         (true, true) => Verdict::Reproduced,
-        _ => Verdict::NotReproduced,
+        _ if below || falls => Verdict::NotReproduced,
+        _ => Verdict::Inconclusive,
     };
     let reason = if thin {
         format!(
@@ -123,7 +132,7 @@ pub fn e_rises_past_one(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledge
         )
     } else {
         format!(
-            "e above 1 at family-wise {} over {} angles (paired max-t bound, {z:.2} SE): {above}; slope's interval above 0: {rises}",
+            "e above 1 at family-wise {} over {} angles (paired max-t bound, {z:.2} SE): {above}; below 1 at every angle: {below}; slope's interval above 0: {rises}, at or below 0: {falls}",
             p.family_alpha,
             rows.len()
         )
@@ -215,7 +224,7 @@ pub fn asperity_friction(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledg
     let chi2: f64 = pts
         .iter()
         .map(|r| {
-            let m = theory::toy_friction(
+            let m = theory::asperity_friction(
                 r.psi1,
                 r.e_mean,
                 theory::ETA0_RHO_R_PAPER,

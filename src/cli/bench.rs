@@ -1,7 +1,7 @@
 //! `restitution export-lammps` and `restitution bench`: options as typed on the command line, and
 //! their runs (the library side is [`restitution::bench`]).
 
-use crate::{Failure, ModelArgs};
+use super::{Failure, ModelArgs};
 use restitution::model::params::IntegratorKind;
 use std::path::PathBuf;
 

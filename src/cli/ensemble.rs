@@ -1,6 +1,8 @@
 //! `restitution sweep`, `merge` and `summarize`: options as typed on the command line.
 
+use super::{ensemble_failure, Failure};
 use restitution::ensemble::spec::SweepRequest;
+use restitution::ensemble::{self, summary};
 use std::path::PathBuf;
 
 /// `restitution sweep`: options as typed on the command line.
@@ -81,4 +83,32 @@ pub struct SummarizeArgs {
     /// Print a JSON array of per-angle objects instead of the table.
     #[arg(long)]
     pub json: bool,
+}
+
+/// The `sweep` command.
+pub fn run_sweep(args: SweepArgs) -> Result<(), Failure> {
+    let spec = args.request().spec().map_err(ensemble_failure)?;
+    let options = ensemble::run::SweepOptions {
+        threads: args.threads,
+        quiet: args.quiet,
+    };
+    let report = ensemble::run::sweep(&spec, &args.out, &options).map_err(ensemble_failure)?;
+    println!("{report}");
+    Ok(())
+}
+
+/// The `merge` command.
+pub fn run_merge(args: MergeArgs) -> Result<(), Failure> {
+    let report = ensemble::merge::merge(&args.inputs, &args.out).map_err(ensemble_failure)?;
+    println!("{report}");
+    Ok(())
+}
+
+/// The `summarize` command.
+pub fn run_summarize(args: SummarizeArgs) -> Result<(), Failure> {
+    print!(
+        "{}",
+        summary::summarize_dir(&args.dir, args.json).map_err(ensemble_failure)?
+    );
+    Ok(())
 }

@@ -1,6 +1,7 @@
 //! `restitution scan`: the sensitivity scan's grid of sweeps (see
 //! [`restitution::ensemble::scan`]), and `restitution sensitivity`, its report.
 
+use super::Failure;
 use restitution::ensemble::scan::{self, ScanError, ScanGrid, ScanOptions};
 use restitution::ensemble::spec::Shard;
 use restitution::model::overrides::parse_overrides;
@@ -122,5 +123,47 @@ pub fn run(args: &ScanArgs) -> Result<(), ScanError> {
         report.cells.len(),
         report.seconds
     );
+    Ok(())
+}
+
+/// The `sensitivity` command: judges every cell of a scan folder.
+/// The `scan` command, its error as the binary reports it.
+pub fn run_scan(args: &ScanArgs) -> Result<(), Failure> {
+    run(args).map_err(|e| {
+        if e.is_input() {
+            Failure::Input(e.to_string())
+        } else {
+            Failure::Run(e.to_string())
+        }
+    })
+}
+
+pub fn run_sensitivity(args: SensitivityArgs) -> Result<(), Failure> {
+    // A scan folder that is not there is the user's input: one sentence, exit 2.
+    if !args.scan_dir.is_dir() {
+        return Err(Failure::Input(format!(
+            "the scan folder {} does not exist; run `restitution scan` first or give --scan-dir",
+            args.scan_dir.display()
+        )));
+    }
+    let validation = if args.validation.is_file() {
+        Some(
+            restitution::claims::reproduce::read_validation(&args.validation)
+                .map_err(|e| Failure::Run(e.to_string()))?,
+        )
+    } else {
+        eprintln!(
+            "{} not found: the cells nearest each of the paper's numbers are left out",
+            args.validation.display()
+        );
+        None
+    };
+    let rep = restitution::claims::sensitivity::write_report(
+        &args.scan_dir,
+        &args.out,
+        validation.as_ref(),
+    )
+    .map_err(|e| Failure::Run(e.to_string()))?;
+    println!("{}", rep.summary);
     Ok(())
 }

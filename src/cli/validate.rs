@@ -1,6 +1,7 @@
 //! `restitution validate`: runs the validation suite, has the claims judge rule on C1, C2 and
 //! C14, writes the report and prints a summary.
 
+use super::Failure;
 use restitution::claims::evidence::ClaimInputs;
 use restitution::claims::judge::judge;
 use restitution::claims::ledger::LedgerError;
@@ -37,6 +38,18 @@ pub struct ValidateOptions {
 
 /// The `validate` command: runs the plan, writes the report under `opts.out_dir`, prints the
 /// JSON summary (`--json`) or a short text summary.
+/// The binary's progress lines of a validation run: to standard error, or none.
+pub fn progress(show: bool) -> restitution::validation::Progress {
+    fn to_stderr(line: &str) {
+        eprintln!("validate: {line}");
+    }
+    if show {
+        to_stderr
+    } else {
+        restitution::validation::quiet
+    }
+}
+
 pub fn run(opts: &ValidateOptions) -> Result<(), ValidateCommandError> {
     let plan = if opts.full {
         Plan::full()
@@ -54,10 +67,10 @@ pub fn run(opts: &ValidateOptions) -> Result<(), ValidateCommandError> {
         if report.mode != "full" {
             return Err(bad(format!("it is a {} run", report.mode)));
         }
-        rerun_referee(&mut report, opts.progress)?;
+        rerun_referee(&mut report, progress(opts.progress))?;
         report
     } else {
-        run_validation(&plan, opts.progress)?
+        run_validation(&plan, progress(opts.progress))?
     };
     // The judge rules on the validation alone here: C14 waits for the main sweep
     // (`restitution reproduce` judges it with the sweep and rewrites the report).
@@ -109,5 +122,77 @@ pub fn run(opts: &ValidateOptions) -> Result<(), ValidateCommandError> {
             println!("  {}: {}", r.id, r.verdict);
         }
     }
+    Ok(())
+}
+
+/// `restitution validate`: options as typed on the command line.
+#[derive(clap::Args)]
+pub struct ValidateArgs {
+    /// The report's run: more lattices, 10⁶ steps, paper-size impacts (tens of minutes).
+    #[arg(long)]
+    pub full: bool,
+    /// Print one JSON object (moduli, order slopes, verdicts) instead of a summary.
+    #[arg(long)]
+    pub json: bool,
+    /// With --full: re-run only the referee's checks and keep the rest of OUT/validation.json.
+    #[arg(long, requires = "full")]
+    pub referee_only: bool,
+    /// Folder of the report.
+    #[arg(long, default_value = "paper")]
+    pub out: PathBuf,
+}
+
+/// `restitution elastic-protocols`: options as typed on the command line.
+#[derive(clap::Args)]
+pub struct ElasticProtocolsArgs {
+    /// The CSV file to write.
+    #[arg(long, default_value = "paper/elastic-protocols.csv")]
+    pub out: PathBuf,
+    /// The full validation whose k_a converts E into m c²/R² (default reading).
+    #[arg(long, default_value = "paper/validation.json")]
+    pub validation: PathBuf,
+}
+
+/// The `elastic-protocols` command: ν and E under each protocol and aspect, as a CSV file.
+/// The `validate` command as the binary reports it: progress lines on standard error.
+pub fn run_validate(args: ValidateArgs) -> Result<(), Failure> {
+    let ValidateArgs {
+        full,
+        json,
+        referee_only,
+        out,
+    } = args;
+    run(&ValidateOptions {
+        full,
+        json,
+        referee_only,
+        out_dir: out,
+        progress: true,
+    })
+    .map_err(|e| Failure::Run(e.to_string()))
+}
+
+pub fn run_elastic_protocols(args: ElasticProtocolsArgs) -> Result<(), Failure> {
+    let ElasticProtocolsArgs { out, validation } = args;
+    let v = restitution::claims::reproduce::read_validation(&validation)
+        .map_err(|e| Failure::Input(e.to_string()))?;
+    let params = restitution::model::params::ModelParams::default();
+    let rows = restitution::validation::protocols::protocol_table(&params, &v, params.reading)
+        .map_err(|e| Failure::Run(e.to_string()))?;
+    restitution::files::write_atomic(&out, &restitution::validation::protocols::csv(&rows))
+        .map_err(|e| Failure::Run(e.to_string()))?;
+    for r in &rows {
+        println!(
+            "{:<14} aspect {:<5} ν = {:.4} ± {:.4}   E = {:.0} ± {:.0} m c²/R² (n = {})",
+            r.protocol.to_string(),
+            r.aspect,
+            r.nu_mean,
+            r.nu_sd,
+            r.e_mean,
+            r.e_sd,
+            r.n
+        );
+    }
+    eprintln!("wrote {}", out.display());
     Ok(())
 }

@@ -123,6 +123,8 @@ pub enum EnsembleError {
         path: String,
         source: std::io::Error,
     },
+    #[error(transparent)]
+    Write(#[from] WriteError),
     #[error("cannot start {threads} worker threads: {message}")]
     Pool { threads: usize, message: String },
     #[error("{dir} is being written by another sweep or merge (it holds the lock {dir}/.lock); wait for it to finish, or write into another --out")]
@@ -134,7 +136,11 @@ impl EnsembleError {
     pub fn is_input(&self) -> bool {
         !matches!(
             self,
-            Self::Io { .. } | Self::Pool { .. } | Self::Corrupt { .. } | Self::Conflict { .. }
+            Self::Io { .. }
+                | Self::Write(_)
+                | Self::Pool { .. }
+                | Self::Corrupt { .. }
+                | Self::Conflict { .. }
         )
     }
 }
@@ -148,11 +154,5 @@ pub(crate) fn io(
         action,
         path,
         source,
-    }
-}
-
-impl From<WriteError> for EnsembleError {
-    fn from(e: WriteError) -> Self {
-        io("cannot write", &e.path)(e.source)
     }
 }

@@ -294,6 +294,7 @@ fn run_sweep(
 
     let records = read_records(dir, spec)?;
     write_atomic(&dir.join(RESULTS_FILE), &results_table(&records.records))?;
+    crate::ensemble::summary::write_summaries(dir, spec, &records.records)?;
     let mut failed = BTreeMap::new();
     for r in records.records.iter().filter(|r| !r.is_ok()) {
         *failed.entry(r.status.clone()).or_insert(0) += 1;

@@ -37,7 +37,7 @@
 use crate::ensemble::run::{sweep_with_progress, SweepOptions, SweepReport};
 use crate::ensemble::spec::{parse_angles, RunSpec, Shard};
 use crate::ensemble::EnsembleError;
-use crate::files::write_atomic;
+use crate::files::{write_atomic, WriteError};
 use crate::model::impact::{prepare, ImpactError};
 use crate::model::integrator::Scheme;
 use crate::model::lattice::Lattice;
@@ -85,11 +85,8 @@ pub enum ScanError {
     Ensemble(#[from] EnsembleError),
     #[error("scan cell {cell}: {source}")]
     Impact { cell: String, source: ImpactError },
-    #[error("cannot write {path}: {source}")]
-    Write {
-        path: String,
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Write(#[from] WriteError),
 }
 
 impl ScanError {
@@ -97,21 +94,12 @@ impl ScanError {
     pub fn is_input(&self) -> bool {
         match self {
             Self::Ensemble(e) => e.is_input(),
-            Self::Write { .. } | Self::Impact { .. } => false,
+            Self::Write(_) | Self::Impact { .. } => false,
             Self::Read { .. }
             | Self::Malformed { .. }
             | Self::Grid { .. }
             | Self::Cell { .. }
             | Self::Params(_) => true,
-        }
-    }
-}
-
-impl From<crate::files::WriteError> for ScanError {
-    fn from(e: crate::files::WriteError) -> Self {
-        ScanError::Write {
-            path: e.path.display().to_string(),
-            source: e.source,
         }
     }
 }

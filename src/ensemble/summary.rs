@@ -403,16 +403,37 @@ pub fn summary_text(summary: &EnsembleSummary) -> String {
 pub fn summarize_dir(dir: &Path, json: bool) -> Result<String, EnsembleError> {
     let spec = RunSpec::load(dir)?;
     let records = read_records(dir, &spec)?;
-    let summary = summarize_records(&spec, &records.records);
     // The per-pair table is derived from the records too: rewritten with the summaries, so a
     // column added since the sweep ran (slip, slip_ratio) reaches it without rerunning anything.
     crate::files::write_atomic(
         &dir.join(crate::ensemble::RESULTS_FILE),
         &crate::ensemble::records::results_table(&records.records),
     )?;
-    let rows_json = summary_json(&summary.rows);
-    let pretty = serde_json::to_string_pretty(&rows_json).expect("serialisable") + "\n";
+    let summary = write_summaries(dir, &spec, &records.records)?;
+    Ok(if json {
+        summary_json_text(&summary.rows)
+    } else {
+        summary_text(&summary)
+    })
+}
+
+fn summary_json_text(rows: &[AngleSummary]) -> String {
+    serde_json::to_string_pretty(&summary_json(rows)).expect("serialisable") + "\n"
+}
+
+/// Writes `summary.csv` and `summary.json` of `records` (the run directory `dir` of `spec`)
+/// and returns the summary: every sweep ends with it, so a finished run directory (a scan cell
+/// included) carries its summaries, and `restitution summarize` rewrites them.
+pub fn write_summaries(
+    dir: &Path,
+    spec: &RunSpec,
+    records: &[ImpactRecord],
+) -> Result<EnsembleSummary, EnsembleError> {
+    let summary = summarize_records(spec, records);
     crate::files::write_atomic(&dir.join(SUMMARY_CSV), &summary_csv(&summary.rows))?;
-    crate::files::write_atomic(&dir.join(SUMMARY_JSON), pretty.as_bytes())?;
-    Ok(if json { pretty } else { summary_text(&summary) })
+    crate::files::write_atomic(
+        &dir.join(SUMMARY_JSON),
+        summary_json_text(&summary.rows).as_bytes(),
+    )?;
+    Ok(summary)
 }

@@ -84,18 +84,6 @@ pub fn height_at(xs: &[f64], ys: &[f64], x: f64) -> Option<f64> {
     Some(y0 + (y1 - y0) * (x - x0) / (x1 - x0))
 }
 
-/// Least-squares slope of the points (xs[i], ys[i]); none with fewer than two distinct x.
-pub fn fit_slope(xs: &[f64], ys: &[f64]) -> Option<f64> {
-    let n = xs.len() as f64;
-    if xs.len() < 2 {
-        return None;
-    }
-    let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
-    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
-    let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-    (sxx > 0.0).then(|| sxy / sxx)
-}
-
 /// The tilt along t of the surface polyline (xs increasing, heights ys) over [x_a, x_b], for a
 /// disk sliding with tangential velocity `vt`; none when x_b ≤ x_a or the ends lie off the wall.
 pub fn surface_tilt(xs: &[f64], ys: &[f64], x_a: f64, x_b: f64, vt: f64) -> Option<SurfaceTilt> {
@@ -112,7 +100,7 @@ pub fn surface_tilt(xs: &[f64], ys: &[f64], x_a: f64, x_b: f64, vt: f64) -> Opti
         .unzip();
     Some(SurfaceTilt {
         chord: sign * (yb - ya) / (x_b - x_a),
-        fit: fit_slope(&inside.0, &inside.1).map(|s| sign * s),
+        fit: crate::stats::ols_slope(&inside.0, &inside.1).map(|s| sign * s),
         fit_points: inside.0.len(),
     })
 }

@@ -68,3 +68,19 @@ impl Stat {
 }
 
 pub mod paired;
+
+/// The ordinary least-squares slope of the points (xs[i], ys[i]), from the centred sums
+/// Σ (x − x̄)(y − ȳ) / Σ (x − x̄)²; none with fewer than two points or two distinct x. The one
+/// unweighted line fit of the crate: the wall's tilt under the contact ([`crate::model::tilt`])
+/// and the integrator's order (log error against log Δτ, `validation::conservation`) use it; a
+/// weighted fit with the slope's error is [`paired::line_fit`].
+pub fn ols_slope(xs: &[f64], ys: &[f64]) -> Option<f64> {
+    let n = xs.len() as f64;
+    if xs.len() < 2 {
+        return None;
+    }
+    let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+    let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    (sxx > 0.0).then(|| sxy / sxx)
+}

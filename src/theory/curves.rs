@@ -4,7 +4,7 @@
 //! ([`TheoryParams`]).
 
 use crate::theory::{
-    theory_chain, toy_friction, MuAlphaForm, TanAlphaSign, TheoryError, BETA_PAPER,
+    asperity_friction, theory_chain, MuAlphaForm, TanAlphaSign, TheoryError, BETA_PAPER,
     ETA0_RHO_R_PAPER, E_ALPHA_PAPER, FIXED_POINT_MAX_ITER, FIXED_POINT_TOL, NU_PAPER,
     PSI1_MAX_PAPER, V0_PAPER, XC_XA_PAPER,
 };
@@ -204,7 +204,7 @@ impl TheoryParams {
 
     /// μ of eq. (11) at Ψ1 with the given e.
     pub fn friction(&self, psi1: f64, e: f64) -> f64 {
-        toy_friction(psi1, e, self.eta0_rho_r, self.beta, self.v0_over_c)
+        asperity_friction(psi1, e, self.eta0_rho_r, self.beta, self.v0_over_c)
     }
 }
 

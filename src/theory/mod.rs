@@ -13,7 +13,7 @@
 //! * eq. (7): Ψ1^α = (Ψ1 − tan α)/(1 + Ψ1 tan α);
 //! * eq. (8): Ψ2^α = Ψ1^α − 3(1+e_α) μ_α (Walton's sliding 2D disk);
 //! * eq. (9): μ_α = (μ + tan α)/(1 − μ tan α);
-//! * eq. (11): the asperity toy model for μ(Ψ1) with parameters η0ρR and β;
+//! * eq. (11): the asperity model for μ(Ψ1) with parameters η0ρR and β;
 //! * τc = π (R/c) √ln(4c/v_n), the contact duration used inside eq. (11).
 //!
 //! The vector route ([`Frame`], [`observables_in_frame`]) computes e, Ψ1, Ψ2, μ from velocity
@@ -38,8 +38,17 @@ pub const BETA_PAPER: f64 = 0.21;
 pub const ETA0_RHO_R_PAPER: f64 = 0.18;
 /// Paper's |x_c − x_a|/R in eq. (5), from the maximal compression of the disk.
 pub const XC_XA_PAPER: f64 = 0.55;
-/// Paper's Poisson ratio of the random lattice, ν = (7.50 ± 0.11)×10⁻².
+/// Paper's Poisson ratio of the random lattice, ν = (7.50 ± 0.11)×10⁻² (C1).
 pub const NU_PAPER: f64 = 0.075;
+/// Its stated uncertainty.
+pub const NU_PAPER_SD: f64 = 0.0011;
+/// Paper's Young's modulus of the random lattice, E = (9.54 ± 0.231)×10³ m c²/R² (C2).
+pub const YOUNG_PAPER: f64 = 9.54e3;
+/// Its stated uncertainty.
+pub const YOUNG_PAPER_SD: f64 = 0.231e3;
+/// Where the paper puts e's peak (Ψ1, Fig. 2; C4) and μ's (Fig. 4; C5).
+pub const E_PEAK_PSI_PAPER: f64 = 6.0;
+pub const MU_PEAK_PSI_PAPER: f64 = 3.0;
 /// Paper's impact speed |v(0)|/c.
 pub const V0_PAPER: f64 = 0.1;
 /// Upper end of the Ψ1 axis of Figs. 2 and 4.
@@ -337,7 +346,7 @@ pub fn theory_restitution_both(
     }
 }
 
-/// Eq. (11), the asperity toy model:
+/// Eq. (11), the asperity model (the paper calls it a toy model):
 /// μ = [π η0ρR/(1+e)] · Ψ1/(1+βΨ1²) · √[Ψ1²/(1+Ψ1²) · ln((4/(|v(0)|/c)) √(1+Ψ1²))] · |v(0)|/c.
 ///
 /// The paper's 40 is 4c/|v(0)| at |v(0)| = 0.1c; here it is 4/`v0_over_c`, which reduces to 40
@@ -346,10 +355,10 @@ pub fn theory_restitution_both(
 ///
 /// ```
 /// use restitution::theory::*;
-/// let mu = toy_friction(3.0, 1.0, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER);
+/// let mu = asperity_friction(3.0, 1.0, ETA0_RHO_R_PAPER, BETA_PAPER, V0_PAPER);
 /// assert!((mu - 0.061259).abs() < 1e-6);
 /// ```
-pub fn toy_friction(psi1: f64, e: f64, eta0_rho_r: f64, beta: f64, v0_over_c: f64) -> f64 {
+pub fn asperity_friction(psi1: f64, e: f64, eta0_rho_r: f64, beta: f64, v0_over_c: f64) -> f64 {
     let p2 = psi1 * psi1;
     let log_term = (CONTACT_TIME_LOG_FACTOR / v0_over_c * (1.0 + p2).sqrt()).ln();
     PI * eta0_rho_r / (1.0 + e) * psi1 / (1.0 + beta * p2)
@@ -466,7 +475,7 @@ pub fn paper_mu_peak(speed: f64) -> (f64, f64) {
 
 /// The paper's μ(Ψ1): eq. (11) with its η0ρR and β, e = 1.
 pub fn paper_mu(psi: f64, speed: f64) -> f64 {
-    toy_friction(psi, 1.0, ETA0_RHO_R_PAPER, BETA_PAPER, speed)
+    asperity_friction(psi, 1.0, ETA0_RHO_R_PAPER, BETA_PAPER, speed)
 }
 
 /// The paper's e(Ψ1) for a given μ: eqs. (4)–(9) with e_α = 0.95 and the derived sign.

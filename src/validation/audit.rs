@@ -371,7 +371,10 @@ pub fn tau_c_formula(v_n: f64) -> f64 {
 }
 
 /// Runs the audit: every variant at every Ψ1 on `disks` lattices, then the table and the choice.
-pub fn run_audit(spec: &AuditSpec, progress: bool) -> Result<AuditResult, ElasticError> {
+pub fn run_audit(
+    spec: &AuditSpec,
+    progress: crate::validation::Progress,
+) -> Result<AuditResult, ElasticError> {
     let started = std::time::Instant::now();
     let base = ModelParams {
         disk_points: spec.disk_points,
@@ -402,20 +405,15 @@ pub fn run_audit(spec: &AuditSpec, progress: bool) -> Result<AuditResult, Elasti
                         row.wall_seconds = t.elapsed().as_secs_f64();
                     }
                 }
-                if progress {
-                    let show = |v: Option<f64>, d: usize| {
-                        v.map_or("–".to_string(), |v| format!("{v:.d$}"))
-                    };
-                    eprintln!(
-                        "audit {} Ψ1={psi} seed {seed}: {} e={} μ={} τc={} ({:.1} s)",
-                        row.variant,
-                        row.status,
-                        show(row.e, 4),
-                        show(row.mu, 4),
-                        show(row.tau_c, 2),
-                        row.wall_seconds
-                    );
-                }
+                progress(&format!(
+                    "audit {} Ψ1={psi} seed {seed}: {} e={} μ={} τc={} ({:.1} s)",
+                    row.variant,
+                    row.status,
+                    crate::format::fixed_opt(row.e, 4),
+                    crate::format::fixed_opt(row.mu, 4),
+                    crate::format::fixed_opt(row.tau_c, 2),
+                    row.wall_seconds
+                ));
                 rows.push(row);
             }
         }

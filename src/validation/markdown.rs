@@ -3,7 +3,7 @@
 //! integrator order (C14), and the audit of the units reading (MODEL.md §6). Every number is
 //! taken from the [`ValidationReport`].
 
-use crate::files::write_atomic;
+use crate::files::{write_atomic, WriteError};
 use crate::stats::Stat;
 use crate::validation::conservation::ImpactEnergy;
 use crate::validation::validate::{case_label, ValidateError, ValidationReport, PAPER_E, PAPER_NU};
@@ -392,10 +392,7 @@ pub fn write_report(
 ) -> Result<(), ValidateError> {
     let json = serde_json::to_string_pretty(r).expect("the report serialises");
     let json_path = dir.join("validation.json");
-    std::fs::create_dir_all(dir).map_err(|source| ValidateError::Write {
-        path: json_path.display().to_string(),
-        source,
-    })?;
+    std::fs::create_dir_all(dir).map_err(WriteError::at(&json_path))?;
     write_atomic(&json_path, json.as_bytes())?;
     write_atomic(
         &dir.join("VALIDATION.md"),

@@ -13,3 +13,11 @@ pub mod network;
 pub mod protocols;
 pub mod referee;
 pub mod validate;
+
+/// Where a long validation run reports what it has measured: one line a step ("moduli: 24
+/// cases", "audit wall-sound Ψ1=0 seed 1: ok e=0.8486 …"). The library never prints; the binary
+/// passes a function that writes to standard error, and tests pass [`quiet`].
+pub type Progress = fn(&str);
+
+/// A [`Progress`] that drops every line.
+pub fn quiet(_: &str) {}

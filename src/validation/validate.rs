@@ -14,19 +14,21 @@ use crate::model::impact::ImpactError;
 use crate::model::lattice::Lattice;
 use crate::model::params::{ContactForm, IntegratorKind, ModelParams, UnitsReading};
 use crate::stats::Stat;
+use crate::theory;
 use crate::validation::audit::{run_audit, AuditResult, AuditSpec};
 use crate::validation::conservation::{
     contact_order, disk_omega_max, drift_study, impact_energy, order_study, ContactOrder,
     DriftResult, ImpactEnergy, Network, OrderResult, OrderSpec,
 };
 use crate::validation::elastic::{survey, CaseResult, ElasticError, Protocol, SurveySpec};
+use crate::validation::Progress;
 use serde::{Deserialize, Serialize};
 
 /// Paper: ν = (7.50 ± 0.11)×10⁻², as the ledger's C1 `paper_value` (tests/report.rs checks they
 /// agree); shown beside our values and used to express E relative to the paper's, never to rule.
-pub const PAPER_NU: (f64, f64) = (7.50e-2, 0.11e-2);
+pub const PAPER_NU: (f64, f64) = (theory::NU_PAPER, theory::NU_PAPER_SD);
 /// Paper: E = (9.54 ± 0.231)×10³ m c²/R², as the ledger's C2 `paper_value` (likewise).
-pub const PAPER_E: (f64, f64) = (9.54e3, 0.231e3);
+pub const PAPER_E: (f64, f64) = (theory::YOUNG_PAPER, theory::YOUNG_PAPER_SD);
 
 /// Errors of a validation run.
 #[derive(Debug, thiserror::Error)]
@@ -35,11 +37,8 @@ pub enum ValidateError {
     Elastic(#[from] ElasticError),
     #[error(transparent)]
     Impact(#[from] ImpactError),
-    #[error("cannot write the report {path}: {source}")]
-    Write {
-        path: String,
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Write(#[from] WriteError),
 }
 
 /// What one validation run measures, and at which size.
@@ -211,10 +210,8 @@ pub struct ValidationReport {
     pub referee_reruns: usize,
 }
 
-fn log(progress: bool, msg: impl AsRef<str>) {
-    if progress {
-        eprintln!("validate: {}", msg.as_ref());
-    }
+fn log(progress: Progress, msg: impl AsRef<str>) {
+    progress(msg.as_ref());
 }
 
 /// Label of a moduli case.
@@ -246,7 +243,7 @@ pub fn reported_readings() -> Vec<UnitsReading> {
     ]
 }
 
-fn moduli_section(plan: &Plan, progress: bool) -> Result<ModuliSection, ValidateError> {
+fn moduli_section(plan: &Plan, progress: Progress) -> Result<ModuliSection, ValidateError> {
     let t = std::time::Instant::now();
     let params = ModelParams::default();
     let cases = survey(&params, &plan.moduli)?;
@@ -297,7 +294,10 @@ pub fn headline(cases: &[CaseResult]) -> &CaseResult {
         .expect("the survey always has a linear free-edge case")
 }
 
-fn conservation_section(plan: &Plan, progress: bool) -> Result<ConservationSection, ValidateError> {
+fn conservation_section(
+    plan: &Plan,
+    progress: Progress,
+) -> Result<ConservationSection, ValidateError> {
     let t = std::time::Instant::now();
     let order_params = ModelParams {
         disk_points: plan.order_sizes.0,
@@ -420,7 +420,7 @@ fn conservation_section(plan: &Plan, progress: bool) -> Result<ConservationSecti
 }
 
 /// Runs every measurement of `plan`.
-pub fn run_validation(plan: &Plan, progress: bool) -> Result<ValidationReport, ValidateError> {
+pub fn run_validation(plan: &Plan, progress: Progress) -> Result<ValidationReport, ValidateError> {
     let t = std::time::Instant::now();
     let moduli = moduli_section(plan, progress)?;
     let conservation = conservation_section(plan, progress)?;
@@ -452,7 +452,10 @@ pub fn run_validation(plan: &Plan, progress: bool) -> Result<ValidationReport, V
 /// Re-runs only the referee's checks of a full report (its plan's, or the full plan's when it
 /// has none) and puts them in place, keeping every other measurement: for `validate --full
 /// --referee-only`, after a change to the referee alone.
-pub fn rerun_referee(report: &mut ValidationReport, progress: bool) -> Result<(), ValidateError> {
+pub fn rerun_referee(
+    report: &mut ValidationReport,
+    progress: Progress,
+) -> Result<(), ValidateError> {
     let t = std::time::Instant::now();
     let plan = report
         .plan
@@ -491,13 +494,4 @@ pub fn json_summary(r: &ValidationReport) -> serde_json::Value {
         "recommended_reading": r.audit.choice.reading,
         "seconds": r.seconds,
     })
-}
-
-impl From<WriteError> for ValidateError {
-    fn from(e: WriteError) -> Self {
-        ValidateError::Write {
-            path: e.path.display().to_string(),
-            source: e.source,
-        }
-    }
 }

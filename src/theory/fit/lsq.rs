@@ -21,14 +21,14 @@ use nalgebra::{DMatrix, DVector};
 
 /// ∂μ/∂(η0ρR) and ∂μ/∂β of eq. (11): μ = η0ρR·g(Ψ1; β), so ∂μ/∂η0ρR = g and
 /// ∂μ/∂β = −μ Ψ1²/(1 + βΨ1²).
-pub fn toy_friction_gradient(
+pub fn asperity_friction_gradient(
     psi1: f64,
     e: f64,
     eta0_rho_r: f64,
     beta: f64,
     v0_over_c: f64,
 ) -> [f64; 2] {
-    let g = theory::toy_friction(psi1, e, 1.0, beta, v0_over_c);
+    let g = theory::asperity_friction(psi1, e, 1.0, beta, v0_over_c);
     let p2 = psi1 * psi1;
     [g, -eta0_rho_r * g * p2 / (1.0 + beta * p2)]
 }
@@ -140,7 +140,7 @@ impl Model {
             Model::Mu { psi1, e, v0 } => psi1
                 .iter()
                 .zip(e)
-                .map(|(&x, &e)| theory::toy_friction(x, e, p[0], p[1], *v0))
+                .map(|(&x, &e)| theory::asperity_friction(x, e, p[0], p[1], *v0))
                 .collect(),
             Model::E {
                 psi1,
@@ -167,7 +167,7 @@ impl Model {
         match self {
             Model::Mu { psi1, e, v0 } => {
                 for i in 0..n {
-                    let g = toy_friction_gradient(psi1[i], e[i], p[0], p[1], *v0);
+                    let g = asperity_friction_gradient(psi1[i], e[i], p[0], p[1], *v0);
                     j[(i, 0)] = g[0];
                     j[(i, 1)] = g[1];
                 }

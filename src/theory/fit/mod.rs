@@ -394,7 +394,7 @@ pub fn fit_mu_with(
     // Start: β from the paper, η0ρR by linear least squares at that β (μ is linear in η0ρR).
     let (mut sgy, mut sgg) = (0.0, 0.0);
     for (i, p) in points.iter().enumerate() {
-        let g = theory::toy_friction(p.psi1, p.e, 1.0, BETA_PAPER, v0_over_c) / lsq.sigma[i];
+        let g = theory::asperity_friction(p.psi1, p.e, 1.0, BETA_PAPER, v0_over_c) / lsq.sigma[i];
         sgy += g * p.mu / lsq.sigma[i];
         sgg += g * g;
     }
