@@ -6,17 +6,32 @@
 use restitution::ensemble::summary::{load, summary_csv, summary_json, SUMMARY_CSV, SUMMARY_JSON};
 use std::path::{Path, PathBuf};
 
-/// Every committed run directory: `paper/results/*` and `paper/quick/runs/*`.
+/// Every committed run directory: `paper/results/*`, the scan cells `paper/results/*/*` and
+/// `paper/quick/runs/*`.
 fn run_dirs() -> Vec<PathBuf> {
-    let mut dirs = Vec::new();
-    for parent in ["paper/results", "paper/quick/runs"] {
+    let children = |parent: &Path| -> Vec<PathBuf> {
         let mut found: Vec<PathBuf> = std::fs::read_dir(parent)
-            .unwrap_or_else(|e| panic!("{parent}: {e}"))
+            .unwrap_or_else(|e| panic!("{}: {e}", parent.display()))
             .map(|e| e.expect("entry").path())
-            .filter(|p| p.join("impacts.jsonl").is_file())
+            .filter(|p| p.is_dir())
             .collect();
         found.sort();
-        dirs.extend(found);
+        found
+    };
+    let mut dirs = Vec::new();
+    for parent in ["paper/results", "paper/quick/runs"] {
+        for dir in children(Path::new(parent)) {
+            if dir.join("impacts.jsonl").is_file() {
+                dirs.push(dir);
+            } else if parent == "paper/results" {
+                // A scan folder: its cells are run directories.
+                dirs.extend(
+                    children(&dir)
+                        .into_iter()
+                        .filter(|c| c.join("impacts.jsonl").is_file()),
+                );
+            }
+        }
     }
     dirs
 }
