@@ -198,6 +198,41 @@ fn a_run_grows_to_more_disks_without_running_an_impact_twice() {
     ));
 }
 
+/// The identity is the results version, not the program's: a run directory written by an
+/// older release with the same results (here: no `program_version`, as before 0.3.2, and another
+/// crate version) resumes and grows, while one of another results version is refused.
+#[test]
+fn a_run_of_an_older_release_with_the_same_results_resumes_and_grows() {
+    let dir = tempdir().join("older-release");
+    let mut small = spec(None);
+    small.disks = 2;
+    sweep(&small, &dir, &quiet(2)).unwrap();
+    let mut older = RunSpec::load(&dir).unwrap();
+    assert_eq!(older.version, restitution::model::RESULTS_VERSION);
+    older.program_version = String::new();
+    let json = serde_json::to_string_pretty(&older).unwrap();
+    assert!(!json.contains("program_version"), "{json}");
+    std::fs::write(dir.join(SPEC_JSON), json).unwrap();
+    let grown = sweep(&spec(None), &dir, &quiet(2)).unwrap();
+    assert_eq!((grown.already_done, grown.ran), (6, 3));
+    assert_eq!(results(&dir), results(reference()));
+
+    let mut other = RunSpec::load(&dir).unwrap();
+    other.version = "0.0.1".into();
+    std::fs::write(
+        dir.join(SPEC_JSON),
+        serde_json::to_string_pretty(&other).unwrap(),
+    )
+    .unwrap();
+    match sweep(&spec(None), &dir, &quiet(1)) {
+        Err(EnsembleError::Mismatch { differences, .. }) => {
+            assert!(differences.contains("version"), "{differences}");
+            assert!(!differences.contains("program_version"), "{differences}");
+        }
+        r => panic!("expected a mismatch, got {:?}", r.map(|r| r.ran)),
+    }
+}
+
 #[test]
 fn resuming_with_other_parameters_is_refused() {
     let mut other = spec(None);

@@ -3,7 +3,8 @@
 //! 0.2.0) and under the default `respa-forest-ruth` (500 outer steps): any change in the
 //! floating point operations of the simulator changes them. Bitwise determinism is what lets every number in
 //! the report be traced to a command; a deliberate change of the physics regenerates this
-//! snapshot (`INSTA_UPDATE=always cargo test --test golden`) and the report.
+//! snapshot (`INSTA_UPDATE=always cargo test --test golden`), bumps
+//! `restitution::model::RESULTS_VERSION` (the identity of every run directory) and the report.
 
 use restitution::model::forces::use_kernel;
 use restitution::model::impact::prepare;

@@ -79,8 +79,8 @@ fn grows(old: &RunSpec, spec: &RunSpec) -> bool {
         && spec.shard.is_none()
         && RunSpec {
             disks: spec.disks,
-            ..old.clone()
-        } == *spec
+            ..old.identity()
+        } == spec.identity()
 }
 
 /// Grows the run in `dir` from `old.disks` to `spec.disks` disks per angle: disk k keeps seed

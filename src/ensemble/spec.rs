@@ -123,9 +123,15 @@ impl fmt::Display for Shard {
 pub struct RunSpec {
     /// "restitution".
     pub program: String,
-    /// The program's version (Cargo.toml): part of the identity, since a new version may compute
-    /// other numbers.
+    /// The version of the results ([`crate::model::RESULTS_VERSION`]): part of the identity,
+    /// since another one computes other bits. Run directories written before the two versions
+    /// were told apart hold the crate version here, which was then the same thing.
     pub version: String,
+    /// The crate version of the program that last wrote the directory: "same code", recorded
+    /// but not part of the identity (a release that keeps the bits resumes a run of the one
+    /// before). Absent in run directories written before 0.3.2.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub program_version: String,
     /// The preset the spec came from, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub preset: Option<String>,
@@ -169,7 +175,8 @@ impl RunSpec {
         params.validate()?;
         let spec = Self {
             program: env!("CARGO_PKG_NAME").to_string(),
-            version: env!("CARGO_PKG_VERSION").to_string(),
+            version: crate::model::RESULTS_VERSION.to_string(),
+            program_version: env!("CARGO_PKG_VERSION").to_string(),
             preset,
             angles,
             disks,
@@ -249,10 +256,20 @@ impl RunSpec {
         (0..self.pairs()).filter(|&p| self.owns(p)).collect()
     }
 
-    /// Every difference from `other`, as `field: ours vs theirs`, field by field.
+    /// The spec as an identity: what decides the results, without the program version that
+    /// wrote it.
+    pub fn identity(&self) -> RunSpec {
+        RunSpec {
+            program_version: String::new(),
+            ..self.clone()
+        }
+    }
+
+    /// Every difference of identity from `other`, as `field: ours vs theirs`, field by field
+    /// (the program versions may differ).
     pub fn differences(&self, other: &RunSpec) -> Vec<String> {
-        let a = serde_json::to_value(self).expect("a spec serialises");
-        let b = serde_json::to_value(other).expect("a spec serialises");
+        let a = serde_json::to_value(self.identity()).expect("a spec serialises");
+        let b = serde_json::to_value(other.identity()).expect("a spec serialises");
         let mut out = Vec::new();
         diff_values("", &a, &b, &mut out);
         out
@@ -287,8 +304,13 @@ impl RunSpec {
         let json = serde_json::to_string_pretty(self).expect("a spec serialises") + "\n";
         write_atomic(&dir.join(SPEC_JSON), json.as_bytes())?;
         let toml = format!(
-            "# restitution sweep: written by `restitution {}`; run.json is the canonical copy.\n\
-             # The [params] table is a valid --config file.\n{}",
+            "# restitution sweep: written by `restitution {}` (results version {}); run.json is the \
+             canonical copy.\n# The [params] table is a valid --config file.\n{}",
+            if self.program_version.is_empty() {
+                &self.version
+            } else {
+                &self.program_version
+            },
             self.version,
             toml::to_string(self).map_err(|e| EnsembleError::Io {
                 action: "cannot write",
