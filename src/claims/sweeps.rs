@@ -58,12 +58,8 @@ struct RisesNumbers {
 /// (1 − α) quantile over whole-disk resamples of max over angles of (ē*(Ψ1) − ē(Ψ1))/SE(Ψ1),
 /// e exceeds 1 where ē − c·SE > 1 (simultaneous over the angles, and less conservative than
 /// Bonferroni where neighbouring angles of one disk correlate, as they do).
-///
-/// The verdict is symmetric in the evidence: not reproduced needs evidence against the claim,
-/// either e below 1 at every angle by the same simultaneous bound (ē + c·SE < 1 everywhere) or the
-/// slope's interval at or below 0. A largest mean above 1 by fewer than c standard errors, with
-/// e rising, is inconclusive: the sweep has too few disks to tell, which is not evidence that e
-/// stays below 1.
+/// Not reproduced needs evidence against the claim: e below 1 at every angle by the same bound
+/// (ē + c·SE < 1) or the slope's interval at or below 0; anything between is inconclusive.
 pub fn e_rises_past_one(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: RisesNumbers = c.numbers()?;
     if !(p.family_alpha > 0.0 && p.family_alpha < 1.0) {
