@@ -556,7 +556,7 @@ pub fn markdown(r: &Reproduction) -> String {
              or its contact time within reach, grown to 100 disks (`{DECIDING_DIR}`; judged in \
              full in `decide/SENSITIVITY.md`, made by `restitution sensitivity --scan-dir \
              {DECIDING_DIR} --out paper/decide`). A cell still running is marked partial and \
-             rests on the impacts so far.\n\n| cell | disks | complete | C3 | C4 | C5 | C15 | C16 |\n\
+             rests on the impacts so far.\n\n| cell | disks (a partial cell: those done at its thinnest angle) | complete | C3 | C4 | C5 | C15 | C16 |\n\
              |---|---|---|---|---|---|---|---|"
         );
         for c in &r.deciding {
@@ -565,7 +565,13 @@ pub fn markdown(r: &Reproduction) -> String {
                 s,
                 "| {} | {} | {} | {} | {} | {} | {} | {} |",
                 c.name,
-                c.disks,
+                if c.complete {
+                    c.disks.to_string()
+                } else {
+                    // Finished (or failed) impacts at the thinnest angle, of the disks asked for.
+                    let done = c.per_angle.iter().map(|a| a.n_ok + a.n_failed).min();
+                    format!("{} of {}", done.unwrap_or(0), c.disks)
+                },
                 if c.complete { "yes" } else { "partial" },
                 v("C3"),
                 v("C4"),
