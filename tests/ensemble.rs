@@ -35,6 +35,7 @@ fn quiet(threads: usize) -> SweepOptions {
     SweepOptions {
         threads: Some(threads),
         quiet: true,
+        ..Default::default()
     }
 }
 

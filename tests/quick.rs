@@ -32,6 +32,7 @@ fn quick_preset_summary_and_figures() {
     let options = SweepOptions {
         threads: None,
         quiet: true,
+        ..Default::default()
     };
     let report = sweep(&spec, &run, &options).unwrap();
     assert_eq!(report.share, 12);

@@ -6,13 +6,19 @@
 //! Two timings: whole steps of the chosen integrator ([`Scheme::step`]), and bare force
 //! evaluations ([`System::compute_forces`]), each over `steps` repetitions after a warm-up on a
 //! copy of the start. Wall-clock times, one thread.
+//!
+//! With `lanes` L > 1 the network runs as a [`Batch`] of L copies, one per SIMD lane, as a sweep
+//! runs the angles of one disk; the rates count network steps summed over the lanes, so they
+//! compare per core with one LAMMPS process stepping one network.
 
 pub mod lammps;
 
+use crate::model::batch::{auto_lanes, Batch};
 use crate::model::forces::kernel_name;
 use crate::model::impact::ImpactError;
 use crate::model::integrator::Scheme;
 use crate::model::params::{IntegratorKind, ModelParams};
+use crate::model::system::System;
 use lammps::network;
 use serde::Serialize;
 use std::time::Instant;
@@ -25,10 +31,14 @@ pub struct BenchOptions {
     pub psi1: f64,
     pub integrator: IntegratorKind,
     pub params: ModelParams,
+    /// Networks stepped together, one per SIMD lane: 1 (the single-impact path), 2, 4 or 8, or 0
+    /// for [`auto_lanes`].
+    pub lanes: usize,
 }
 
 /// What one bench run measured. `steps_per_second` is whole steps of `integrator`;
-/// `evaluations_per_second` bare force evaluations (springs only).
+/// `evaluations_per_second` bare force evaluations (springs only); both are network steps (or
+/// evaluations) summed over the `lanes` networks stepped together, on one thread.
 #[derive(Clone, Debug, Serialize)]
 pub struct BenchReport {
     pub steps_per_second: f64,
@@ -43,6 +53,8 @@ pub struct BenchReport {
     pub evaluation_seconds: f64,
     /// Which copy of the spring kernel ran (avx512, avx2, portable).
     pub kernel: &'static str,
+    /// Networks stepped together, one per SIMD lane (1: the single-impact path).
+    pub lanes: usize,
     pub seed: u64,
     pub psi1: f64,
     pub time_step: f64,
@@ -51,39 +63,91 @@ pub struct BenchReport {
 
 /// Times `steps` steps and `steps` force evaluations of [`network`].
 pub fn run(opts: &BenchOptions) -> Result<BenchReport, ImpactError> {
-    let mut sys = network(&opts.params, opts.psi1, opts.seed)?;
+    let sys = network(&opts.params, opts.psi1, opts.seed)?;
     let scheme = Scheme::with_substeps(opts.integrator, opts.params.respa_substeps);
     let dt = scheme.step_length(opts.params.time_step);
-    let warm = opts.steps.clamp(1, 200);
-    let mut copy = sys.clone();
-    for _ in 0..warm {
-        scheme.step(&mut copy, dt);
-    }
-    let t = Instant::now();
-    for _ in 0..opts.steps {
-        scheme.step(&mut sys, dt);
-    }
-    let seconds = t.elapsed().as_secs_f64();
-    std::hint::black_box(&sys.x);
-    let t = Instant::now();
-    for _ in 0..opts.steps {
-        sys.compute_forces();
-        std::hint::black_box(&sys.fx);
-    }
-    let evaluation_seconds = t.elapsed().as_secs_f64();
+    let lanes = if opts.lanes == 0 {
+        auto_lanes()
+    } else {
+        opts.lanes
+    };
+    let (seconds, evaluation_seconds) = match lanes {
+        1 => time_single(sys.clone(), &scheme, dt, opts.steps),
+        2 => time_batch::<2>(&sys, &scheme, dt, opts.steps),
+        4 => time_batch::<4>(&sys, &scheme, dt, opts.steps),
+        8 => time_batch::<8>(&sys, &scheme, dt, opts.steps),
+        other => {
+            return Err(ImpactError::Params(
+                crate::model::params::ParamsError::Invalid {
+                    field: "lanes",
+                    value: other.to_string(),
+                    reason: "must be 1, 2, 4 or 8",
+                },
+            ))
+        }
+    };
+    let per = lanes as f64 * opts.steps as f64;
     Ok(BenchReport {
-        steps_per_second: opts.steps as f64 / seconds,
+        steps_per_second: per / seconds,
         springs: sys.springs(),
         points: sys.len(),
         integrator: opts.integrator,
         seconds,
         steps: opts.steps,
-        evaluations_per_second: opts.steps as f64 / evaluation_seconds,
+        evaluations_per_second: per / evaluation_seconds,
         evaluation_seconds,
         kernel: kernel_name(),
+        lanes,
         seed: opts.seed,
         psi1: opts.psi1,
         time_step: dt,
         version: env!("CARGO_PKG_VERSION"),
     })
+}
+
+/// Seconds of `steps` steps and of `steps` force evaluations of one network, after a warm-up.
+fn time_single(mut sys: System, scheme: &Scheme, dt: f64, steps: u64) -> (f64, f64) {
+    let warm = steps.clamp(1, 200);
+    let mut copy = sys.clone();
+    for _ in 0..warm {
+        scheme.step(&mut copy, dt);
+    }
+    let t = Instant::now();
+    for _ in 0..steps {
+        scheme.step(&mut sys, dt);
+    }
+    let seconds = t.elapsed().as_secs_f64();
+    std::hint::black_box(&sys.x);
+    let t = Instant::now();
+    for _ in 0..steps {
+        sys.compute_forces();
+        std::hint::black_box(&sys.fx);
+    }
+    (seconds, t.elapsed().as_secs_f64())
+}
+
+/// [`time_single`] for a batch of L copies of the network.
+fn time_batch<const L: usize>(sys: &System, scheme: &Scheme, dt: f64, steps: u64) -> (f64, f64) {
+    let mut start = sys.clone();
+    scheme.prologue(&mut start);
+    let mut batch = Batch::<L>::new(&start).expect("the network's spring sets do not overlap");
+    for l in 0..L {
+        batch.load(l, start.clone());
+    }
+    let mut copy = batch.clone();
+    for _ in 0..steps.clamp(1, 200) {
+        scheme.step(&mut copy, dt);
+    }
+    let t = Instant::now();
+    for _ in 0..steps {
+        scheme.step(&mut batch, dt);
+    }
+    let seconds = t.elapsed().as_secs_f64();
+    std::hint::black_box(&batch.x);
+    let t = Instant::now();
+    for _ in 0..steps {
+        batch.compute_forces();
+        std::hint::black_box(&batch.fx);
+    }
+    (seconds, t.elapsed().as_secs_f64())
 }

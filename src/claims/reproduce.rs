@@ -168,6 +168,7 @@ fn sweep_preset(name: &str, dir: &Path, opts: &ReproduceOptions) -> Result<(), R
         &SweepOptions {
             threads: opts.threads,
             quiet: opts.quiet,
+            ..Default::default()
         },
     )?;
     Ok(())

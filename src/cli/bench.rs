@@ -38,6 +38,11 @@ pub struct BenchArgs {
     pub integrator: IntegratorKind,
     #[command(flatten)]
     pub model: ModelArgs,
+    /// Networks stepped together, one per SIMD lane, as a sweep runs a disk's angles: auto (8
+    /// on AVX-512, else 4), or 1 (the single-impact path), 2, 4 or 8. Rates count network steps
+    /// summed over the lanes.
+    #[arg(long, default_value = "auto", value_parser = parse_lanes)]
+    pub lanes: usize,
     /// Print one JSON object instead of a summary.
     #[arg(long)]
     pub json: bool,
@@ -69,13 +74,14 @@ pub fn run_bench(args: BenchArgs) -> Result<(), Failure> {
         psi1: args.psi,
         integrator: args.integrator,
         params,
+        lanes: args.lanes,
     };
     let r = restitution::bench::run(&opts).map_err(|e| Failure::Input(e.to_string()))?;
     if args.json {
         println!("{}", serde_json::to_string(&r).expect("serialisable"));
     } else {
         println!(
-            "{:?}: {} steps in {:.3} s, {:.0} steps/s ({:.2} µs a step); {:.0} force evaluations/s ({:.2} µs each); {} points, {} springs, {} kernel",
+            "{:?}: {} steps in {:.3} s, {:.0} steps/s ({:.2} µs a step); {:.0} force evaluations/s ({:.2} µs each); {} points, {} springs, {} kernel, {} lanes",
             r.integrator,
             r.steps,
             r.seconds,
@@ -85,10 +91,24 @@ pub fn run_bench(args: BenchArgs) -> Result<(), Failure> {
             1e6 / r.evaluations_per_second,
             r.points,
             r.springs,
-            r.kernel
+            r.kernel,
+            r.lanes
         );
     }
     Ok(())
+}
+
+/// Parses `auto` (0) or a lane count the batch is compiled for.
+pub fn parse_lanes(s: &str) -> Result<usize, String> {
+    use restitution::model::batch::LANE_CHOICES;
+    match s {
+        "auto" => Ok(0),
+        _ => s
+            .parse::<usize>()
+            .ok()
+            .filter(|l| LANE_CHOICES.contains(l))
+            .ok_or_else(|| format!("lanes must be auto or one of {LANE_CHOICES:?}, not {s:?}")),
+    }
 }
 
 /// Parses `verlet`, `forest-ruth`, `pefrl` or `respa-forest-ruth`.

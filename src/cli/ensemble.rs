@@ -27,6 +27,10 @@ pub struct SweepArgs {
     /// Worker threads (default: all cores). Does not change the results.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Impacts of one disk integrated together, one per SIMD lane: auto (8 on AVX-512, else
+    /// 4), or 1 (one at a time), 2, 4 or 8. Does not change the results.
+    #[arg(long, default_value = "auto", value_parser = super::bench::parse_lanes)]
+    pub lanes: usize,
     /// Seed base: disk k uses realisation seed BASE + k at every angle.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -91,6 +95,7 @@ pub fn run_sweep(args: SweepArgs) -> Result<(), Failure> {
     let options = ensemble::run::SweepOptions {
         threads: args.threads,
         quiet: args.quiet,
+        lanes: args.lanes,
     };
     let report = ensemble::run::sweep(&spec, &args.out, &options).map_err(ensemble_failure)?;
     println!("{report}");

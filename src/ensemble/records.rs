@@ -4,7 +4,8 @@
 
 use crate::ensemble::spec::{Pair, RunSpec};
 use crate::ensemble::{io, EnsembleError, RECORDS_FILE};
-use crate::model::impact::{run_impact, ImpactOutcome};
+use crate::model::batch::run_angles;
+use crate::model::impact::{run_impact, ImpactError, ImpactOutcome};
 use crate::model::tilt::ContactEnd;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -274,7 +275,26 @@ impl From<&Observables> for ObsBits {
 pub fn run_pair(spec: &RunSpec, pair: Pair) -> ImpactRecord {
     let started = Instant::now();
     let result = run_impact(&spec.params, pair.psi1, pair.seed);
-    let seconds = started.elapsed().as_secs_f64();
+    record(pair, result, started.elapsed().as_secs_f64())
+}
+
+/// Runs the pairs of one disk (one seed) together, `lanes` impacts at a time, one per SIMD lane
+/// ([`run_angles`]; 0 for the processor's width), and hands each record to `send` as its
+/// impact ends. Each record is the one [`run_pair`] gives, its timing apart.
+pub fn run_disk(spec: &RunSpec, pairs: &[Pair], lanes: usize, mut send: impl FnMut(ImpactRecord)) {
+    let Some(first) = pairs.first() else { return };
+    assert!(
+        pairs.iter().all(|p| p.seed == first.seed),
+        "one disk's pairs share its seed"
+    );
+    let psis: Vec<f64> = pairs.iter().map(|p| p.psi1).collect();
+    run_angles(&spec.params, first.seed, &psis, lanes, |i, end, seconds| {
+        send(record(pairs[i], end.map(|(o, _)| o), seconds))
+    });
+}
+
+/// The record of `pair`'s outcome or typed failure, which took `seconds`.
+fn record(pair: Pair, result: Result<ImpactOutcome, ImpactError>, seconds: f64) -> ImpactRecord {
     let base = ImpactRecord {
         pair: pair.index,
         psi_index: pair.psi_index,

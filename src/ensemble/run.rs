@@ -2,7 +2,8 @@
 //! pool ([`pool`]), one writer thread appending the records, a progress bar; then `results.csv`.
 
 use crate::ensemble::lock::{RunLock, LOCK_FILE};
-use crate::ensemble::records::{read_records, results_table, run_pair, ImpactRecord};
+use crate::ensemble::records::{read_records, results_table, run_disk, ImpactRecord};
+use crate::ensemble::spec::Pair;
 use crate::ensemble::spec::RunSpec;
 use crate::ensemble::{io, EnsembleError, RECORDS_FILE, RESULTS_FILE, SPEC_JSON};
 use crate::files::write_atomic;
@@ -25,6 +26,11 @@ pub struct SweepOptions {
     pub threads: Option<usize>,
     /// No progress bar (it is also hidden when standard error is not a terminal).
     pub quiet: bool,
+    /// Impacts of one disk integrated together, one per SIMD lane
+    /// ([`crate::model::batch::run_angles`]): 0 for the processor's width
+    /// ([`crate::model::batch::auto_lanes`]), 1 for one impact at a time. The results are the
+    /// same bits either way.
+    pub lanes: usize,
 }
 
 /// What a sweep did.
@@ -273,15 +279,25 @@ fn run_sweep(
             }
             Ok(())
         });
+        // One disk's pending angles a work item: they share a lattice and run as one batch.
+        let mut disks: Vec<Vec<Pair>> = Vec::new();
+        for &p in &pending {
+            let pair = spec.pair(p);
+            match disks.last_mut() {
+                Some(d) if d[0].disk == pair.disk => d.push(pair),
+                _ => disks.push(vec![pair]),
+            }
+        }
         pool.install(|| {
-            pending.iter().par_bridge().for_each_with(tx, |tx, &p| {
+            disks.iter().par_bridge().for_each_with(tx, |tx, pairs| {
                 if abort.load(Ordering::Relaxed) {
                     return;
                 }
-                let record = run_pair(spec, spec.pair(p));
-                if tx.send(record).is_err() {
-                    abort.store(true, Ordering::Relaxed);
-                }
+                run_disk(spec, pairs, options.lanes, |record| {
+                    if tx.send(record).is_err() {
+                        abort.store(true, Ordering::Relaxed);
+                    }
+                });
             });
         });
         writer.join().expect("the writer thread does not panic")

@@ -523,6 +523,7 @@ pub fn run_scan(
     let sweep_options = SweepOptions {
         threads: options.threads,
         quiet: true,
+        ..Default::default()
     };
     let mut reports = Vec::new();
     for (k, cell) in cells.iter().enumerate() {

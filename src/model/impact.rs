@@ -18,6 +18,7 @@
 //! `energy_bound`, a value is not finite, the disk comes within [`END_CLEARANCE`] of a fixed end
 //! of the wall while touching it, or the disk is still on the wall at `max_time`.
 
+use crate::model::forces::ContactStats;
 use crate::model::integrator::Scheme;
 use crate::model::lattice::{Lattice, LatticeError};
 use crate::model::observe::{Frame, NoObserver, Observer};
@@ -198,6 +199,13 @@ pub fn prepare(
     params.validate()?;
     validate_psi1(psi1)?;
     let lattice = Lattice::build(params, seed)?;
+    let sys = place(params, &lattice, psi1);
+    Ok((lattice, sys))
+}
+
+/// The system of `lattice` placed for an impact at Ψ1 (checked by the caller): the disk above
+/// the wall, moving at the angle's velocity (see the module's documentation).
+pub fn place(params: &ModelParams, lattice: &Lattice, psi1: f64) -> System {
     let (vt, vn) = params.initial_velocity(psi1);
     let cutoff = params.cutoff_factor * lattice.disk.mean_rest_length();
     let disk_bottom = lattice
@@ -220,8 +228,7 @@ pub fn prepare(
         .map(|&k| lattice.wall.y[k as usize])
         .fold(f64::NEG_INFINITY, f64::max);
     let cy = wall_top + START_CLEARANCE * cutoff - disk_bottom;
-    let sys = System::new(&lattice, params, (cx, cy), (vt, vn));
-    Ok((lattice, sys))
+    System::new(lattice, params, (cx, cy), (vt, vn))
 }
 
 /// Runs one impact at Ψ1 = tan γ on realisation `seed`.
@@ -317,129 +324,248 @@ fn run_prepared<O: Observer + ?Sized>(
 ) -> Result<(ImpactOutcome, Option<Snapshot>), ImpactError> {
     let scheme = Scheme::for_params(params);
     let dt = scheme.step_length(params.time_step);
-    let cutoff = sys.contact.cutoff;
-    let half_width = params.wall_width / 2.0;
-    let initial = sys.disk_motion();
-    // The wall's surface at rest (the lattice starts undeformed), for the tilt of its
-    // displacement at maximum compression.
-    let surface_rest_y: Vec<f64> = sys
-        .contact
-        .wall_surface
-        .iter()
-        .map(|&k| sys.y[k as usize])
-        .collect();
-    let e0 = sys.energy().total();
-    let mut energy_error: f64 = 0.0;
-    let mut end_margin = half_width - initial.x.abs();
-    let mut first_contact: Option<(f64, f64)> = None; // (time, centre x)
-    let mut last_contact: (f64, f64) = (0.0, 0.0);
-    let mut max_compression: Option<MaxCompression> = None;
-    let mut snapshot = None;
-    let max_steps = (params.max_time / dt).ceil() as u64;
-    let check = params.check_interval as u64;
-    let mut step: u64 = 0;
-    let mut closest = f64::INFINITY;
-    let nd = sys.n_disk as f64;
+    let mut tracker = Tracker::new(params, psi1, seed, lattice, &mut sys, options, started);
     if observer.wants(0) {
         show(observer, &mut sys, 0, 0.0, false)?;
     }
     loop {
         scheme.step(&mut sys, dt);
-        step += 1;
-        let time = step as f64 * dt;
+        if let Some(end) = tracker.after_step(params, &mut sys, observer) {
+            return end;
+        }
+    }
+}
+
+/// What the watch over one impact reads from its state after each step: a few sums every
+/// step, and the whole [`System`] for the rarer checks (energy, release, maximum compression).
+/// A [`System`] is its own state; a lane of a [`crate::model::batch::Batch`] copies itself
+/// into one when asked.
+pub(crate) trait ImpactState {
+    /// What the last force evaluation found at the contact.
+    fn last_contact(&self) -> ContactStats;
+    /// Points of the disk (the first of the system's points).
+    fn disk_points(&self) -> usize;
+    /// Σ x over the disk's points, in index order.
+    fn disk_x_sum(&self) -> f64;
+    /// Σ v_y over the disk's points, in index order.
+    fn disk_vy_sum(&self) -> f64;
+    /// The whole state, current.
+    fn system(&mut self) -> &mut System;
+}
+
+impl ImpactState for System {
+    fn last_contact(&self) -> ContactStats {
+        self.last_contact
+    }
+
+    fn disk_points(&self) -> usize {
+        self.n_disk
+    }
+
+    fn disk_x_sum(&self) -> f64 {
+        self.x[..self.n_disk].iter().sum::<f64>()
+    }
+
+    fn disk_vy_sum(&self) -> f64 {
+        self.vy[..self.n_disk].iter().sum::<f64>()
+    }
+
+    fn system(&mut self) -> &mut System {
+        self
+    }
+}
+
+/// The watch over one impact (MODEL.md §5): after every step it follows the contact, keeps the
+/// state at maximum compression, checks the energy bound and the wall's ends every
+/// `check_interval` steps, and ends the run on release (with the outcome) or on a failure (with
+/// its step). The single-impact loop and every lane of a batch run the same watch, so they
+/// give the same outcomes.
+pub(crate) struct Tracker {
+    psi1: f64,
+    seed: u64,
+    options: RunOptions,
+    started: Instant,
+    dt: f64,
+    cutoff: f64,
+    half_width: f64,
+    initial: DiskMotion,
+    /// The wall's surface at rest (the lattice starts undeformed), for the tilt of its
+    /// displacement at maximum compression.
+    surface_rest_y: Vec<f64>,
+    e0: f64,
+    energy_error: f64,
+    end_margin: f64,
+    /// (time, centre x) of the first and the last step in contact.
+    first_contact: Option<(f64, f64)>,
+    last_contact: (f64, f64),
+    max_compression: Option<MaxCompression>,
+    snapshot: Option<Snapshot>,
+    max_steps: u64,
+    check: u64,
+    step: u64,
+    closest: f64,
+    disk_mean_rest: f64,
+    wall_mean_rest: f64,
+}
+
+/// How a watched run ended: its outcome, or why it has none.
+pub type RunEnd = Result<(ImpactOutcome, Option<Snapshot>), ImpactError>;
+
+impl Tracker {
+    /// The watch over `sys`, placed for an impact and not yet stepped.
+    pub(crate) fn new(
+        params: &ModelParams,
+        psi1: f64,
+        seed: u64,
+        lattice: &Lattice,
+        sys: &mut System,
+        options: RunOptions,
+        started: Instant,
+    ) -> Self {
+        let dt = Scheme::for_params(params).step_length(params.time_step);
+        let half_width = params.wall_width / 2.0;
+        let initial = sys.disk_motion();
+        let surface_rest_y = sys
+            .contact
+            .wall_surface
+            .iter()
+            .map(|&k| sys.y[k as usize])
+            .collect();
+        Self {
+            psi1,
+            seed,
+            options,
+            started,
+            dt,
+            cutoff: sys.contact.cutoff,
+            half_width,
+            initial,
+            surface_rest_y,
+            e0: sys.energy().total(),
+            energy_error: 0.0,
+            end_margin: half_width - initial.x.abs(),
+            first_contact: None,
+            last_contact: (0.0, 0.0),
+            max_compression: None,
+            snapshot: None,
+            max_steps: (params.max_time / dt).ceil() as u64,
+            check: params.check_interval as u64,
+            step: 0,
+            closest: f64::INFINITY,
+            disk_mean_rest: lattice.disk.mean_rest_length(),
+            wall_mean_rest: lattice.wall.mean_rest_length(),
+        }
+    }
+
+    /// Takes note of one more step of the run; `Some` when the run is over.
+    pub(crate) fn after_step<S: ImpactState + ?Sized, O: Observer + ?Sized>(
+        &mut self,
+        params: &ModelParams,
+        state: &mut S,
+        observer: &mut O,
+    ) -> Option<RunEnd> {
+        self.step += 1;
+        let step = self.step;
+        let time = step as f64 * self.dt;
         if observer.wants(step) {
-            show(observer, &mut sys, step, time, false)?;
-        }
-        let in_contact = sys.last_contact.points_in_contact > 0;
-        closest = closest.min(sys.last_contact.min_distance);
-        if in_contact {
-            let cx = sys.x[..sys.n_disk].iter().sum::<f64>() / nd;
-            if first_contact.is_none() {
-                first_contact = Some((time, cx));
+            if let Err(e) = show(observer, state.system(), step, time, false) {
+                return Some(Err(e));
             }
-            last_contact = (time, cx);
         }
-        if first_contact.is_some() && max_compression.is_none() {
-            let vy = sys.vy[..sys.n_disk].iter().sum::<f64>() / nd;
+        let contact = state.last_contact();
+        let in_contact = contact.points_in_contact > 0;
+        self.closest = self.closest.min(contact.min_distance);
+        let nd = state.disk_points() as f64;
+        if in_contact {
+            let cx = state.disk_x_sum() / nd;
+            if self.first_contact.is_none() {
+                self.first_contact = Some((time, cx));
+            }
+            self.last_contact = (time, cx);
+        }
+        if self.first_contact.is_some() && self.max_compression.is_none() {
+            let vy = state.disk_vy_sum() / nd;
             if vy >= 0.0 {
-                max_compression = Some(compression_state(
-                    &mut sys,
+                let sys = state.system();
+                self.max_compression = Some(compression_state(
+                    sys,
                     time,
-                    initial.vx,
-                    &surface_rest_y,
+                    self.initial.vx,
+                    &self.surface_rest_y,
                 ));
-                if options.keep_snapshot {
-                    snapshot = Some(Snapshot {
+                if self.options.keep_snapshot {
+                    self.snapshot = Some(Snapshot {
                         x: sys.x.clone(),
                         y: sys.y.clone(),
                     });
                 }
             }
         }
-        if !step.is_multiple_of(check) && step < max_steps {
-            continue;
+        if !step.is_multiple_of(self.check) && step < self.max_steps {
+            return None;
         }
+        let sys = state.system();
         let total = sys.energy().total();
-        let err = ((total - e0) / e0).abs();
+        let err = ((total - self.e0) / self.e0).abs();
         if !err.is_finite() {
-            return Err(ImpactError::NonFinite { step, time });
+            return Some(Err(ImpactError::NonFinite { step, time }));
         }
-        energy_error = energy_error.max(err);
+        self.energy_error = self.energy_error.max(err);
         if err > params.energy_bound {
-            return Err(ImpactError::EnergyBound {
+            return Some(Err(ImpactError::EnergyBound {
                 step,
                 time,
                 relative_error: err,
                 bound: params.energy_bound,
-            });
+            }));
         }
         let motion = sys.disk_motion();
+        let margin = self.half_width - motion.x.abs();
         if in_contact {
-            end_margin = end_margin.min(half_width - motion.x.abs());
+            self.end_margin = self.end_margin.min(margin);
         }
         // Only a disk still touching the wall near its clamped end spoils the measurement; once
         // released it may fly past the end.
-        if in_contact && half_width - motion.x.abs() < END_CLEARANCE {
-            return Err(ImpactError::SlidOff {
+        if in_contact && margin < END_CLEARANCE {
+            return Some(Err(ImpactError::SlidOff {
                 step,
                 time,
                 x: motion.x,
                 clearance: END_CLEARANCE,
-            });
+            }));
         }
         let (wall_top, disk_bottom) = sys.contact.extremes(&sys.y);
-        let clear = disk_bottom - wall_top > cutoff + params.release_gap;
-        if let Some(first) = first_contact.filter(|_| !in_contact && motion.vy > 0.0 && clear) {
+        let clear = disk_bottom - wall_top > self.cutoff + params.release_gap;
+        if let Some(first) = self
+            .first_contact
+            .filter(|_| !in_contact && motion.vy > 0.0 && clear)
+        {
             if observer.wants_end() {
-                show(observer, &mut sys, step, time, true)?;
+                if let Err(e) = show(observer, sys, step, time, true) {
+                    return Some(Err(e));
+                }
             }
-            let outcome = measure(
-                psi1,
-                seed,
-                lattice,
-                &mut sys,
-                &initial,
-                &motion,
-                Measured {
-                    tau_c: last_contact.0 - first.0 + dt,
-                    slide_length: last_contact.1 - first.1,
-                    energy_error,
-                    steps: step,
-                    end_margin,
-                    closest_approach: closest,
-                    max_compression,
-                    seconds: started.elapsed().as_secs_f64(),
-                },
-            );
-            return Ok((outcome, snapshot));
+            let measured = Measured {
+                tau_c: self.last_contact.0 - first.0 + self.dt,
+                slide_length: self.last_contact.1 - first.1,
+                energy_error: self.energy_error,
+                steps: step,
+                end_margin: self.end_margin,
+                closest_approach: self.closest,
+                max_compression: self.max_compression.take(),
+                seconds: self.started.elapsed().as_secs_f64(),
+            };
+            let outcome = self.measure(sys, &motion, measured);
+            return Some(Ok((outcome, self.snapshot.take())));
         }
-        if step >= max_steps {
-            return Err(if first_contact.is_some() {
+        if step >= self.max_steps {
+            return Some(Err(if self.first_contact.is_some() {
                 ImpactError::Captured { step, time }
             } else {
                 ImpactError::NoContact { step, time }
-            });
+            }));
         }
+        None
     }
 }
 
@@ -500,49 +626,43 @@ struct Measured {
     seconds: f64,
 }
 
-#[allow(clippy::too_many_arguments)]
-fn measure(
-    psi1: f64,
-    seed: u64,
-    lattice: &Lattice,
-    sys: &mut System,
-    initial: &DiskMotion,
-    last: &DiskMotion,
-    m: Measured,
-) -> ImpactOutcome {
-    let energy = sys.energy();
-    let disk_total = energy.disk_kinetic + energy.disk_springs;
-    let (jt, jn) = (last.vx - initial.vx, last.vy - initial.vy);
-    ImpactOutcome {
-        psi1,
-        seed,
-        e: -last.vy / initial.vy,
-        mu: (jt / jn).abs(),
-        omega: last.omega,
-        tau_c: m.tau_c,
-        slide_length: m.slide_length,
-        energy_error: m.energy_error,
-        steps: m.steps,
-        force_evaluations: sys.force_evaluations,
-        springs: sys.springs(),
-        points: sys.len(),
-        wall_seconds: m.seconds,
-        v_initial: [initial.vx, initial.vy],
-        v_final: [last.vx, last.vy],
-        budget: EnergyBudget {
-            initial: initial.translational,
-            disk_translation: last.translational,
-            disk_rotation: last.rotational,
-            disk_vibration: disk_total - last.translational - last.rotational,
-            wall: energy.wall_kinetic + energy.wall_springs,
-            contact: energy.contact,
-        },
-        end_margin: m.end_margin,
-        closest_approach: m.closest_approach,
-        max_compression: m.max_compression,
-        disk_mean_rest: lattice.disk.mean_rest_length(),
-        wall_mean_rest: lattice.wall.mean_rest_length(),
-        disk_ka: sys.disk_springs.ka,
-        wall_ka: sys.wall_springs.ka,
+impl Tracker {
+    fn measure(&self, sys: &mut System, last: &DiskMotion, m: Measured) -> ImpactOutcome {
+        let (psi1, seed, initial) = (self.psi1, self.seed, &self.initial);
+        let energy = sys.energy();
+        let disk_total = energy.disk_kinetic + energy.disk_springs;
+        let (jt, jn) = (last.vx - initial.vx, last.vy - initial.vy);
+        ImpactOutcome {
+            psi1,
+            seed,
+            e: -last.vy / initial.vy,
+            mu: (jt / jn).abs(),
+            omega: last.omega,
+            tau_c: m.tau_c,
+            slide_length: m.slide_length,
+            energy_error: m.energy_error,
+            steps: m.steps,
+            force_evaluations: sys.force_evaluations,
+            springs: sys.springs(),
+            points: sys.len(),
+            wall_seconds: m.seconds,
+            v_initial: [initial.vx, initial.vy],
+            v_final: [last.vx, last.vy],
+            budget: EnergyBudget {
+                initial: initial.translational,
+                disk_translation: last.translational,
+                disk_rotation: last.rotational,
+                disk_vibration: disk_total - last.translational - last.rotational,
+                wall: energy.wall_kinetic + energy.wall_springs,
+                contact: energy.contact,
+            },
+            end_margin: m.end_margin,
+            closest_approach: m.closest_approach,
+            max_compression: m.max_compression,
+            disk_mean_rest: self.disk_mean_rest,
+            wall_mean_rest: self.wall_mean_rest,
+            disk_ka: sys.disk_springs.ka,
+            wall_ka: sys.wall_springs.ka,
+        }
     }
 }

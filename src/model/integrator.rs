@@ -133,6 +133,24 @@ impl Scheme {
         }
     }
 
+    /// Brings a freshly placed system to the state that every later step starts from, doing
+    /// exactly what the first [`Scheme::step`] would do before its own work: the fast forces
+    /// (kicked by zero) and the wall's springs for `respa-forest-ruth`, the forces for
+    /// `forest-ruth` and `verlet`, nothing for `pefrl` (its steps begin with a drift). A step
+    /// after the prologue gives the bits of a step without it. Every lane of a
+    /// [`crate::model::batch::Batch`] joins the batch this way, so that all lanes take the same
+    /// branch of each step.
+    pub fn prologue(&self, sys: &mut System) {
+        match self.kind {
+            IntegratorKind::RespaForestRuth => {
+                sys.fast_forces_and_kick(0.0);
+                sys.slow_forces();
+            }
+            IntegratorKind::ForestRuth | IntegratorKind::Verlet => sys.compute_forces(),
+            IntegratorKind::Pefrl => {}
+        }
+    }
+
     /// Advances `sys` by one step of length `dt` (for `respa-forest-ruth` the outer step; see
     /// [`Scheme::step_length`]).
     ///
@@ -141,7 +159,7 @@ impl Scheme {
     /// inlined here use the wide registers too. Only the register width differs: Rust never
     /// fuses a multiplication and an addition on its own, so every copy does the same IEEE
     /// operations and gives the same bits.
-    pub fn step(&self, sys: &mut System, dt: f64) {
+    pub fn step<S: Stepper>(&self, sys: &mut S, dt: f64) {
         match kernel() {
             // SAFETY: `kernel` found the CPU features these copies are compiled for.
             #[cfg(target_arch = "x86_64")]
@@ -154,23 +172,23 @@ impl Scheme {
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,fma")]
-    unsafe fn step_avx512(&self, sys: &mut System, dt: f64) {
+    unsafe fn step_avx512<S: Stepper>(&self, sys: &mut S, dt: f64) {
         self.step_inline(sys, dt)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn step_avx2(&self, sys: &mut System, dt: f64) {
+    unsafe fn step_avx2<S: Stepper>(&self, sys: &mut S, dt: f64) {
         self.step_inline(sys, dt)
     }
 
     #[inline(always)]
-    fn step_inline(&self, sys: &mut System, dt: f64) {
+    fn step_inline<S: Stepper>(&self, sys: &mut S, dt: f64) {
         if self.kind == IntegratorKind::RespaForestRuth {
             return self.respa_step(sys, dt);
         }
-        if sys.split_forces {
-            sys.forces_current = false;
+        if sys.split_forces() {
+            sys.mark_forces_stale();
         }
         let mut k = 0;
         while k < self.ops.len() {
@@ -179,23 +197,23 @@ impl Scheme {
                 // forces are stale, in the same pass as the force sums: the same arithmetic, two
                 // sweeps of memory fewer.
                 (Op::Kick(c), Some(&Op::Drift(d))) => {
-                    if sys.forces_current {
-                        kick_drift(sys, c * dt, d * dt);
+                    if sys.forces_current() {
+                        sys.kick_drift(c * dt, d * dt);
                     } else {
                         sys.compute_forces_and_kick(c * dt, Some(d * dt));
                     }
                     k += 2;
                 }
                 (Op::Kick(c), _) => {
-                    if sys.forces_current {
-                        kick(sys, c * dt);
+                    if sys.forces_current() {
+                        sys.kick(c * dt);
                     } else {
                         sys.compute_forces_and_kick(c * dt, None);
                     }
                     k += 1;
                 }
                 (Op::Drift(d), _) => {
-                    drift(sys, d * dt);
+                    sys.drift(d * dt);
                     k += 1;
                 }
             }
@@ -209,8 +227,8 @@ impl Scheme {
     /// the fast forces. The fast forces of the last inner step and the slow ones of the last
     /// kick are reused by the next step.
     #[inline(always)]
-    fn respa_step(&self, sys: &mut System, dt: f64) {
-        let mut slow_current = sys.forces_current && sys.split_forces;
+    fn respa_step<S: Stepper>(&self, sys: &mut S, dt: f64) {
+        let mut slow_current = sys.forces_current() && sys.split_forces();
         if !slow_current {
             sys.fast_forces_and_kick(0.0);
         }
@@ -242,28 +260,99 @@ impl Scheme {
     }
 }
 
-#[inline(always)]
-fn kick_drift(sys: &mut System, hk: f64, hd: f64) {
-    sys.kick_drift_first(sys.len(), hk, hd);
+/// The moves of a splitting scheme, on the state of one impact ([`System`]) or of a batch of
+/// them ([`crate::model::batch::Batch`]): [`Scheme::step`]'s control flow is written once, over
+/// this trait, so both take the same branches and do the same operations per impact.
+pub trait Stepper {
+    /// Whether the forces belong to the current positions.
+    fn forces_current(&self) -> bool;
+    /// Whether the forces hold only the fast part (see [`System::split_forces`]).
+    fn split_forces(&self) -> bool;
+    fn mark_forces_stale(&mut self);
+    /// See [`System::compute_forces_and_kick`].
+    fn compute_forces_and_kick(&mut self, h_k: f64, h_d: Option<f64>);
+    /// v += h_k F/m, then r += h_d v, on every point.
+    fn kick_drift(&mut self, h_k: f64, h_d: f64);
+    /// v += h F/m on every point.
+    fn kick(&mut self, h: f64);
+    /// r += h v on every point.
+    fn drift(&mut self, h: f64);
+    /// See [`System::fast_forces_and_kick`].
+    fn fast_forces_and_kick(&mut self, h: f64);
+    /// See [`System::fast_kick_drift`].
+    fn fast_kick_drift(&mut self, h_k: f64, h_d: f64);
+    /// See [`System::fast_forces_kick_drift`].
+    fn fast_forces_kick_drift(&mut self, h: f64, h_k: f64, h_d: f64);
+    /// See [`System::drift_slow_points`].
+    fn drift_slow_points(&mut self, h: f64, substeps: usize);
+    /// See [`System::slow_kick`].
+    fn slow_kick(&mut self, h: f64);
+    /// See [`System::slow_forces_and_kick`].
+    fn slow_forces_and_kick(&mut self, h: f64);
 }
 
-#[inline(always)]
-fn drift(sys: &mut System, h: f64) {
-    for (x, v) in sys.x.iter_mut().zip(&sys.vx) {
-        *x += h * v;
+impl Stepper for System {
+    #[inline(always)]
+    fn forces_current(&self) -> bool {
+        self.forces_current
     }
-    for (y, v) in sys.y.iter_mut().zip(&sys.vy) {
-        *y += h * v;
+    #[inline(always)]
+    fn split_forces(&self) -> bool {
+        self.split_forces
     }
-    sys.forces_current = false;
-}
-
-#[inline(always)]
-fn kick(sys: &mut System, h: f64) {
-    for ((v, f), w) in sys.vx.iter_mut().zip(&sys.fx).zip(&sys.inv_mass) {
-        *v += h * f * w;
+    #[inline(always)]
+    fn mark_forces_stale(&mut self) {
+        self.forces_current = false;
     }
-    for ((v, f), w) in sys.vy.iter_mut().zip(&sys.fy).zip(&sys.inv_mass) {
-        *v += h * f * w;
+    #[inline(always)]
+    fn compute_forces_and_kick(&mut self, h_k: f64, h_d: Option<f64>) {
+        System::compute_forces_and_kick(self, h_k, h_d)
+    }
+    #[inline(always)]
+    fn kick_drift(&mut self, h_k: f64, h_d: f64) {
+        self.kick_drift_first(self.len(), h_k, h_d);
+    }
+    #[inline(always)]
+    fn kick(&mut self, h: f64) {
+        for ((v, f), w) in self.vx.iter_mut().zip(&self.fx).zip(&self.inv_mass) {
+            *v += h * f * w;
+        }
+        for ((v, f), w) in self.vy.iter_mut().zip(&self.fy).zip(&self.inv_mass) {
+            *v += h * f * w;
+        }
+    }
+    #[inline(always)]
+    fn drift(&mut self, h: f64) {
+        for (x, v) in self.x.iter_mut().zip(&self.vx) {
+            *x += h * v;
+        }
+        for (y, v) in self.y.iter_mut().zip(&self.vy) {
+            *y += h * v;
+        }
+        self.forces_current = false;
+    }
+    #[inline(always)]
+    fn fast_forces_and_kick(&mut self, h: f64) {
+        System::fast_forces_and_kick(self, h)
+    }
+    #[inline(always)]
+    fn fast_kick_drift(&mut self, h_k: f64, h_d: f64) {
+        System::fast_kick_drift(self, h_k, h_d)
+    }
+    #[inline(always)]
+    fn fast_forces_kick_drift(&mut self, h: f64, h_k: f64, h_d: f64) {
+        System::fast_forces_kick_drift(self, h, h_k, h_d)
+    }
+    #[inline(always)]
+    fn drift_slow_points(&mut self, h: f64, substeps: usize) {
+        System::drift_slow_points(self, h, substeps)
+    }
+    #[inline(always)]
+    fn slow_kick(&mut self, h: f64) {
+        System::slow_kick(self, h)
+    }
+    #[inline(always)]
+    fn slow_forces_and_kick(&mut self, h: f64) {
+        System::slow_forces_and_kick(self, h)
     }
 }

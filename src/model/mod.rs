@@ -3,7 +3,8 @@
 //! velocities, springs, contact) → [`forces`] (eq. 2: springs and the surface repulsion) →
 //! [`integrator`] (symplectic schemes, Δτ = 10⁻³ R/c) → [`impact`] (one oblique impact and its
 //! observables: e of eq. 1, μ, ω, τc) and [`tilt`] (the wall's tilt under the contact, the
-//! measured tan α of eq. 5).
+//! measured tan α of eq. 5); [`batch`] runs the angles of one disk together, one impact per SIMD
+//! lane, with the bits of [`impact`].
 
 /// The version of the model's *results*: the bits every impact computes. A run directory is
 /// identified by it, not by the crate's version, so a release that keeps every bit (a faster
@@ -12,6 +13,7 @@
 /// digests (`tests/golden.rs`) fail on such a change and name this constant.
 pub const RESULTS_VERSION: &str = "0.3.1";
 
+pub mod batch;
 pub mod forces;
 pub mod impact;
 pub mod integrator;

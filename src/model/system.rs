@@ -472,13 +472,7 @@ impl System {
     /// pass over the points (the operations of [`System::slow_kick`], so the same bits).
     #[inline(always)]
     pub fn slow_forces_and_kick(&mut self, h: f64) {
-        let n = self.x.len();
-        if self.slow_fx.len() != n {
-            self.slow_fx = vec![0.0; n];
-            self.slow_fy = vec![0.0; n];
-        }
-        self.wall_springs.evaluate(&self.x, &self.y);
-        let r = self.wall_springs.point_range();
+        let (n, r) = self.evaluate_slow();
         let (sx, sy) = (&mut self.slow_fx[..n], &mut self.slow_fy[..n]);
         let (vx, vy, w) = (&mut self.vx[..n], &mut self.vy[..n], &self.inv_mass[..n]);
         for p in (0..r.start).chain(r.end.max(r.start)..n) {
@@ -496,6 +490,35 @@ impl System {
                 *vx.get_unchecked_mut(p) += h * gx * m;
                 *vy.get_unchecked_mut(p) += h * gy * m;
             }
+        });
+    }
+
+    /// The wall springs' spring pass, with the slow force buffers in place: the points and the
+    /// wall set's range.
+    #[inline(always)]
+    fn evaluate_slow(&mut self) -> (usize, std::ops::Range<usize>) {
+        let n = self.x.len();
+        if self.slow_fx.len() != n {
+            self.slow_fx = vec![0.0; n];
+            self.slow_fy = vec![0.0; n];
+        }
+        self.wall_springs.evaluate(&self.x, &self.y);
+        (n, self.wall_springs.point_range())
+    }
+
+    /// The slow part of the forces into (slow_fx, slow_fy), as
+    /// [`System::slow_forces_and_kick`] computes it, without the kick (for
+    /// [`crate::model::integrator::Scheme::prologue`]).
+    pub fn slow_forces(&mut self) {
+        let (n, r) = self.evaluate_slow();
+        let (sx, sy) = (&mut self.slow_fx[..n], &mut self.slow_fy[..n]);
+        for p in (0..r.start).chain(r.end.max(r.start)..n) {
+            sx[p] = 0.0;
+            sy[p] = 0.0;
+        }
+        self.wall_springs.for_each_point(|p, gx, gy| {
+            sx[p] = gx;
+            sy[p] = gy;
         });
     }
 

@@ -3,12 +3,65 @@
 
 use crate::model::params::ContactForm;
 
+/// One coordinate of every point, read by index: a plain slice (one impact), or one lane of a
+/// lane-minor batch ([`Lane`]). The contact reads positions only through it, so both give the
+/// same values and the same bits.
+pub trait Coords: Copy {
+    fn at(self, k: usize) -> f64;
+}
+
+impl Coords for &[f64] {
+    #[inline(always)]
+    fn at(self, k: usize) -> f64 {
+        self[k]
+    }
+}
+
+/// A force buffer, written by index: a plain slice, or one lane of a batch ([`LaneMut`]).
+pub trait CoordsMut {
+    fn at_mut(&mut self, k: usize) -> &mut f64;
+}
+
+impl CoordsMut for [f64] {
+    #[inline(always)]
+    fn at_mut(&mut self, k: usize) -> &mut f64 {
+        &mut self[k]
+    }
+}
+
+/// Lane `lane` of lane-minor data (`data[point][lane]`).
+#[derive(Clone, Copy)]
+pub struct Lane<'a, const L: usize> {
+    pub data: &'a [[f64; L]],
+    pub lane: usize,
+}
+
+impl<const L: usize> Coords for Lane<'_, L> {
+    #[inline(always)]
+    fn at(self, k: usize) -> f64 {
+        self.data[k][self.lane]
+    }
+}
+
+/// Lane `lane` of lane-minor data, for writing.
+pub struct LaneMut<'a, const L: usize> {
+    pub data: &'a mut [[f64; L]],
+    pub lane: usize,
+}
+
+impl<const L: usize> CoordsMut for LaneMut<'_, L> {
+    #[inline(always)]
+    fn at_mut(&mut self, k: usize) -> &mut f64 {
+        &mut self.data[k][self.lane]
+    }
+}
+
 /// Foot of the perpendicular from point p onto segment (a, b): its position s ∈ [0, 1] along the
 /// segment, the vector p − q from the foot q to p, and |p − q|².
 #[inline]
-fn foot(x: &[f64], y: &[f64], p: usize, a: usize, b: usize) -> (f64, f64, f64, f64) {
-    let (dx, dy) = (x[b] - x[a], y[b] - y[a]);
-    let (px, py) = (x[p] - x[a], y[p] - y[a]);
+fn foot<C: Coords>(x: C, y: C, p: usize, a: usize, b: usize) -> (f64, f64, f64, f64) {
+    let (dx, dy) = (x.at(b) - x.at(a), y.at(b) - y.at(a));
+    let (px, py) = (x.at(p) - x.at(a), y.at(p) - y.at(a));
     let s = ((px * dx + py * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
     let (rx, ry) = (px - s * dx, py - s * dy);
     (s, rx, ry, rx * rx + ry * ry)
@@ -18,9 +71,9 @@ fn foot(x: &[f64], y: &[f64], p: usize, a: usize, b: usize) -> (f64, f64, f64, f
 /// weights 1 − s and s, so momentum and angular momentum are conserved.
 #[inline]
 #[allow(clippy::too_many_arguments)]
-fn push_pair(
-    fx: &mut [f64],
-    fy: &mut [f64],
+fn push_pair<F: CoordsMut + ?Sized>(
+    fx: &mut F,
+    fy: &mut F,
     p: usize,
     a: usize,
     b: usize,
@@ -28,12 +81,12 @@ fn push_pair(
     gx: f64,
     gy: f64,
 ) {
-    fx[p] += gx;
-    fy[p] += gy;
-    fx[a] -= (1.0 - s) * gx;
-    fy[a] -= (1.0 - s) * gy;
-    fx[b] -= s * gx;
-    fy[b] -= s * gy;
+    *fx.at_mut(p) += gx;
+    *fy.at_mut(p) += gy;
+    *fx.at_mut(a) -= (1.0 - s) * gx;
+    *fy.at_mut(a) -= (1.0 - s) * gy;
+    *fx.at_mut(b) -= s * gx;
+    *fy.at_mut(b) -= s * gy;
 }
 
 /// The disk–wall repulsion of eq. (2), with a reusable bin index of the wall's surface segments.
@@ -176,23 +229,23 @@ impl Contact {
     /// last rebuild: segment k is listed, in order of k, in every bin its x-range, widened by
     /// l_th + skin, touches. Which segments lie within l_th of a point, and the order in which
     /// they are met, does not depend on when the bins were built.
-    fn rebuild_bins(&mut self, x: &[f64]) {
+    fn rebuild_bins<C: Coords>(&mut self, x: C) {
         let w = &self.wall_surface;
         if self.bin_x.len() == w.len() {
             let moved = w
                 .iter()
                 .zip(&self.bin_x)
-                .fold(0.0f64, |m, (&k, &x0)| m.max((x[k as usize] - x0).abs()));
+                .fold(0.0f64, |m, (&k, &x0)| m.max((x.at(k as usize) - x0).abs()));
             if moved <= self.bin_skin {
                 return;
             }
         }
         self.bin_x.clear();
-        self.bin_x.extend(w.iter().map(|&k| x[k as usize]));
+        self.bin_x.extend(w.iter().map(|&k| x.at(k as usize)));
         self.bin_count.iter_mut().for_each(|c| *c = 0);
         let reach = self.cutoff + self.bin_skin;
         for k in 0..w.len().saturating_sub(1) {
-            let (xa, xb) = (x[w[k] as usize], x[w[k + 1] as usize]);
+            let (xa, xb) = (x.at(w[k] as usize), x.at(w[k + 1] as usize));
             let (lo, hi) = (
                 self.bin_of(xa.min(xb) - reach),
                 self.bin_of(xa.max(xb) + reach),
@@ -212,7 +265,7 @@ impl Contact {
         self.bin_items.resize(acc as usize, 0);
         self.bin_count.iter_mut().for_each(|c| *c = 0);
         for k in 0..w.len().saturating_sub(1) {
-            let (xa, xb) = (x[w[k] as usize], x[w[k + 1] as usize]);
+            let (xa, xb) = (x.at(w[k] as usize), x.at(w[k + 1] as usize));
             let (lo, hi) = (
                 self.bin_of(xa.min(xb) - reach),
                 self.bin_of(xa.max(xb) + reach),
@@ -227,23 +280,28 @@ impl Contact {
 
     /// Highest surface point of the wall and lowest contact point of the disk.
     pub fn extremes(&self, y: &[f64]) -> (f64, f64) {
+        self.extremes_in(y)
+    }
+
+    /// [`Contact::extremes`] of one impact's coordinates, a slice or a batch's lane.
+    pub fn extremes_in<C: Coords>(&self, y: C) -> (f64, f64) {
         let wall_top = self
             .wall_surface
             .iter()
-            .map(|&k| y[k as usize])
+            .map(|&k| y.at(k as usize))
             .fold(f64::NEG_INFINITY, f64::max);
         let disk_bottom = self
             .disk_points
             .iter()
-            .map(|&k| y[k as usize])
+            .map(|&k| y.at(k as usize))
             .fold(f64::INFINITY, f64::min);
         (wall_top, disk_bottom)
     }
 
     /// Nearest segment of point `p` within l_th: (segment, foot position s, distance, rx, ry)
     /// with (rx, ry) = p - q.
-    fn nearest(&self, p: usize, x: &[f64], y: &[f64]) -> Option<(usize, f64, f64, f64, f64)> {
-        let b = self.bin_of(x[p]);
+    fn nearest<C: Coords>(&self, p: usize, x: C, y: C) -> Option<(usize, f64, f64, f64, f64)> {
+        let b = self.bin_of(x.at(p));
         let (lo, hi) = (self.bin_start[b] as usize, self.bin_start[b + 1] as usize);
         let mut best: Option<(usize, f64, f64, f64, f64)> = None;
         let mut best_d2 = self.cutoff * self.cutoff;
@@ -270,8 +328,20 @@ impl Contact {
         fx: &mut [f64],
         fy: &mut [f64],
     ) -> ContactStats {
+        self.add_forces_in(x, y, fx, fy)
+    }
+
+    /// [`Contact::add_forces`] on one impact's coordinates and force buffers: slices, or a
+    /// batch's lane ([`Lane`], [`LaneMut`]); the same operations either way.
+    pub fn add_forces_in<C: Coords, F: CoordsMut + ?Sized>(
+        &mut self,
+        x: C,
+        y: C,
+        fx: &mut F,
+        fy: &mut F,
+    ) -> ContactStats {
         let mut stats = ContactStats::default();
-        let (wall_top, disk_bottom) = self.extremes(y);
+        let (wall_top, disk_bottom) = self.extremes_in(y);
         if disk_bottom > wall_top + self.cutoff {
             return stats;
         }
@@ -283,7 +353,7 @@ impl Contact {
         }
         for idx in 0..self.disk_points.len() {
             let p = self.disk_points[idx] as usize;
-            if y[p] > reach {
+            if y.at(p) > reach {
                 continue;
             }
             let Some((k, s, dist, rx, ry)) = self.nearest(p, x, y) else {
@@ -300,7 +370,7 @@ impl Contact {
                 // The literal form, and the gradient form at a point on the segment (where
                 // (p - q)/l is undefined), push along the segment normal n_s.
                 ContactForm::Gradient | ContactForm::Literal => {
-                    let (dx, dy) = (x[b] - x[a], y[b] - y[a]);
+                    let (dx, dy) = (x.at(b) - x.at(a), y.at(b) - y.at(a));
                     let len = (dx * dx + dy * dy).sqrt();
                     (-dy / len, dx / len)
                 }
@@ -316,21 +386,21 @@ impl Contact {
 
     /// [`ContactForm::SegmentSum`]: every segment within l_th of a point pushes it. With
     /// `forces` = None only the energy and the statistics are computed.
-    fn segment_sum(
+    fn segment_sum<C: Coords, F: CoordsMut + ?Sized>(
         &self,
-        x: &[f64],
-        y: &[f64],
-        mut forces: Option<(&mut [f64], &mut [f64])>,
+        x: C,
+        y: C,
+        mut forces: Option<(&mut F, &mut F)>,
         reach: f64,
     ) -> ContactStats {
         let mut stats = ContactStats::default();
         let c2 = self.cutoff * self.cutoff;
         for idx in 0..self.disk_points.len() {
             let p = self.disk_points[idx] as usize;
-            if y[p] > reach {
+            if y.at(p) > reach {
                 continue;
             }
-            let bin = self.bin_of(x[p]);
+            let bin = self.bin_of(x.at(p));
             let (lo, hi) = (
                 self.bin_start[bin] as usize,
                 self.bin_start[bin + 1] as usize,
@@ -350,7 +420,7 @@ impl Contact {
                 let (u, du) = self.contact_law(dist);
                 if let Some((fx, fy)) = forces.as_mut() {
                     let f = -du / dist;
-                    push_pair(fx, fy, p, a, b, s, f * rx, f * ry);
+                    push_pair(*fx, *fy, p, a, b, s, f * rx, f * ry);
                 }
                 stats.energy += u;
                 stats.min_distance = stats.min_distance.min(dist);
@@ -370,7 +440,9 @@ impl Contact {
         }
         self.rebuild_bins(x);
         match self.form {
-            ContactForm::SegmentSum => return self.segment_sum(x, y, None, f64::INFINITY),
+            ContactForm::SegmentSum => {
+                return self.segment_sum::<_, [f64]>(x, y, None, f64::INFINITY)
+            }
             ContactForm::Gradient | ContactForm::Literal => {} // the nearest segment, below
         }
         for idx in 0..self.disk_points.len() {

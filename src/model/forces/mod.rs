@@ -22,16 +22,19 @@
 
 //!
 //! The files: [`sqrt`] (the inverse square root), [`orient`] (spring orientation), [`springs`]
-//! (the spring set and its passes), [`kernel`] (which copy of the kernel runs) and [`contact`].
+//! (the spring set and its passes), [`lanes`] (the same passes over a batch of impacts, one per
+//! SIMD lane), [`kernel`] (which copy of the kernel runs) and [`contact`].
 
 pub mod contact;
 pub mod kernel;
+pub mod lanes;
 pub mod orient;
 pub mod springs;
 pub mod sqrt;
 
-pub use contact::{Contact, ContactStats};
+pub use contact::{Contact, ContactStats, Coords, CoordsMut, Lane, LaneMut};
 pub(crate) use kernel::{kernel, Kernel};
 pub use kernel::{kernel_name, use_kernel};
+pub use lanes::LaneSprings;
 pub use springs::SpringSet;
 pub use sqrt::{inv_sqrt, spring_length};

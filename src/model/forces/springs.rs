@@ -8,7 +8,7 @@ use super::sqrt::inv_sqrt;
 
 /// Incoming slots summed per point in the point pass; a point with more gets the rest summed
 /// beforehand into one overflow value (in a Delaunay network ≈ 5% of the points have more).
-const INCOMING: usize = 4;
+pub(super) const INCOMING: usize = 4;
 
 /// All springs of one body with one pair of constants (k_a, k_b).
 ///
@@ -41,15 +41,15 @@ pub struct SpringSet {
     /// Cubic constant k_b (m c²/R⁴).
     pub kb: f64,
     /// Number of points the indices refer to.
-    n_points: usize,
+    pub(super) n_points: usize,
     /// The springs touch points lo..hi only (lo = hi without springs).
-    lo: usize,
-    hi: usize,
+    pub(super) lo: usize,
+    pub(super) hi: usize,
     /// Slots per point, K.
-    slots: usize,
+    pub(super) slots: usize,
     /// Second point and rest length of every slot (K·N of each).
-    slot_j: Vec<u32>,
-    slot_rest: Vec<f64>,
+    pub(super) slot_j: Vec<u32>,
+    pub(super) slot_rest: Vec<f64>,
     /// Force of every slot on its first point (K·N), then a zero, then the overflow sums.
     gx: Vec<f64>,
     gy: Vec<f64>,
@@ -60,11 +60,11 @@ pub struct SpringSet {
     sum_x: Vec<f64>,
     sum_y: Vec<f64>,
     /// Incoming slot t of point q at t·N + q (into gx, gy; the zero slot where there is none).
-    incoming: Vec<u32>,
+    pub(super) incoming: Vec<u32>,
     /// Overflow sums: for each, the position it is written to and its incoming slots.
-    overflow_at: Vec<u32>,
-    overflow_start: Vec<u32>,
-    overflow_slots: Vec<u32>,
+    pub(super) overflow_at: Vec<u32>,
+    pub(super) overflow_start: Vec<u32>,
+    pub(super) overflow_slots: Vec<u32>,
 }
 
 impl SpringSet {
@@ -268,7 +268,7 @@ impl SpringSet {
     /// Force of one spring on its first point, (k_a d + k_b d³)(dx, dy)/r with d = r − l and r
     /// as [`spring_length`] computes it, so that d is exactly 0 at rest.
     #[inline(always)]
-    fn spring_force(ka: f64, kb: f64, dx: f64, dy: f64, rest: f64) -> (f64, f64) {
+    pub(super) fn spring_force(ka: f64, kb: f64, dx: f64, dy: f64, rest: f64) -> (f64, f64) {
         let r2 = dx.mul_add(dx, dy * dy);
         let inv_r = inv_sqrt(r2);
         let d = r2 * inv_r - rest;

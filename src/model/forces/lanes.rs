@@ -1,0 +1,275 @@
+//! The spring passes of [`SpringSet`] over a batch of L impacts of one lattice, one impact per
+//! SIMD lane (`src/model/batch.rs`).
+//!
+//! Every impact of a disk (seed) shares its lattice: the same points, springs, rest lengths and
+//! slots. Only positions and velocities differ. So each per-point quantity is stored lane-minor,
+//! `[point][lane]` as `[f64; L]`, and every load of the passes is contiguous: the first point's
+//! coordinates in L impacts, the second point's, a slot's force. A spring's arithmetic is the
+//! same in every lane, which is what a vector unit does. There are no gathers.
+//!
+//! Bits. Each lane does exactly the operations of [`SpringSet`]'s portable path, in its order:
+//! the force of every slot by the same expression ([`SpringSet::spring_force`], one
+//! [`super::inv_sqrt`]), the own sum slot by slot, an overflow sum in incoming order, then own
+//! minus the [`INCOMING`] incoming slots in order. So lane l of a batch has, bit for bit, the
+//! forces one impact alone would have.
+//!
+//! One pass. The spring pass of [`SpringSet`] writes every slot's force (K·N of them) before
+//! the point pass reads them back; at L lanes that buffer outgrows the second-level cache. Here
+//! both run in one sweep: the spring pass of point q is followed by the point pass (and the
+//! caller's visit: kick, drift) of point q − W, where W, the lag, is the farthest any point's
+//! incoming springs reach ahead of it. By then every slot into that point is computed, and no
+//! later spring reads its position, so a drift in the visit changes nothing the pass still
+//! reads. The lattices are numbered in strips, so W is about a strip's width and the forces are
+//! read back from the first-level cache.
+
+use super::springs::{SpringSet, INCOMING};
+
+/// What the fused pass hands each point to: the positions it reads, and the visit of point p
+/// with the sum of its springs' forces in every lane (its kick, drift or store).
+pub trait LaneVisitor<const L: usize> {
+    /// The positions (x, y) of every point, in every lane.
+    fn positions(&self) -> (&[[f64; L]], &[[f64; L]]);
+    /// Point p's total spring force (x, y) in every lane.
+    fn visit(&mut self, p: usize, force: ([f64; L], [f64; L]));
+}
+
+/// No overflow sum at a point.
+const NO_OVERFLOW: u32 = u32::MAX;
+
+/// The structure of a [`SpringSet`] (shared by all lanes) and lane-minor buffers for its pass.
+#[derive(Clone, Debug)]
+pub struct LaneSprings<const L: usize> {
+    ka: f64,
+    kb: f64,
+    lo: usize,
+    hi: usize,
+    slots: usize,
+    /// Second point and rest length of slot k of point q at q·K + k.
+    slot_j: Vec<u32>,
+    slot_rest: Vec<f64>,
+    /// Incoming slot t of point q at t·N + q (positions in `g`), as [`SpringSet`]'s.
+    incoming: Vec<u32>,
+    /// Incoming slots a point, [`INCOMING`], read from here: a loop of unknown length keeps the
+    /// compiler from vectorising the loop over points (with emulated gathers) in place of the
+    /// lanes.
+    incoming_count: usize,
+    /// For each point, its overflow sum's index, or [`NO_OVERFLOW`].
+    overflow_of: Vec<u32>,
+    overflow_at: Vec<u32>,
+    overflow_start: Vec<u32>,
+    overflow_slots: Vec<u32>,
+    n_points: usize,
+    /// The lag W of the fused pass.
+    lag: usize,
+    /// Force (x, then y) of every slot on its first point, point-major (slot k of point q at
+    /// q·K + k, where [`SpringSet`] has k·N + q: the same values, stored so that a point's
+    /// slots and, in a lattice numbered in strips, its neighbours' are close), then a zero, then
+    /// the overflow sums. One slot's x and y in every lane fill one cache line at L = 4.
+    g: Vec<[[f64; L]; 2]>,
+    /// Sum of each point's own slots (x, y).
+    own: Vec<[[f64; L]; 2]>,
+}
+
+impl<const L: usize> LaneSprings<L> {
+    /// The lane copy of `set`.
+    pub fn new(set: &SpringSet) -> Self {
+        let (n, k_slots) = (set.hi - set.lo, set.slots);
+        let g_len = k_slots * n + 1 + set.overflow_at.len();
+        // SpringSet's slot position k·N + q, point-major.
+        let remap = |at: u32| {
+            let at = at as usize;
+            if at < k_slots * n {
+                ((at % n) * k_slots + at / n) as u32
+            } else {
+                at as u32
+            }
+        };
+        let original = |a: usize| (a % k_slots) * n + a / k_slots;
+        let slot_j: Vec<u32> = (0..k_slots * n).map(|a| set.slot_j[original(a)]).collect();
+        let slot_rest = (0..k_slots * n)
+            .map(|a| set.slot_rest[original(a)])
+            .collect();
+        // The lag: how far past a point the first points of the springs into it lie.
+        let mut ready: Vec<usize> = (0..n).collect();
+        for (a, &j) in slot_j.iter().enumerate() {
+            let (q, j) = (a / k_slots.max(1), j as usize - set.lo);
+            ready[j] = ready[j].max(q);
+        }
+        let lag = ready.iter().enumerate().map(|(p, &r)| r - p).max();
+        // An overflow sum is written after the zero slot (at K·N) and is its point's last
+        // incoming slot.
+        let zero = k_slots * n;
+        let overflow_of = (0..n)
+            .map(|q| match set.incoming[(INCOMING - 1) * n + q] as usize {
+                at if at > zero => (at - zero - 1) as u32,
+                _ => NO_OVERFLOW,
+            })
+            .collect();
+        Self {
+            ka: set.ka,
+            kb: set.kb,
+            lo: set.lo,
+            hi: set.hi,
+            slots: k_slots,
+            slot_j,
+            slot_rest,
+            incoming: set.incoming.iter().map(|&a| remap(a)).collect(),
+            incoming_count: INCOMING,
+            overflow_of,
+            overflow_at: set.overflow_at.clone(),
+            overflow_start: set.overflow_start.clone(),
+            overflow_slots: set.overflow_slots.iter().map(|&a| remap(a)).collect(),
+            n_points: set.n_points,
+            lag: lag.unwrap_or(0),
+            g: vec![[[0.0; L]; 2]; g_len],
+            own: vec![[[0.0; L]; 2]; n],
+        }
+    }
+
+    /// The points lo..hi the springs touch, as [`SpringSet::point_range`].
+    pub fn point_range(&self) -> std::ops::Range<usize> {
+        self.lo..self.hi
+    }
+
+    /// The lag W of the fused pass (points).
+    pub fn lag(&self) -> usize {
+        self.lag
+    }
+
+    /// The spring pass and the point pass in one sweep (see the module's documentation): every
+    /// point p of [`LaneSprings::point_range`] is visited once, with the sum of its springs'
+    /// forces at the positions `v` had before the pass, in every lane.
+    #[inline(always)]
+    pub fn pass<V: LaneVisitor<L>>(&mut self, v: &mut V) {
+        let n = self.hi - self.lo;
+        {
+            let (x, y) = v.positions();
+            assert!(x.len() == self.n_points && y.len() == self.n_points);
+        }
+        let lag = self.lag;
+        match self.slots {
+            3 => {
+                for q in 0..n {
+                    self.spring_pass_at::<V, 3>(v, q);
+                    if q >= lag {
+                        self.visit_at(v, q - lag);
+                    }
+                }
+            }
+            _ => {
+                for q in 0..n {
+                    self.spring_pass_any_at(v, q);
+                    if q >= lag {
+                        self.visit_at(v, q - lag);
+                    }
+                }
+            }
+        }
+        for p in n.saturating_sub(lag)..n {
+            self.visit_at(v, p);
+        }
+    }
+
+    /// The forces of one slot in every lane: second point `xj, yj`, first `xi, yi`.
+    #[inline(always)]
+    fn slot_force(
+        &self,
+        xi: &[f64; L],
+        yi: &[f64; L],
+        xj: &[f64; L],
+        yj: &[f64; L],
+        rest: f64,
+    ) -> ([f64; L], [f64; L]) {
+        let (mut fx, mut fy) = ([0.0; L], [0.0; L]);
+        for l in 0..L {
+            (fx[l], fy[l]) =
+                SpringSet::spring_force(self.ka, self.kb, xj[l] - xi[l], yj[l] - yi[l], rest);
+        }
+        (fx, fy)
+    }
+
+    #[inline(always)]
+    fn spring_pass_at<V: LaneVisitor<L>, const K: usize>(&mut self, v: &V, q: usize) {
+        self.spring_pass_slots(K, v, q)
+    }
+
+    #[inline(always)]
+    fn spring_pass_any_at<V: LaneVisitor<L>>(&mut self, v: &V, q: usize) {
+        self.spring_pass_slots(self.slots, v, q)
+    }
+
+    /// The spring pass of point lo + q over its `k_slots` = K slots (a constant where the
+    /// caller is specialised for one): every slot's force and their sum.
+    #[inline(always)]
+    fn spring_pass_slots<V: LaneVisitor<L>>(&mut self, k_slots: usize, v: &V, q: usize) {
+        let (x, y) = v.positions();
+        let n = self.hi - self.lo;
+        assert!(q < n && self.own.len() == n);
+        assert!(self.slot_j.len() == k_slots * n && self.slot_rest.len() == k_slots * n);
+        assert!(self.g.len() >= k_slots * n);
+        let (mut sx, mut sy) = ([0.0; L], [0.0; L]);
+        // SAFETY: lo + q < hi ≤ n_points, the positions' length (asserted in `pass`); every
+        // second point is below n_points (checked by `SpringSet::new`); q·K + k < K·n, within
+        // the slot arrays and g (asserted above).
+        unsafe {
+            let (xi, yi) = (x.get_unchecked(self.lo + q), y.get_unchecked(self.lo + q));
+            for k in 0..k_slots {
+                let at = q * k_slots + k;
+                let j = *self.slot_j.get_unchecked(at) as usize;
+                let (xj, yj) = (x.get_unchecked(j), y.get_unchecked(j));
+                let (fx, fy) = self.slot_force(xi, yi, xj, yj, *self.slot_rest.get_unchecked(at));
+                *self.g.get_unchecked_mut(at) = [fx, fy];
+                if k == 0 {
+                    (sx, sy) = (fx, fy);
+                } else {
+                    add(&mut sx, &fx);
+                    add(&mut sy, &fy);
+                }
+            }
+        }
+        self.own[q] = [sx, sy];
+    }
+
+    /// The point pass of point lo + q: its overflow sum if it has one (incoming order), then
+    /// own minus incoming slots in order, handed to the visitor.
+    #[inline(always)]
+    fn visit_at<V: LaneVisitor<L>>(&mut self, v: &mut V, q: usize) {
+        let n = self.hi - self.lo;
+        let o = self.overflow_of[q];
+        if o != NO_OVERFLOW {
+            let o = o as usize;
+            let list = &self.overflow_slots
+                [self.overflow_start[o] as usize..self.overflow_start[o + 1] as usize];
+            let [mut sx, mut sy] = self.g[list[0] as usize];
+            for &t in &list[1..] {
+                add(&mut sx, &self.g[t as usize][0]);
+                add(&mut sy, &self.g[t as usize][1]);
+            }
+            self.g[self.overflow_at[o] as usize] = [sx, sy];
+        }
+        let [mut sx, mut sy] = self.own[q];
+        for t in 0..self.incoming_count {
+            let at = self.incoming[t * n + q] as usize;
+            // SAFETY: every incoming position is below the length of g (built by
+            // `SpringSet::new`, whose positions this maps one to one onto g's).
+            let [gx, gy] = unsafe { self.g.get_unchecked(at) };
+            sub(&mut sx, gx);
+            sub(&mut sy, gy);
+        }
+        v.visit(self.lo + q, (sx, sy));
+    }
+}
+
+#[inline(always)]
+fn add<const L: usize>(a: &mut [f64; L], b: &[f64; L]) {
+    for l in 0..L {
+        a[l] += b[l];
+    }
+}
+
+#[inline(always)]
+fn sub<const L: usize>(a: &mut [f64; L], b: &[f64; L]) {
+    for l in 0..L {
+        a[l] -= b[l];
+    }
+}
