@@ -8,9 +8,9 @@
 //! same in every lane, which is what a vector unit does. There are no gathers.
 //!
 //! Bits. Each lane does exactly the operations of [`SpringSet`]'s portable path, in its order:
-//! the force of every slot by the same expression ([`SpringSet::spring_force`], one
+//! the force of every slot by the same expression (`SpringSet::spring_force`, one
 //! [`super::inv_sqrt`]), the own sum slot by slot, an overflow sum in incoming order, then own
-//! minus the [`INCOMING`] incoming slots in order. So lane l of a batch has, bit for bit, the
+//! minus the four incoming slots in order. So lane l of a batch has, bit for bit, the
 //! forces one impact alone would have.
 //!
 //! One pass. The spring pass of [`SpringSet`] writes every slot's force (K·N of them) before
