@@ -225,13 +225,9 @@ impl<const L: usize> Batch<L> {
             sys.slow_fx = vec![0.0; n];
             sys.slow_fy = vec![0.0; n];
         }
+        let columns = [&self.x, &self.y, &self.vx, &self.vy, &self.fx, &self.fy];
+        copy_lane(columns.map(|c| &c[..]), l, &mut sys);
         for k in 0..n {
-            sys.x[k] = self.x[k][l];
-            sys.y[k] = self.y[k][l];
-            sys.vx[k] = self.vx[k][l];
-            sys.vy[k] = self.vy[k][l];
-            sys.fx[k] = self.fx[k][l];
-            sys.fy[k] = self.fy[k][l];
             sys.slow_fx[k] = self.slow_fx[k][l];
             sys.slow_fy[k] = self.slow_fy[k][l];
         }
@@ -383,18 +379,29 @@ impl<const L: usize> ImpactState for LaneView<'_, L> {
     fn system(&mut self) -> &mut System {
         if !self.synced {
             let (sys, l) = (&mut self.slot.sys, self.lane);
-            for k in 0..sys.len() {
-                sys.x[k] = self.x[k][l];
-                sys.y[k] = self.y[k][l];
-                sys.vx[k] = self.vx[k][l];
-                sys.vy[k] = self.vy[k][l];
-                sys.fx[k] = self.fx[k][l];
-                sys.fy[k] = self.fy[k][l];
-            }
+            copy_lane([self.x, self.y, self.vx, self.vy, self.fx, self.fy], l, sys);
             sys.force_evaluations = self.evaluations;
             sys.last_contact = self.slot.last_contact;
             self.synced = true;
         }
         &mut self.slot.sys
+    }
+}
+
+/// Lane `l` of the columns x, y, vx, vy, fx, fy into `sys`'s arrays of the same names.
+fn copy_lane<const L: usize>(columns: [&[[f64; L]]; 6], l: usize, sys: &mut System) {
+    let [x, y, vx, vy, fx, fy] = columns;
+    let targets = [
+        &mut sys.x,
+        &mut sys.y,
+        &mut sys.vx,
+        &mut sys.vy,
+        &mut sys.fx,
+        &mut sys.fy,
+    ];
+    for (target, column) in targets.into_iter().zip([x, y, vx, vy, fx, fy]) {
+        for (t, c) in target.iter_mut().zip(column) {
+            *t = c[l];
+        }
     }
 }

@@ -166,13 +166,14 @@ impl<const L: usize> Stepper for Batch<L> {
     }
     #[inline(always)]
     fn kick(&mut self, h: f64) {
-        let w = &self.inv_mass;
-        for k in 0..w.len() {
-            for l in 0..L {
-                self.vx[k][l] += h * self.fx[k][l] * w[k];
-                self.vy[k][l] += h * self.fy[k][l] * w[k];
-            }
-        }
+        kick_by(
+            &mut self.vx,
+            &mut self.vy,
+            &self.fx,
+            &self.fy,
+            &self.inv_mass,
+            h,
+        );
     }
     #[inline(always)]
     fn drift(&mut self, h: f64) {
@@ -242,13 +243,8 @@ impl<const L: usize> Stepper for Batch<L> {
     }
     #[inline(always)]
     fn slow_kick(&mut self, h: f64) {
-        let w = &self.inv_mass;
-        for k in 0..w.len() {
-            for l in 0..L {
-                self.vx[k][l] += h * self.slow_fx[k][l] * w[k];
-                self.vy[k][l] += h * self.slow_fy[k][l] * w[k];
-            }
-        }
+        let (fx, fy) = (&self.slow_fx, &self.slow_fy);
+        kick_by(&mut self.vx, &mut self.vy, fx, fy, &self.inv_mass, h);
     }
     #[inline(always)]
     fn slow_forces_and_kick(&mut self, h: f64) {
@@ -274,6 +270,26 @@ impl<const L: usize> Stepper for Batch<L> {
             w,
             h,
         });
+    }
+}
+
+/// v += h F/m on every point, in every lane, with the forces (fx, fy).
+#[inline(always)]
+fn kick_by<const L: usize>(
+    vx: &mut [[f64; L]],
+    vy: &mut [[f64; L]],
+    fx: &[[f64; L]],
+    fy: &[[f64; L]],
+    w: &[f64],
+    h: f64,
+) {
+    assert!(vx.len() == w.len() && vy.len() == w.len() && fx.len() == w.len());
+    assert!(fy.len() == w.len());
+    for k in 0..w.len() {
+        for l in 0..L {
+            vx[k][l] += h * fx[k][l] * w[k];
+            vy[k][l] += h * fy[k][l] * w[k];
+        }
     }
 }
 
