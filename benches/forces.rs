@@ -2,8 +2,12 @@
 //! step of each scheme. Run: `cargo bench --bench forces`. In `paper_size`, springs per second =
 //! springs / time; in `paper_size_per_dt`, elements are disk steps Δτ (one a step for
 //! `forest-ruth`, M for `respa-forest-ruth`), so the rates of the two schemes compare directly.
+//! In `paper_size_lanes`, a `respa-forest-ruth` step of one impact against a batch of 4 impacts
+//! of the same lattice, one per SIMD lane (`restitution::model::batch`); elements are impact
+//! steps, so the two rates compare per core.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use restitution::model::batch::Batch;
 use restitution::model::impact::prepare;
 use restitution::model::integrator::Scheme;
 use restitution::model::params::{IntegratorKind, ModelParams, UnitsReading};
@@ -63,6 +67,30 @@ fn bench_forces(c: &mut Criterion) {
             })
         });
     }
+    group.finish();
+    let mut group = c.benchmark_group("paper_size_lanes");
+    let scheme = Scheme::new(IntegratorKind::RespaForestRuth);
+    let dt = scheme.step_length(1e-4);
+    let mut one = paper_system();
+    scheme.prologue(&mut one);
+    let mut batch = Batch::<4>::new(&one).expect("the spring sets lie apart");
+    for l in 0..4 {
+        batch.load(l, one.clone());
+    }
+    group.throughput(Throughput::Elements(1));
+    group.bench_function("one_impact", |b| {
+        b.iter(|| {
+            scheme.step(&mut one, dt);
+            black_box(one.x[0]);
+        })
+    });
+    group.throughput(Throughput::Elements(4));
+    group.bench_function("batch_of_4", |b| {
+        b.iter(|| {
+            scheme.step(&mut batch, dt);
+            black_box(batch.x[0][0]);
+        })
+    });
     group.finish();
 }
 
