@@ -16,7 +16,7 @@ pub mod lammps;
 use crate::model::batch::{auto_lanes, Batch};
 use crate::model::forces::kernel_name;
 use crate::model::impact::ImpactError;
-use crate::model::integrator::Scheme;
+use crate::model::integrator::{Scheme, Stepper};
 use crate::model::params::{IntegratorKind, ModelParams};
 use crate::model::system::System;
 use lammps::network;
@@ -106,24 +106,8 @@ pub fn run(opts: &BenchOptions) -> Result<BenchReport, ImpactError> {
 }
 
 /// Seconds of `steps` steps and of `steps` force evaluations of one network, after a warm-up.
-fn time_single(mut sys: System, scheme: &Scheme, dt: f64, steps: u64) -> (f64, f64) {
-    let warm = steps.clamp(1, 200);
-    let mut copy = sys.clone();
-    for _ in 0..warm {
-        scheme.step(&mut copy, dt);
-    }
-    let t = Instant::now();
-    for _ in 0..steps {
-        scheme.step(&mut sys, dt);
-    }
-    let seconds = t.elapsed().as_secs_f64();
-    std::hint::black_box(&sys.x);
-    let t = Instant::now();
-    for _ in 0..steps {
-        sys.compute_forces();
-        std::hint::black_box(&sys.fx);
-    }
-    (seconds, t.elapsed().as_secs_f64())
+fn time_single(sys: System, scheme: &Scheme, dt: f64, steps: u64) -> (f64, f64) {
+    time(sys, scheme, dt, steps, System::compute_forces)
 }
 
 /// [`time_single`] for a batch of L copies of the network.
@@ -134,20 +118,32 @@ fn time_batch<const L: usize>(sys: &System, scheme: &Scheme, dt: f64, steps: u64
     for l in 0..L {
         batch.load(l, start.clone());
     }
-    let mut copy = batch.clone();
+    time(batch, scheme, dt, steps, Batch::compute_forces)
+}
+
+/// Seconds of `steps` steps of `state` (after as many warm-up steps, at most 200, on a copy),
+/// then of `steps` calls of `evaluate`, its bare force evaluation.
+fn time<S: Stepper + Clone>(
+    mut state: S,
+    scheme: &Scheme,
+    dt: f64,
+    steps: u64,
+    evaluate: fn(&mut S),
+) -> (f64, f64) {
+    let mut copy = state.clone();
     for _ in 0..steps.clamp(1, 200) {
         scheme.step(&mut copy, dt);
     }
     let t = Instant::now();
     for _ in 0..steps {
-        scheme.step(&mut batch, dt);
+        scheme.step(&mut state, dt);
     }
     let seconds = t.elapsed().as_secs_f64();
-    std::hint::black_box(&batch.x);
+    std::hint::black_box(&mut state);
     let t = Instant::now();
     for _ in 0..steps {
-        batch.compute_forces();
-        std::hint::black_box(&batch.fx);
+        evaluate(&mut state);
+        std::hint::black_box(&mut state);
     }
     (seconds, t.elapsed().as_secs_f64())
 }

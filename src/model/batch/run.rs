@@ -1,7 +1,7 @@
 //! A disk's angles through a [`Batch`]: lanes loaded as impacts end, each lane watched by the
 //! single-impact path's [`Tracker`], the last lanes finished alone.
 
-use super::{auto_lanes, spring_sets_apart, Batch, LANE_CHOICES};
+use super::{auto_lanes, Batch, LANE_CHOICES};
 use crate::model::impact::{place, run_impact, RunEnd, RunOptions, Tracker};
 use crate::model::integrator::Scheme;
 use crate::model::lattice::Lattice;
@@ -64,10 +64,6 @@ fn run_batch<const L: usize>(
     psis: &[f64],
     done: &mut impl FnMut(usize, RunEnd, f64),
 ) {
-    if !spring_sets_apart(&place(params, lattice, 0.0)) {
-        // Overlapping spring sets (never a lattice's): each angle alone.
-        return run_one_by_one(params, seed, psis, done);
-    }
     let scheme = Scheme::for_params(params);
     let dt = scheme.step_length(params.time_step);
     // Longest first: an impact's length grows with Ψ1 (its normal speed falls), so the lanes
@@ -97,7 +93,8 @@ fn run_batch<const L: usize>(
         None
     };
     let Some(first) = next_job(done) else { return };
-    let mut batch = Batch::<L>::new(&first.sys).expect("the spring sets lie apart (checked)");
+    // `place` builds with `System::new`, whose two spring sets always lie apart.
+    let mut batch = Batch::<L>::new(&first.sys).expect("a placed system's spring sets lie apart");
     let mut running: Vec<Option<(usize, Tracker, Instant)>> = (0..L).map(|_| None).collect();
     let mut pending = Some(first);
     let mut queue_empty = false;
