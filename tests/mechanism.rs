@@ -2,7 +2,7 @@
 //! known slope, records written before the tilt was measured still read (the fields are absent,
 //! the judge says so), and the judge's verdicts follow the ledger's numbers on synthetic rows.
 
-use restitution::claims::evidence::alpha_rows;
+use restitution::claims::evidence::{alpha_rows, sweep_of};
 use restitution::claims::ledger::Verdict;
 use restitution::claims::mechanism::{judge_c17, ledger_claim, sign_finding, C17Rule, SignFinding};
 use restitution::ensemble::records::{ImpactRecord, Observables};
@@ -11,7 +11,7 @@ use restitution::ensemble::summary::summarize_records;
 use restitution::model::params::ModelParams;
 use restitution::model::tilt::{height_at, surface_tilt};
 use restitution::stats::ols_slope as fit_slope;
-use restitution::theory::{tan_alpha, theta, TanAlphaSign};
+use restitution::claims::mechanism::eq5_derived;
 
 /// Slopes of exact lines agree to a few ulps.
 const SLOPE_TOLERANCE: f64 = 1e-12;
@@ -69,50 +69,61 @@ fn records(spec: &RunSpec, tilt: impl Fn(f64, usize) -> Option<f64>) -> Vec<Impa
 }
 
 fn verdict(spec: &RunSpec, rule: &C17Rule, tilt: impl Fn(f64, usize) -> Option<f64>) -> Verdict {
-    let s = summarize_records(spec, &records(spec, tilt));
+    let records = records(spec, tilt);
+    let s = summarize_records(spec, &records);
     let rows = alpha_rows(&s.rows, rule.nu_lattice, rule.sign_se);
-    judge_c17(&rows, &ledger_claim().unwrap(), rule).verdict
+    let sweep = sweep_of(spec, &records).unwrap();
+    judge_c17(&sweep, &rows, &ledger_claim().unwrap(), rule)
+        .unwrap()
+        .verdict
 }
 
+/// C17 is judged by the size of the pooled tilt against eq. (5) in the ledger's sign convention
+/// (tan α ≥ 0): the size and the sign of eq. (5) reproduce it, the other sign, a fifth of the
+/// size or a precise zero do not, and the margin is the ledger's.
 #[test]
 fn c17_follows_the_ledgers_numbers() {
     let rule = C17Rule::from_ledger().unwrap();
-    let s = spec(8);
-    let eq5 = tan_alpha(theta(rule.nu_lattice, 0.3), 0.3, TanAlphaSign::AsPrinted);
-    assert!(eq5 < 0.0);
-    let noise = |d: usize| 0.002 * (d as f64 - 3.5);
-    // The printed tilt, with a little disk-to-disk noise: reproduced.
+    let s = spec(24);
+    let eq5 = eq5_derived(0.3 + 0.001 * 11.5, 0.3, rule.nu_lattice);
+    assert!(eq5 > 0.0);
+    // Per-disk noise centred on zero over the 24 disks.
+    let noise = |d: usize| 0.002 * (d as f64 - 11.5);
     assert_eq!(
         verdict(&s, &rule, |_, d| Some(eq5 + noise(d))),
         Verdict::Reproduced
     );
-    // The opposite sign: not reproduced.
+    // The sign of eq. (5) as printed: the ratio is −1, not reproduced.
     assert_eq!(
         verdict(&s, &rule, |_, d| Some(-eq5 + noise(d))),
         Verdict::NotReproduced
     );
-    // The printed sign but a fifth of the size: not reproduced under a factor 2 ...
+    // The right sign but a fifth of the size: not reproduced within 1 ± 0.5 ...
     let small = |_: f64, d: usize| Some(0.2 * eq5 + 0.1 * noise(d));
     assert_eq!(verdict(&s, &rule, small), Verdict::NotReproduced);
-    // ... and reproduced when the ledger allows a factor 10: the verdict reads the ledger.
+    // ... and reproduced when the ledger allows 1 ± 0.9: the verdict reads the ledger.
     let loose = C17Rule {
-        magnitude_factor: 10.0,
+        ratio_margin: 0.9,
         ..rule.clone()
     };
     assert_eq!(verdict(&s, &loose, small), Verdict::Reproduced);
-    // Pure noise around zero: neither sign, inconclusive.
-    let zero = |_: f64, d: usize| Some(10.0 * noise(d));
-    assert_eq!(verdict(&s, &rule, zero), Verdict::Inconclusive);
+    // A precise zero is a miss, not an open question.
+    let zero = |_: f64, d: usize| Some(0.1 * noise(d));
+    assert_eq!(verdict(&s, &rule, zero), Verdict::NotReproduced);
+    // Noise so large that the ratio reaches both inside and outside the band: inconclusive.
+    let noisy = |_: f64, d: usize| Some(0.5 * eq5 + 40.0 * noise(d));
+    assert_eq!(verdict(&s, &rule, noisy), Verdict::Inconclusive);
     let rows = alpha_rows(
-        &summarize_records(&s, &records(&s, |_, d| Some(-eq5 + noise(d)))).rows,
+        &summarize_records(&s, &records(&s, |_, d| Some(eq5 + noise(d)))).rows,
         rule.nu_lattice,
         rule.sign_se,
     );
     assert_eq!(sign_finding(&rows, &rule), SignFinding::Ramp);
     // Records without the tilt fields: inconclusive, saying why.
-    let old = summarize_records(&s, &records(&s, |_, _| None));
+    let recs = records(&s, |_, _| None);
+    let old = summarize_records(&s, &recs);
     let rows = alpha_rows(&old.rows, rule.nu_lattice, rule.sign_se);
-    let r = judge_c17(&rows, &ledger_claim().unwrap(), &rule);
+    let r = judge_c17(&sweep_of(&s, &recs).unwrap(), &rows, &ledger_claim().unwrap(), &rule).unwrap();
     assert_eq!(r.verdict, Verdict::Inconclusive);
     assert!(r.reason.contains("no α columns"), "{}", r.reason);
 }

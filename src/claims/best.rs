@@ -1,12 +1,19 @@
 //! The report's second column (issue 11): every claim a sweep can decide, judged again on the
-//! scan cell that matches the paper best ([`cells::best_cell`]), beside the paper's stated
-//! numbers this cell departs from and by how much, and which stated numbers cannot hold at once.
+//! scan cell that matches the paper best, beside the paper's stated numbers this cell departs
+//! from and by how much, and which stated numbers cannot hold at once.
+//!
+//! **Exploration, then confirmation** (issue 29). The scan, its refinement and the deciding cells
+//! ([`SCAN_DIRS`], seeds 1–100) are exploration: the cell that matches the paper best is picked
+//! on their disks by a rule stated before the confirmation ran ([`selected`]: the smallest mean
+//! distance from the paper's τc(0), e(0) and peaks, [`cells::MatchScore::mean_distance`], each
+//! cell's copy with the most disks), and it is judged again on fresh disks never used in the
+//! selection: the same cell at seeds 101 and up, 100 disks, every angle ([`CONFIRM_DIR`]). The
+//! column reports the confirmation disks only, labelled so; until they exist it says that it rests
+//! on the selection's own disks. The optimism, each confirmed cell's distance on its selection
+//! disks against its confirmation disks, is printed beside it.
 //!
 //! The default reading stays the first column: it is the one closest to the paper's text
-//! (MODEL.md §6). The best cell is chosen from the complete cells of the scan folders
-//! ([`SCAN_DIRS`]) by the rule of [`cells::best_cell`], decided before the cells were
-//! judged: the most claims of [`cells::TOGETHER`] reproduced, then the smallest mean
-//! distance from the paper's τc(0), e(0) and peaks.
+//! (MODEL.md §6).
 
 use crate::claims::cells::{self, CellResult, MatchScore, SensitivityError};
 use crate::claims::report::SecondColumn;
@@ -28,6 +35,41 @@ pub const SCAN_DIRS: [&str; 3] = [
     "paper/results/scan-refine",
     "paper/results/scan-decide",
 ];
+
+/// The confirmation folder: the selected cell again at fresh seeds (101 and up), 100 disks, every
+/// angle of the paper's grid (`paper/scan-confirm.toml`).
+pub const CONFIRM_DIR: &str = "paper/results/scan-confirm";
+
+/// The rule that picks the cell to confirm, in words (the report prints it).
+pub const SELECTION_RULE: &str = "among the complete exploration cells (scan, refinement, deciding cells; each cell's copy with the most disks), the one with the smallest mean distance from the paper's τc(0), e(0) and the peaks of e and μ (position and value; each |ours/paper − 1| capped at 1)";
+
+/// The cell [`SELECTION_RULE`] picks from `cells` (complete ones only).
+pub fn selected(cells: &[CellResult]) -> Option<&CellResult> {
+    cells
+        .iter()
+        .filter(|c| c.complete)
+        .min_by(|a, b| a.score.mean_distance.total_cmp(&b.score.mean_distance))
+}
+
+/// A cell's distance from the paper on its selection disks and on its confirmation disks.
+#[derive(Clone, Debug, Serialize)]
+pub struct Optimism {
+    pub name: String,
+    pub selection_disks: usize,
+    pub selection_seeds: String,
+    pub selection_distance: f64,
+    pub confirmation_disks: usize,
+    pub confirmation_seeds: String,
+    pub confirmation_distance: f64,
+    pub confirmation_complete: bool,
+}
+
+/// The seeds of a cell's disks, "1–100".
+fn seeds_of(dir: &str, disks: usize) -> String {
+    RunSpec::load(Path::new(dir)).map_or("?".into(), |s| {
+        format!("{}–{}", s.seed_base, s.seed_base + disks as u64 - 1)
+    })
+}
 
 /// The paper's stated numbers a cell may depart from: σ = 0.03R, Δτ = 10⁻³ R/c, 100 disks per
 /// angle, k_a^(d) = 1.0 m c²/R² (MODEL.md §1–§6).
@@ -51,11 +93,25 @@ pub struct Departure {
 #[derive(Clone, Debug, Serialize)]
 pub struct BestColumn {
     pub name: String,
+    /// The run directory the verdicts were judged on: the confirmation cell where it exists.
     pub dir: String,
     pub disks: usize,
     pub angles: usize,
+    /// "confirmation" (fresh disks) or "selection" (the disks the cell was picked on).
+    pub judged_on: String,
+    /// The seeds the verdicts rest on, "101–200".
+    pub seeds: String,
+    /// Every pair of the judged run directory has a record.
+    pub complete: bool,
+    /// The rule that picked the cell ([`SELECTION_RULE`]).
+    pub selected_by: String,
+    /// The exploration copy's directory, disks and score.
+    pub selection_dir: String,
+    pub selection_disks: usize,
     pub score: MatchScore,
     pub complete_cells: usize,
+    /// Each cell of [`CONFIRM_DIR`] on its selection and its confirmation disks.
+    pub optimism: Vec<Optimism>,
     /// Claim id → verdict and what was measured, for the claims a sweep decides.
     pub verdicts: BTreeMap<String, String>,
     pub ours: BTreeMap<String, String>,
@@ -72,7 +128,17 @@ impl BestColumn {
     /// The verdict table's second column.
     pub fn column(&self) -> SecondColumn {
         SecondColumn {
-            name: self.name.clone(),
+            name: format!(
+                "{}, {} disks, seeds {}{}",
+                self.name,
+                self.disks,
+                self.seeds,
+                match (self.judged_on.as_str(), self.complete) {
+                    ("confirmation", true) => ", confirmation".to_string(),
+                    ("confirmation", false) => ", confirmation, partial".to_string(),
+                    _ => ", selection disks, not yet confirmed".to_string(),
+                }
+            ),
             verdicts: self.verdicts.clone(),
             ours: self.ours.clone(),
         }
@@ -247,9 +313,10 @@ pub fn tensions(cells: &[(&CellResult, f64)]) -> Vec<String> {
     out
 }
 
-/// The second column: the best complete cell of the scan folders [`SCAN_DIRS`] (relative to the
-/// working directory, the repository root), with `def` the default run's parameters and disks.
-/// `None` when no scan has a complete cell.
+/// The second column: the cell [`selected`] from the complete cells of the scan folders
+/// [`SCAN_DIRS`] (relative to the working directory, the repository root), judged on its
+/// confirmation disks in [`CONFIRM_DIR`] where they exist; `def` the default run's parameters and
+/// disks. `None` when no scan has a complete cell.
 pub fn best_column(
     def: &ModelParams,
     def_disks: usize,
@@ -264,19 +331,55 @@ pub fn best_column(
     }
     // A cell the refinement repeats with more disks stands for the scan's copy.
     let complete = cells::most_disks_of_each(scans.iter().flat_map(|s| s.cells.iter()));
-    let Some(best) = cells::best_cell(&complete) else {
+    let Some(pick) = selected(&complete) else {
         return Ok(None);
     };
-    let spec = RunSpec::load(Path::new(&best.dir))?;
+    let confirm_dir = Path::new(CONFIRM_DIR);
+    let confirmations = if confirm_dir.is_dir() && !cells::cell_dirs(confirm_dir)?.is_empty() {
+        cells::analyse(confirm_dir)?.cells
+    } else {
+        Vec::new()
+    };
+    let optimism = confirmations
+        .iter()
+        .filter_map(|c| {
+            let s = complete.iter().find(|x| x.name == c.name)?;
+            Some(Optimism {
+                name: c.name.clone(),
+                selection_disks: s.disks,
+                selection_seeds: seeds_of(&s.dir, s.disks),
+                selection_distance: s.score.mean_distance,
+                confirmation_disks: c.disks,
+                confirmation_seeds: seeds_of(&c.dir, c.disks),
+                confirmation_distance: c.score.mean_distance,
+                confirmation_complete: c.complete,
+            })
+        })
+        .collect();
+    let confirmed = confirmations.iter().find(|c| c.name == pick.name);
+    let judged = confirmed.unwrap_or(pick);
+    let spec = RunSpec::load(Path::new(&judged.dir))?;
     Ok(Some(BestColumn {
-        name: best.name.clone(),
-        dir: best.dir.clone(),
-        disks: best.disks,
-        angles: best.per_angle.len(),
-        score: best.score,
+        name: pick.name.clone(),
+        dir: judged.dir.clone(),
+        disks: judged.disks,
+        angles: judged.per_angle.len(),
+        judged_on: if confirmed.is_some() {
+            "confirmation"
+        } else {
+            "selection"
+        }
+        .into(),
+        seeds: seeds_of(&judged.dir, judged.disks),
+        complete: judged.complete,
+        selected_by: SELECTION_RULE.into(),
+        selection_dir: pick.dir.clone(),
+        selection_disks: pick.disks,
+        score: pick.score,
         complete_cells: complete.len(),
-        verdicts: best.verdicts.clone(),
-        ours: best.ours.clone(),
+        optimism,
+        verdicts: judged.verdicts.clone(),
+        ours: judged.ours.clone(),
         departures: departures(def, def_disks, &spec.params, spec.disks, v),
         answers: scans
             .iter()
@@ -307,21 +410,54 @@ pub fn markdown(b: &BestColumn) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "## The best-matching scan cell\n\nThe column \"best cell\" of the claims table judges \
-         the claims a sweep decides on `{}` ({} disks × {} angles, run directory `{}`), the \
-         best of {} complete scan cells by the rule of `paper/SENSITIVITY.md`: {} of the {} \
-         claims {} reproduced, mean distance from the paper {:.2}. The default reading stays \
-         the first column, as the one closest to the paper's text.\n",
+        "## The best-matching scan cell, confirmed on fresh disks\n\nThe scan, its refinement and \
+         the deciding cells are exploration (seeds 1–100). The cell to confirm is picked by a rule \
+         stated before the confirmation ran: {}. Of {} complete cells it picks `{}` ({} disks, \
+         `{}`, mean distance {:.3}). The column \"best cell\" of the claims table judges the \
+         claims a sweep decides on {} disks (seeds {}) × {} angles of `{}`: {}. The default \
+         reading stays the first column, as the one closest to the paper's text.\n",
+        b.selected_by,
+        b.complete_cells,
         b.name,
+        b.selection_disks,
+        b.selection_dir,
+        b.score.mean_distance,
         b.disks,
+        b.seeds,
         b.angles,
         b.dir,
-        b.complete_cells,
-        b.score.together_reproduced,
-        cells::TOGETHER.len(),
-        cells::TOGETHER.join(", "),
-        b.score.mean_distance
+        match (b.judged_on.as_str(), b.complete) {
+            ("confirmation", true) => "the confirmation disks, never used in the selection",
+            ("confirmation", false) =>
+                "the confirmation disks so far (the run is partial: its verdicts may still move)",
+            _ => "the disks it was selected on (its confirmation has not been run, so these verdicts are optimistic)",
+        }
     );
+    if !b.optimism.is_empty() {
+        let _ = writeln!(
+            s,
+            "The optimism of the selection: each confirmed cell's mean distance from the paper \
+             on the disks it was picked on and on fresh disks (a selected cell looks better on \
+             its own disks than it is):\n\n| cell | selection disks (seeds) | distance | \
+             confirmation disks (seeds) | distance | change |\n|---|---|---|---|---|---|"
+        );
+        for o in &b.optimism {
+            let _ = writeln!(
+                s,
+                "| `{}` | {} ({}) | {:.3} | {} ({}){} | {:.3} | {:+.3} |",
+                o.name,
+                o.selection_disks,
+                o.selection_seeds,
+                o.selection_distance,
+                o.confirmation_disks,
+                o.confirmation_seeds,
+                if o.confirmation_complete { "" } else { ", partial" },
+                o.confirmation_distance,
+                o.confirmation_distance - o.selection_distance
+            );
+        }
+        let _ = writeln!(s);
+    }
     let _ = writeln!(
         s,
         "The paper's stated numbers, under the default run and under the best cell:\n\n\

@@ -254,6 +254,8 @@ pub struct Sensitivity {
     /// The cells whose C4 or C5 verdict the paired rule changed: "`cell`: C4 inconclusive →
     /// not reproduced" (independence rule → paired rule).
     pub pairing_changes: Vec<String>,
+    /// C3 family-wise over the cells × angles of each group of cells that share their seeds.
+    pub joint: Vec<crate::claims::family::JointFamily>,
 }
 
 /// The verdicts the paired rule changed in `cells` (C4 and C5 against the independence rule).
@@ -305,7 +307,7 @@ pub struct CellPeaks {
     pub mu: Option<PeakFinding>,
 }
 
-fn judge_cell(dir: &Path, ids: &[String]) -> Result<CellResult, SensitivityError> {
+fn judge_cell(dir: &Path, ids: &[String]) -> Result<(CellResult, Sweep), SensitivityError> {
     let (spec, sweep, _) = read_sweep(dir)?;
     let rows = &sweep.rows;
     let s = summary::load(dir)?;
@@ -377,7 +379,7 @@ fn judge_cell(dir: &Path, ids: &[String]) -> Result<CellResult, SensitivityError
         .ok()
         .and_then(|t| serde_json::from_str::<crate::ensemble::scan::CellRecord>(&t).ok())
         .map(|r| r.wall_seconds_total);
-    Ok(CellResult {
+    Ok((CellResult {
         name: dir
             .file_name()
             .map_or_else(|| dir.display().to_string(), |n| n.to_string_lossy().into()),
@@ -396,7 +398,7 @@ fn judge_cell(dir: &Path, ids: &[String]) -> Result<CellResult, SensitivityError
         core_seconds,
         complete,
         score,
-    })
+    }, sweep))
 }
 
 fn reproduced(c: &CellResult, id: &str) -> bool {
@@ -441,10 +443,26 @@ pub fn analyse(scan_dir: &Path) -> Result<Sensitivity, SensitivityError> {
         .filter(|id| ledger.iter().any(|l| l == *id))
         .map(|s| s.to_string())
         .collect();
-    let mut cells = dirs
+    let (mut cells, sweeps): (Vec<CellResult>, Vec<Sweep>) = dirs
         .iter()
         .map(|d| judge_cell(d, &ids))
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .unzip();
+    let verdict_of = |c: &CellResult| {
+        c.verdicts.get("C3").and_then(|v| {
+            [Verdict::Reproduced, Verdict::NotReproduced, Verdict::Inconclusive]
+                .into_iter()
+                .find(|x| x.to_string() == *v)
+        })
+    };
+    let joint = crate::claims::family::c3_joint(
+        &cells
+            .iter()
+            .zip(&sweeps)
+            .map(|(c, s)| (c.name.clone(), s, verdict_of(c)))
+            .collect::<Vec<_>>(),
+    )?;
     // Every field that differs between cells joins the params shown.
     let specs: Vec<serde_json::Value> = dirs
         .iter()
@@ -498,6 +516,7 @@ pub fn analyse(scan_dir: &Path) -> Result<Sensitivity, SensitivityError> {
         answer,
         tensions: Vec::new(),
         pairing_changes: changes,
+        joint,
     })
 }
 

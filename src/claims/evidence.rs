@@ -9,7 +9,7 @@
 //! rules use the pairwise rule of [`crate::stats::paired`] and each table counts the cells it
 //! leaves empty; the per-angle rows count the failures by angle.
 
-use crate::ensemble::records::read_records;
+use crate::ensemble::records::{read_records, ImpactRecord};
 use crate::ensemble::spec::RunSpec;
 use crate::ensemble::summary::{self, AngleSummary};
 use crate::ensemble::EnsembleError;
@@ -96,6 +96,10 @@ pub struct Observed {
     pub tau_c: f64,
     /// x_c − x_a at maximum compression (R); NaN where it was not reached.
     pub xc_xa: f64,
+    /// The wall's tilt under the contact at maximum compression along the motion (C17): the
+    /// slope of the surface's displacement where the run measured it, else of the surface
+    /// itself; NaN where none was measured.
+    pub tilt: f64,
     pub energy_error: f64,
 }
 
@@ -109,6 +113,7 @@ impl Observed {
             omega: 0.0,
             tau_c: f64::NAN,
             xc_xa: f64::NAN,
+            tilt: f64::NAN,
             energy_error: 0.0,
         }
     }
@@ -124,6 +129,10 @@ pub struct Sweep {
     pub omega_abs: DiskTable,
     /// x_c − x_a at maximum compression (R).
     pub xc_xa: DiskTable,
+    /// τc (R/c).
+    pub tau_c: DiskTable,
+    /// The wall's tilt under the contact ([`Observed::tilt`]).
+    pub tilt: DiskTable,
 }
 
 impl Sweep {
@@ -176,6 +185,8 @@ impl Sweep {
             mu: table(|o| o.mu)?,
             omega_abs: table(|o| o.omega.abs())?,
             xc_xa: table(|o| o.xc_xa)?,
+            tau_c: table(|o| o.tau_c)?,
+            tilt: table(|o| o.tilt)?,
         })
     }
 
@@ -194,6 +205,8 @@ impl Sweep {
             mu: self.mu.select_angles(kept),
             omega_abs: self.omega_abs.select_angles(kept),
             xc_xa: self.xc_xa.select_angles(kept),
+            tau_c: self.tau_c.select_angles(kept),
+            tilt: self.tilt.select_angles(kept),
         }
     }
 
@@ -219,6 +232,11 @@ pub struct ClaimInputs {
     pub slow: Option<Sweep>,
     pub small: Option<Sweep>,
     pub smooth: Option<Sweep>,
+    /// The fixed-v_n sweep at v_n = 0.01c, where the 8R wall holds every impact (C9).
+    pub fixed_vn_slow: Option<Sweep>,
+    /// Sweeps at normal incidence and their impact speeds |v(0)| = v_n (c), increasing: the
+    /// Hertz claim C21 (with the Ψ1 = 0 column of `slow` and `main`).
+    pub speeds: Vec<(f64, Sweep)>,
     /// Refitted (η0ρR, β) with standard errors (whole-disk bootstrap where the sweep has the
     /// disks for one), main run and small system.
     pub mu_fit_main: Option<[(f64, f64); 2]>,
@@ -239,6 +257,17 @@ fn impacts_of(
 ) -> Result<(RunSpec, Vec<DiskImpact>, BTreeMap<String, usize>), EnsembleError> {
     let spec = RunSpec::load(dir)?;
     let records = read_records(dir, &spec)?.records;
+    let (impacts, failed) = disk_impacts(&records);
+    Ok((spec, impacts, failed))
+}
+
+/// The sweep of `records` on the angles of `spec` (records read already, or made by hand).
+pub fn sweep_of(spec: &RunSpec, records: &[ImpactRecord]) -> Result<Sweep, PairedError> {
+    Sweep::from_impacts(&spec.angles, &disk_impacts(records).0)
+}
+
+/// Records as [`DiskImpact`]s, with the failures counted by status.
+fn disk_impacts(records: &[ImpactRecord]) -> (Vec<DiskImpact>, BTreeMap<String, usize>) {
     let mut failed = BTreeMap::new();
     let impacts: Vec<DiskImpact> = records
         .iter()
@@ -259,12 +288,16 @@ fn impacts_of(
                         omega: o.omega,
                         tau_c: o.tau_c,
                         xc_xa: o.x_c - o.x_a,
+                        tilt: o
+                            .tan_alpha_deform_fit
+                            .or(o.tan_alpha_fit)
+                            .unwrap_or(f64::NAN),
                         energy_error: o.energy_error,
                     }),
             }
         })
         .collect();
-    Ok((spec, impacts, failed))
+    (impacts, failed)
 }
 
 fn corrupt(dir: &Path, e: PairedError) -> EnsembleError {

@@ -6,12 +6,12 @@
 //! rule from the claim's `numbers` table in `paper/claims.toml` into its own typed struct, so a
 //! tolerance lives in one place. The claims of the validation suite (C1, C2, C14) are judged in
 //! [`crate::claims::suite`], the peaks (C4, C5, C10) in [`crate::claims::peaks`], the other
-//! sweeps' claims in [`crate::claims::sweeps`], C17 in [`crate::claims::mechanism`]. A new claim is
+//! sweeps' claims in [`crate::claims::sweeps`] and [`crate::claims::variants`], C17 in [`crate::claims::mechanism`]. A new claim is
 //! its function, its ledger entry and one line of [`JUDGES`].
 
 use crate::claims::evidence::ClaimInputs;
 use crate::claims::ledger::{claims, Claim, ClaimResult, LedgerError};
-use crate::claims::{mechanism, peaks, suite, sweeps};
+use crate::claims::{mechanism, peaks, suite, sweeps, variants};
 
 /// One claim's rule: its ledger entry (statement, paper value, numbers) and the evidence in,
 /// the judged claim out; an error only when the ledger entry cannot be applied as written.
@@ -27,16 +27,20 @@ pub const JUDGES: &[(&str, Rule)] = &[
     ("C5", peaks::mu_peak),
     ("C6", sweeps::rotated_normal_theory),
     ("C7", sweeps::asperity_friction),
-    ("C8", sweeps::hard_wall_jump),
-    ("C9", sweeps::fixed_normal_speed),
+    ("C8", variants::hard_wall_jump),
+    ("C9", variants::fixed_normal_speed),
     ("C10", peaks::slow_peak_moves),
-    ("C11", sweeps::small_system),
-    ("C12", sweeps::smooth_no_spin),
+    ("C11", variants::small_system),
+    ("C12", variants::smooth_no_spin),
     ("C13", sweeps::rear_extent),
     ("C14", suite::energy_conservation),
     ("C15", sweeps::contact_time),
     ("C16", sweeps::normal_restitution),
     ("C17", mechanism::rotated_normal),
+    ("C18", variants::deformation_lifts_e),
+    ("C19", variants::soft_wall_smooth_rise),
+    ("C20", sweeps::friction_can_rise),
+    ("C21", variants::hertz_not_recovered),
 ];
 
 /// The judge registered for `id`.

@@ -1,4 +1,4 @@
-//! The ledger of the paper's claims (C1–C17 of `paper/claims.toml`, compiled in) and the types a
+//! The ledger of the paper's claims (C1–C21 of `paper/claims.toml`, compiled in) and the types a
 //! verdict is made of: the first stage of the claims flow (ledger → evidence → rules → judge →
 //! cells → reports → reproduce; no module imports from a later one). Each claim's rule is judged
 //! in [`crate::claims::judge`] on the evidence of the other stages
@@ -7,6 +7,7 @@
 //! ([`EvidencePlan`]); the judge reads them there, typed. A claim whose input is missing, or whose
 //! sample cannot decide, is [`Verdict::Inconclusive`] with the reason.
 
+use crate::stats::decide::{DisksToDecide, Estimate, Outcome, Region};
 use crate::stats::paired::{Bootstrap, PeakEstimator};
 use serde::{Deserialize, Serialize};
 
@@ -32,10 +33,70 @@ pub enum LedgerError {
     Evidence(String),
 }
 
+/// What kind of statement of the paper a claim is (`kind` in the ledger).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, PartialOrd, Ord)]
+#[serde(rename_all = "kebab-case")]
+pub enum ClaimKind {
+    /// The paper's own result.
+    Finding,
+    /// A result of another paper (the authors' JPSJ 2003 paper, the first author's thesis),
+    /// restated.
+    Cited,
+    /// A formula the theory takes in (eq. (11)'s contact time).
+    Input,
+    /// A property of the model or the method that the results rest on.
+    Method,
+    /// What the paper's equations imply without its saying so.
+    Implied,
+    /// A test this project adds (the theory's mechanism measured).
+    Ours,
+}
+
+impl ClaimKind {
+    /// Every kind, in the order the report counts them.
+    pub const ALL: [ClaimKind; 6] = [
+        ClaimKind::Finding,
+        ClaimKind::Cited,
+        ClaimKind::Input,
+        ClaimKind::Method,
+        ClaimKind::Implied,
+        ClaimKind::Ours,
+    ];
+
+    /// What the kind means, for the report.
+    pub fn meaning(self) -> &'static str {
+        match self {
+            Self::Finding => "the paper's own results",
+            Self::Cited => "results of other papers the paper restates",
+            Self::Input => "formulas the theory takes in",
+            Self::Method => "properties of the model and method",
+            Self::Implied => "what the paper's equations imply",
+            Self::Ours => "tests this project adds",
+        }
+    }
+}
+
+impl std::fmt::Display for ClaimKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Finding => "finding",
+            Self::Cited => "cited",
+            Self::Input => "input",
+            Self::Method => "method",
+            Self::Implied => "implied",
+            Self::Ours => "ours",
+        })
+    }
+}
+
 /// One entry of `paper/claims.toml`.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Claim {
     pub id: String,
+    pub kind: ClaimKind,
+    /// The paper's words, a clause of its TeX source with the markup removed ([`detex`]).
+    pub quote: String,
     pub statement: String,
     pub paper_value: toml::Value,
     #[serde(default)]
@@ -44,6 +105,14 @@ pub struct Claim {
     pub command: String,
     pub rule: String,
     pub reason: String,
+    /// Why a claim about a size has the margin it has (fixed before the data were judged).
+    #[serde(default)]
+    pub margin_reason: Option<String>,
+    /// The family of tests the rule belongs to (its multiplicity).
+    pub family: String,
+    /// The last change of the rule, and why: the report's list of changed verdicts cites it.
+    #[serde(default)]
+    pub rule_change: Option<String>,
     /// Every number the rule uses (tolerances, windows, thresholds, minimum counts), read by the
     /// claim's judge into its own typed struct ([`Claim::numbers`]).
     #[serde(default)]
@@ -60,8 +129,14 @@ pub struct Claim {
 #[serde(deny_unknown_fields)]
 pub struct EvidencePlan {
     pub resamples: usize,
+    /// The level of every interval that can refute a claim.
     pub level: f64,
+    /// The level of the interval that must lie in a claim's region for it to be reproduced
+    /// ([`crate::stats::decide`]).
+    pub equivalence_level: f64,
     pub seed: u64,
+    /// A statistic undefined in more than this share of the resamples is not trusted.
+    pub max_failed_share: f64,
     /// Fewer disks than this at an angle: a resampled statistic there is not trusted and the
     /// rule is inconclusive ("too few disks").
     pub min_disks: usize,
@@ -79,6 +154,34 @@ impl EvidencePlan {
             seed: self.seed,
             min_disks: self.min_disks,
         }
+    }
+
+    /// The three-way outcome of `estimate` against `region` at this plan's two levels, with the
+    /// disks that would decide it when open ([`crate::stats::decide`]).
+    pub fn decide(&self, estimate: &Estimate, region: &Region) -> (Outcome, Option<DisksToDecide>) {
+        (
+            estimate.against(region),
+            estimate.disks_to_decide(region, self.equivalence_level, self.level),
+        )
+    }
+
+    /// A bootstrapped statistic as an [`Estimate`] at this plan's two levels.
+    pub fn estimate(
+        &self,
+        r: &crate::stats::paired::Replicates,
+        disks: usize,
+    ) -> Option<Estimate> {
+        r.estimate_at(self.equivalence_level, self.level, disks)
+    }
+
+    /// A statistic with a normal-theory standard error as an [`Estimate`] at this plan's levels.
+    pub fn normal(&self, value: f64, se: f64, disks: usize) -> Estimate {
+        Estimate::normal(value, se, self.equivalence_level, self.level, disks)
+    }
+
+    /// An estimate in words at this plan's levels.
+    pub fn text(&self, e: &Estimate, digits: usize) -> String {
+        e.text(digits)
     }
 
     /// The bootstrap of this plan.
@@ -147,11 +250,13 @@ impl Claim {
     ) -> ClaimResult {
         ClaimResult {
             id: self.id.clone(),
+            kind: self.kind,
             statement: self.statement.clone(),
             paper,
             ours,
             verdict,
             reason,
+            disks_to_decide: None,
         }
     }
 
@@ -167,6 +272,10 @@ impl Claim {
             Verdict::Inconclusive,
             format!("{what} has not been run; see `{}`", self.command),
         )
+        .deciding(Some(DisksToDecide::never(format!(
+            "not measured: `{}` makes the evidence",
+            self.command
+        ))))
     }
 
     /// An error naming this claim: its numbers cannot be applied as written.
@@ -251,15 +360,141 @@ impl std::fmt::Display for Verdict {
     }
 }
 
+impl From<Outcome> for Verdict {
+    fn from(o: Outcome) -> Verdict {
+        match o {
+            Outcome::Holds => Verdict::Reproduced,
+            Outcome::Fails => Verdict::NotReproduced,
+            Outcome::Open => Verdict::Inconclusive,
+        }
+    }
+}
+
 /// A judged claim.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct ClaimResult {
     pub id: String,
+    pub kind: ClaimKind,
     pub statement: String,
     pub paper: String,
     pub ours: String,
     pub verdict: Verdict,
     pub reason: String,
+    /// For an inconclusive verdict: the disks per angle that would decide it (the present
+    /// effect, an SE falling as 1/√n), or why none can.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub disks_to_decide: Option<DisksToDecide>,
+}
+
+impl ClaimResult {
+    /// This result with `d` as its `disks_to_decide`, kept only while the verdict is open.
+    pub fn deciding(mut self, d: Option<DisksToDecide>) -> ClaimResult {
+        self.disks_to_decide = d.filter(|_| self.verdict == Verdict::Inconclusive);
+        self
+    }
+}
+
+/// The paper's TeX source as plain text, the form the ledger's quotes take: citations dropped,
+/// `\ref{label}` replaced by the equation's number, the Greek letters and a few symbols written
+/// out, `$`, braces and the font switches `\bf`, `\it`, `\rm` removed, and every run of
+/// whitespace one space. Other commands stay as written.
+pub fn detex(tex: &str) -> String {
+    const EQUATIONS: [(&str, &str); 14] = [
+        ("COR", "1"),
+        ("keq", "2"),
+        ("contact", "3"),
+        ("ratio1", "4"),
+        ("tanalpha2", "5"),
+        ("CORmod2", "6"),
+        ("psi1", "7"),
+        ("from_wal", "8"),
+        ("mualpha", "9"),
+        ("toy", "11"),
+        ("fig1", "1"),
+        ("fig2", "2"),
+        ("fig3", "3"),
+        ("fig4", "4"),
+    ];
+    const SYMBOLS: [(&str, &str); 21] = [
+        ("pi", "π"),
+        ("sqrt", "√"),
+        ("ln", "ln"),
+        ("mu", "μ"),
+        ("Psi", "Ψ"),
+        ("gamma", "γ"),
+        ("eta", "η"),
+        ("rho", "ρ"),
+        ("beta", "β"),
+        ("nu", "ν"),
+        ("alpha", "α"),
+        ("tau", "τ"),
+        ("pm", "±"),
+        ("times", "×"),
+        ("Delta", "Δ"),
+        ("cdot", "·"),
+        ("theta", "θ"),
+        ("simeq", "≃"),
+        ("ge", "≥"),
+        ("infty", "∞"),
+        ("equiv", "≡"),
+    ];
+    let chars: Vec<char> = tex.chars().collect();
+    let mut out = String::with_capacity(tex.len());
+    let braced = |from: usize| -> (String, usize) {
+        // The argument {…} starting at `from` (a `{`), and the index after its `}`.
+        let mut k = from + 1;
+        let mut arg = String::new();
+        while k < chars.len() && chars[k] != '}' {
+            arg.push(chars[k]);
+            k += 1;
+        }
+        (arg, (k + 1).min(chars.len()))
+    };
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        if c == '\\' {
+            let mut j = i + 1;
+            while j < chars.len() && chars[j].is_ascii_alphabetic() {
+                j += 1;
+            }
+            let name: String = chars[i + 1..j].iter().collect();
+            match name.as_str() {
+                "cite" if chars.get(j) == Some(&'{') => i = braced(j).1,
+                "ref" if chars.get(j) == Some(&'{') => {
+                    let (label, next) = braced(j);
+                    let eq = EQUATIONS.iter().find(|(l, _)| *l == label);
+                    out.push_str(eq.map_or(label.as_str(), |e| e.1));
+                    i = next;
+                }
+                "left" | "right" => i = j,
+                "bf" | "it" | "rm" => {
+                    i = j;
+                    while i < chars.len() && chars[i].is_whitespace() {
+                        i += 1;
+                    }
+                }
+                _ => {
+                    match SYMBOLS.iter().find(|(n, _)| *n == name) {
+                        Some((_, sym)) => out.push_str(sym),
+                        None => {
+                            out.push('\\');
+                            out.push_str(&name);
+                        }
+                    }
+                    i = j.max(i + 1);
+                }
+            }
+            continue;
+        }
+        match c {
+            '$' | '{' | '}' => {}
+            '~' => out.push(' '),
+            _ => out.push(c),
+        }
+        i += 1;
+    }
+    out.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
 /// The evidence plan of the compiled-in ledger.

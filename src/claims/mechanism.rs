@@ -2,32 +2,30 @@
 //! the α of eq. (5)?
 //!
 //! At maximum compression each impact records the tilt of the deformed wall surface over the
-//! contact AB ([`crate::model::tilt`]): tan α_chord (chord between the interpolated heights at
-//! x_a and x_b) and tan α_fit (least-squares slope of the surface points in [x_a, x_b]), both
-//! along the sliding direction t, and the signed x_c − x_a. Per Ψ1 this module sets beside their
-//! means and standard errors:
-//! - eq. (5) as printed, tan α = (2θ − 1)/(2 − 2θ) · |x_c − x_a|/R with θ of eq. (4) from the
-//!   measured mean μ and mean |x_c − x_a|, for the lattice's own ν (measured, ≈ 0.287) and the
-//!   paper's ν = 0.075. With the paper's definition tan α ≡ (f(x_b) − f(x_a))/l and x_a < x_b
-//!   along the motion, A is the trailing end and this sign follows; it is ≤ 0 (a surface falling
-//!   ahead of the disk);
-//! - e_theory(α_measured): eqs. (6)–(9) ([`theory::restitution_at_tan_alpha`]) at the measured
-//!   mean tan α_fit and μ, with e_α = the measured e at Ψ1 = 0 (the limit α → 0, where eq. (6)
-//!   gives e = e_α), and the share of the rise e − e_α that it explains,
-//!   (e_theory − e_α)/(e − e_α).
+//! contact AB ([`crate::model::tilt`]) along the sliding direction t: the slope of the surface's
+//! displacement (`tan_alpha_deform_fit`, the rotation eq. (5) describes) where the run measured
+//! it, else the slope of the surface itself (`tan_alpha_fit`), and the signed x_c − x_a.
 //!
-//! The rule's numbers are in the C17 entry of `paper/claims.toml` (table `numbers`, read by
-//! [`C17Rule::from_ledger`]); [`judge_c17`] applies them to the rows of
-//! [`crate::claims::evidence::alpha_rows`]. The report stage
-//! ([`crate::claims::mechanism_report`]) writes the per-Ψ1 table and paragraph of
-//! `REPRODUCTION.md` and draws `fig_alpha.{svg,png}`.
+//! **One sign convention** for C6 and C17 ([`TanAlphaSign::Derived`], MODEL.md §8): tan α > 0 is a
+//! surface rising ahead of the disk, the sign eqs. (6)–(9) need for e to exceed 1, and eq. (5)
+//! gives tan α = (1 − 2θ)/(2 − 2θ) · |x_c − x_a|/R ≥ 0 in it (as printed, the same size with the
+//! other sign).
 //!
-//! Each angle is tested on its own standard error (the sign of its mean tilt, its size against
-//! eq. (5)); no angle is compared with another, so the rule needs no pairing.
+//! **The rule is about the size** (issue 29): pooled over the oblique angles Ψ1 ≥ `psi1_min`, the
+//! ratio r of the mean measured tilt to the mean of eq. (5) at the measured μ and |x_c − x_a|
+//! (the lattice's ν), with whole-disk intervals (tilt, μ and x_c − x_a of each disk resampled
+//! together); reproduced if r's 90% interval lies within 1 ± `ratio_margin`, not reproduced if its
+//! 95% interval lies outside ([`crate::stats::decide`]). A precise null (r ≈ 0) is a miss. The
+//! per-angle table ([`crate::claims::evidence::alpha_rows`]: means, SEs, eq. (5) with the lattice's
+//! and the paper's ν, e_theory at the measured tilt) and the signs found at each angle
+//! ([`sign_finding`]) are description; the report stage ([`crate::claims::mechanism_report`])
+//! writes them and draws `fig_alpha.{svg,png}`.
 
-use crate::claims::evidence::{AlphaRow, ClaimInputs};
+use crate::claims::evidence::{AlphaRow, ClaimInputs, Sweep};
 use crate::claims::ledger::{claims, find, Claim, ClaimResult, LedgerError, Verdict};
-use crate::theory::TanAlphaSign;
+use crate::stats::decide::Region;
+use crate::stats::paired::Curve;
+use crate::theory::{self, TanAlphaSign};
 use serde::{Deserialize, Serialize};
 
 /// The ledger id of this claim.
@@ -43,9 +41,9 @@ pub struct C17Rule {
     pub min_n: usize,
     /// Standard errors a mean tan α must clear to have a sign.
     pub sign_se: f64,
-    /// Largest factor between the measured |tan α| and eq. (5)'s (either way).
-    pub magnitude_factor: f64,
-    /// Share of the judged angles at which the condition must hold.
+    /// The ratio measured/eq. (5) must lie within 1 ± this.
+    pub ratio_margin: f64,
+    /// Share of the judged angles at which a sign must be significant for [`sign_finding`].
     pub angle_fraction: f64,
     /// The lattice's Poisson ratio, used when no validation run supplies a measured one.
     pub nu_lattice: f64,
@@ -125,136 +123,149 @@ pub fn sign_finding(rows: &[AlphaRow], rule: &C17Rule) -> SignFinding {
     }
 }
 
-/// Whether |tan α_fit| is within `magnitude_factor` of |eq. (5)| (lattice ν), allowing
-/// `sign_se` standard errors either way.
-fn magnitude_agrees(r: &AlphaRow, rule: &C17Rule) -> Option<bool> {
-    let p = r.eq5_lattice?.abs();
-    let (m, se) = (r.tilt().mean.abs(), r.tilt().checked_sem()?);
-    let f = rule.magnitude_factor;
-    Some(m + rule.sign_se * se >= p / f && m - rule.sign_se * se <= p * f)
+/// Eq. (5) in the ledger's sign convention (tan α ≥ 0, [`TanAlphaSign::Derived`]) at mean μ
+/// `mu` and mean x_c − x_a `rear` (its size is used), Poisson ratio `nu`.
+pub fn eq5_derived(mu: f64, rear: f64, nu: f64) -> f64 {
+    theory::tan_alpha(theory::theta(nu, mu), rear.abs(), TanAlphaSign::Derived)
+}
+
+/// The pooled tilt, eq. (5)'s pooled prediction and their ratio on the curves of one resample
+/// (tilt, μ, x_c − x_a), over the angles Ψ1 ≥ `psi1_min` where all three are measured.
+fn pooled(c: &[Curve], rule: &C17Rule, nu: f64) -> Option<Vec<f64>> {
+    let (tilt, mu, rear) = (&c[0], &c[1], &c[2]);
+    let pts: Vec<(f64, f64)> = tilt
+        .points()
+        .into_iter()
+        .filter(|p| p.0 >= rule.psi1_min)
+        .filter_map(|(q, t)| Some((t, eq5_derived(mu.at(q)?, rear.at(q)?, nu))))
+        .filter(|(_, p)| p.is_finite())
+        .collect();
+    if pts.is_empty() {
+        return None;
+    }
+    let n = pts.len() as f64;
+    let t = pts.iter().map(|p| p.0).sum::<f64>() / n;
+    let p = pts.iter().map(|p| p.1).sum::<f64>() / n;
+    (p != 0.0).then(|| vec![t / p, t, p])
 }
 
 fn result(c: &Claim, ours: String, verdict: Verdict, reason: String) -> ClaimResult {
-    ClaimResult {
-        id: c.id.clone(),
-        statement: c.statement.clone(),
-        paper: "tan α of eq. (5) (≤ 0 along the motion as printed)".into(),
+    c.result(
+        "tan α of eq. (5), ≥ 0 along the motion in the ledger's convention".into(),
         ours,
         verdict,
         reason,
-    }
+    )
 }
 
-/// Judges C17 on the rows of a run: at each judged angle (Ψ1 ≥ `psi1_min`, n ≥ `min_n`) the
-/// measured mean tan α_fit must have eq. (5)'s printed sign by `sign_se` standard errors and a
-/// magnitude within `magnitude_factor` of eq. (5) with the lattice's ν; reproduced when both hold
-/// at `angle_fraction` of the judged angles, not reproduced when the opposite sign is significant
-/// there or the sign agrees but the magnitude does not, inconclusive otherwise (and for a run
-/// without the α columns).
-pub fn judge_c17(rows: &[AlphaRow], claim: &Claim, rule: &C17Rule) -> ClaimResult {
+/// Judges C17 on the main sweep's per-disk tables (tilt, μ, x_c − x_a) by the pooled ratio of
+/// the module docs, with the per-angle `rows` for the signs printed beside it.
+pub fn judge_c17(
+    sweep: &Sweep,
+    rows: &[AlphaRow],
+    claim: &Claim,
+    rule: &C17Rule,
+) -> Result<ClaimResult, LedgerError> {
     if rows.iter().all(|r| r.tilt().n == 0) {
-        return result(
+        return Ok(result(
             claim,
             "not measured".into(),
             Verdict::Inconclusive,
             "no α columns in this run (impacts recorded before tan α was measured); rerun the sweep"
                 .into(),
-        );
+        ));
     }
-    let j = judged(rows, rule);
-    if j.is_empty() {
-        return result(
+    let plan = claim.evidence()?;
+    let keep = |q: f64| {
+        q >= rule.psi1_min
+            && rows
+                .iter()
+                .any(|r| (r.psi1 - q).abs() < 1e-9 && r.tilt().n >= rule.min_n)
+    };
+    let tilt = sweep.tilt.select_angles(keep);
+    let (mu, rear) = (sweep.mu.select_angles(keep), sweep.xc_xa.select_angles(keep));
+    let fewest = tilt.means().0.iter().map(|a| a.n).min().unwrap_or(0);
+    if tilt.angles().is_empty() {
+        return Ok(result(
             claim,
             "too few impacts".into(),
             Verdict::Inconclusive,
             format!(
-                "no angle Ψ1 ≥ {} has {} impacts with a fitted tilt",
+                "no angle Ψ1 ≥ {} has {} impacts with a measured tilt",
                 rule.psi1_min, rule.min_n
             ),
-        );
+        ));
     }
-    let need = rule.angle_fraction * j.len() as f64;
-    let same = j.iter().filter(|r| significant_sign(r, rule) < 0).count();
-    let opposite = j.iter().filter(|r| significant_sign(r, rule) > 0).count();
-    let both = j
-        .iter()
-        .filter(|r| significant_sign(r, rule) < 0 && magnitude_agrees(r, rule) == Some(true))
-        .count();
-    // Angles where the tilt is smaller than eq. (5) allows by more than its factor, beyond
-    // `sign_se` standard errors: reported, not a verdict of its own.
-    let too_small = j
-        .iter()
-        .filter(|r| {
-            let (Some(p), Some(se)) = (r.eq5_lattice, r.tilt().checked_sem()) else {
-                return false;
-            };
-            r.tilt().mean.abs() + rule.sign_se * se < p.abs() / rule.magnitude_factor
-        })
-        .count();
-    let mean_fit = j.iter().map(|r| r.tilt().mean).sum::<f64>() / j.len() as f64;
-    let which = j[0].tilt_name();
-    let mean_eq5 = j.iter().filter_map(|r| r.eq5_lattice).sum::<f64>() / j.len() as f64;
-    let ours = format!(
-        "tan α ({which}) averages {mean_fit:+.3} over Ψ1 ≥ {} (eq. (5), lattice ν: {mean_eq5:+.3}); \
-         printed sign at {same}, opposite at {opposite} of {} angles",
-        rule.psi1_min,
-        j.len()
-    );
-    let (verdict, why) = if both as f64 >= need {
-        (
-            Verdict::Reproduced,
-            format!(
-                "sign and size (factor {}) agree at {both} of {} angles",
-                rule.magnitude_factor,
-                j.len()
-            ),
-        )
-    } else if opposite as f64 >= need {
-        (
-            Verdict::NotReproduced,
-            format!(
-                "the surface rises ahead of the disk (tan α > 0 by {} SE) at {opposite} of {} angles: the opposite of eq. (5) as printed",
-                rule.sign_se,
-                j.len()
-            ),
-        )
-    } else if same as f64 >= need {
-        (
-            Verdict::NotReproduced,
-            format!(
-                "the sign agrees at {same} of {} angles but the size is within a factor {} at only {both}",
-                j.len(),
-                rule.magnitude_factor
-            ),
-        )
-    } else {
-        (
+    if fewest < plan.min_disks {
+        return Ok(crate::claims::sweeps::too_few(claim, fewest, &plan));
+    }
+    let Some(r) = plan
+        .bootstrap()
+        .replicate(&[&tilt, &mu, &rear], |c| pooled(c, rule, rule.nu_lattice))
+    else {
+        return Ok(result(
+            claim,
+            "not measured".into(),
             Verdict::Inconclusive,
-            format!(
-                "neither sign is significant ({} SE) at the rule's share ({}) of the {} angles \
-                 (printed at {same}, opposite at {opposite}); |tan α_fit| lies significantly \
-                 below |eq. (5)|/{} at {too_small} of them",
-                rule.sign_se,
-                rule.angle_fraction,
-                j.len(),
-                rule.magnitude_factor
-            ),
-        )
+            "eq. (5) is undefined at the measured μ and x_c − x_a".into(),
+        ));
     };
-    result(claim, ours, verdict, why)
+    let (Some(ratio), Some(mean_tilt)) = (plan.estimate(&r[0], fewest), plan.estimate(&r[1], fewest))
+    else {
+        return Ok(result(
+            claim,
+            "not measured".into(),
+            Verdict::Inconclusive,
+            "too few resamples".into(),
+        ));
+    };
+    let region = Region::around(1.0, rule.ratio_margin);
+    let (o, decide) = plan.decide(&ratio, &region);
+    let j = judged(rows, rule);
+    let pos = j.iter().filter(|r| significant_sign(r, rule) > 0).count();
+    let neg = j.iter().filter(|r| significant_sign(r, rule) < 0).count();
+    let which = j.first().map_or("the tilt", |r| r.tilt_name());
+    let ours = format!(
+        "pooled over Ψ1 ≥ {} ({} angles): tan α ({which}) = {}, eq. (5) = {:.3}; ratio measured/eq. (5) = {}; sign at single angles (2 SE): ≥ 0 at {pos}, ≤ 0 at {neg}",
+        rule.psi1_min,
+        j.len(),
+        plan.text(&mean_tilt, 4),
+        r[2].estimate,
+        plan.text(&ratio, 3)
+    );
+    let reason = match o {
+        crate::stats::decide::Outcome::Holds => format!(
+            "the ratio's 90% interval lies within 1 ± {}",
+            rule.ratio_margin
+        ),
+        crate::stats::decide::Outcome::Fails => format!(
+            "the ratio's 95% interval lies outside 1 ± {}: the wall tilts by {} of eq. (5)",
+            rule.ratio_margin,
+            if ratio.wide.1 < 1.0 - rule.ratio_margin {
+                "less than half"
+            } else {
+                "more than one and a half times"
+            }
+        ),
+        crate::stats::decide::Outcome::Open => format!(
+            "the ratio's intervals reach both inside and outside 1 ± {}",
+            rule.ratio_margin
+        ),
+    };
+    Ok(result(claim, ours, o.into(), reason).deciding(decide))
 }
 
-/// C17 where only the general judge's inputs are at hand (no run directory): inconclusive.
 /// C17's entry in the judge's table: the rule's numbers from the ledger entry, the main run's
-/// tilt rows from the inputs ([`ClaimInputs::alpha`]); inconclusive without them.
+/// per-disk tables and tilt rows from the inputs; inconclusive without them.
 pub fn rotated_normal(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let rule: C17Rule = c.numbers()?;
-    Ok(match &x.alpha {
-        Some(rows) => judge_c17(rows, c, &rule),
-        None => without_run(c),
-    })
+    match (&x.main, &x.alpha) {
+        (Some(sweep), Some(rows)) => judge_c17(sweep, rows, c, &rule),
+        _ => Ok(without_run(c)),
+    }
 }
 
+/// C17 without the main run's tilt: inconclusive.
 pub fn without_run(claim: &Claim) -> ClaimResult {
     result(
         claim,

@@ -17,6 +17,10 @@ use crate::theory::refit::Refit;
 use serde::Serialize;
 use std::fmt::Write as _;
 
+/// The combined standard errors within which C11's retired rule (0.3.x) let the two fits agree;
+/// 0.4.0 replaced it by equivalence (`paper/claims.toml`), and this comparison shows the old rule.
+const RETIRED_C11_AGREEMENT_SE: f64 = 3.0;
+
 /// One claim under both rules.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Compared {
@@ -202,7 +206,7 @@ pub fn compare(
             });
         }
     }
-    let k = number(&ledger, "C11", "agreement_se")?;
+    let k = RETIRED_C11_AGREEMENT_SE;
     if let (Some(m), Some(s), Some(now)) = (main_fit, small_fit, verdict_of(claims, "C11")) {
         let jac = |f: &Refit| [f.mu_fit.eta0_rho_r.stderr, f.mu_fit.beta.stderr];
         let (jm, js) = (jac(m), jac(s));
@@ -216,7 +220,7 @@ pub fn compare(
         );
         let zb_j = z(m.beta.value, s.beta.value, jm[1], js[1]);
         let zb_p = z(m.beta.value, s.beta.value, m.beta.stderr, s.beta.stderr);
-        // C11's agreement test: both parameters within the ledger's agreement_se combined SE.
+        // C11's retired agreement test: both parameters within 3 combined SE.
         let agree = |a: f64, b: f64| a <= k && b <= k;
         out.push(Compared {
             id: "C11".into(),

@@ -15,6 +15,7 @@
 
 use crate::claims::evidence::{ClaimInputs, Sweep};
 use crate::claims::ledger::{Claim, ClaimResult, EvidencePlan, LedgerError, Verdict};
+use crate::stats::decide::{DisksToDecide, Estimate, Outcome, Region};
 use crate::stats::paired::{
     peak_position, Curve, DiskTable, PeakEstimator, PeakPosition, Replicates, SAME_ANGLE,
 };
@@ -169,6 +170,7 @@ pub fn locate(table: &DiskTable, plan: &EvidencePlan, window: [f64; 2]) -> Optio
 #[serde(deny_unknown_fields)]
 struct PeakNumbers {
     window: [f64; 2],
+    fall_fraction: f64,
     min_impacts: usize,
 }
 
@@ -204,7 +206,61 @@ pub fn judged_peak(
     ))
 }
 
-/// C4 and C5: the peak's interval against the window (module docs).
+/// The shape of a peak in `window` on a curve of means: the mean before the window
+/// (Ψ1 < w0), inside it and after it (Ψ1 > w1). `None` where a part has no angle.
+fn thirds(c: &Curve, [w0, w1]: [f64; 2]) -> Option<(f64, f64, f64)> {
+    let mean = |keep: &dyn Fn(f64) -> bool| -> Option<f64> {
+        let v: Vec<f64> = c
+            .points()
+            .into_iter()
+            .filter(|p| keep(p.0))
+            .map(|p| p.1)
+            .collect();
+        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+    };
+    Some((
+        mean(&|q| q < w0 - SAME_ANGLE)?,
+        mean(&|q| q >= w0 - SAME_ANGLE && q <= w1 + SAME_ANGLE)?,
+        mean(&|q| q > w1 + SAME_ANGLE)?,
+    ))
+}
+
+/// A peak judged by its shape: the rise into the window, the fall beyond it, and the contrast
+/// T = fall − `fall_fraction` · rise, each with its whole-disk intervals.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PeakShape {
+    pub rise: Estimate,
+    pub fall: Estimate,
+    pub contrast: Estimate,
+    pub fall_fraction: f64,
+    /// Resamples in which a part had no angle, as a share.
+    pub failed_share: f64,
+}
+
+/// The shape of `table`'s curve of means around `window` (module docs).
+pub fn shape(
+    table: &DiskTable,
+    plan: &EvidencePlan,
+    window: [f64; 2],
+    fall_fraction: f64,
+    disks: usize,
+) -> Option<PeakShape> {
+    let r = plan.bootstrap().replicate(&[table], |c| {
+        let (before, inside, after) = thirds(&c[0], window)?;
+        let (rise, fall) = (inside - before, inside - after);
+        Some(vec![rise, fall, fall - fall_fraction * rise])
+    })?;
+    Some(PeakShape {
+        rise: plan.estimate(&r[0], disks)?,
+        fall: plan.estimate(&r[1], disks)?,
+        contrast: plan.estimate(&r[2], disks)?,
+        fall_fraction,
+        failed_share: r[0].failed_share(),
+    })
+}
+
+/// C4 and C5: the peak judged by its shape (module docs); its position by the argmax, with the
+/// whole-disk interval and the share of resamples in the window, as description.
 fn peak_in_window(c: &Claim, x: &ClaimInputs, of: PeakOf) -> Result<ClaimResult, LedgerError> {
     let p = PeakNumbers::read(c)?;
     let plan = c.evidence()?;
@@ -215,56 +271,79 @@ fn peak_in_window(c: &Claim, x: &ClaimInputs, of: PeakOf) -> Result<ClaimResult,
     let Some(pk) = locate(of.table(&sweep), &plan, p.window) else {
         return Ok(c.missing("a sweep with at least 3 angles"));
     };
+    if pk.disks < plan.min_disks {
+        return Ok(crate::claims::sweeps::too_few(c, pk.disks, &plan));
+    }
     let [w0, w1] = p.window;
+    let Some(sh) = shape(of.table(&sweep), &plan, p.window, p.fall_fraction, pk.disks) else {
+        return Ok(c.missing(&format!(
+            "angles before, inside and after [{w0}, {w1}]"
+        )));
+    };
+    let up = Region::Between {
+        lo: f64::MIN_POSITIVE,
+        hi: f64::INFINITY,
+    };
+    let (rise, contrast) = (sh.rise.against(&up), sh.contrast.against(&up));
     let ours = format!(
-        "peak of the mean {}: {}; P(peak in [{w0}, {w1}]) = {:.2}",
+        "rise into [{w0}, {w1}] {}; fall beyond it {}; fall − {} × rise = {}; the argmax of the mean {}: {}; P(argmax in [{w0}, {w1}]) = {:.2}",
+        plan.text(&sh.rise, 3),
+        plan.text(&sh.fall, 3),
+        sh.fall_fraction,
+        plan.text(&sh.contrast, 3),
         of.name(),
         pk.text(plan.level),
         pk.p_in_window
     );
-    let inside = pk.lo >= w0 - SAME_ANGLE && pk.hi <= w1 + SAME_ANGLE;
-    let outside = pk.hi < w0 - SAME_ANGLE || pk.lo > w1 + SAME_ANGLE;
-    let interval = format!(
-        "the {:.0}% interval [{}, {}]",
-        100.0 * plan.level,
-        g(pk.lo),
-        g(pk.hi)
-    );
-    let censored = match pk.censored {
-        Some(Censored::Last) => ", with the largest mean at the last angle",
-        Some(Censored::First) => ", with the largest mean at the first angle",
-        None => "",
-    };
-    let (verdict, reason) = if pk.disks < plan.min_disks {
+    let (verdict, reason) = if sh.failed_share > plan.max_failed_share {
         (
             Verdict::Inconclusive,
             format!(
-                "too few disks for the whole-disk bootstrap: {} at the thinnest angle, {} needed",
-                pk.disks, plan.min_disks
+                "a part of the shape is undefined in {:.1}% of the resamples",
+                100.0 * sh.failed_share
             ),
         )
-    } else if inside && pk.censored.is_none() {
+    } else if rise == Outcome::Holds && contrast == Outcome::Holds {
         (
             Verdict::Reproduced,
-            format!("{interval} lies inside [{w0}, {w1}]"),
+            format!(
+                "{} rises into [{w0}, {w1}] and falls beyond it by more than {} of the rise (90% intervals above 0)",
+                of.name(),
+                sh.fall_fraction
+            ),
         )
-    } else if outside {
+    } else if contrast == Outcome::Fails {
         (
             Verdict::NotReproduced,
-            format!("{interval} lies outside [{w0}, {w1}]{censored}"),
+            format!(
+                "not a peak: beyond [{w0}, {w1}] {} falls by less than {} of its rise into it (95% interval of the contrast below 0): a plateau or a rise",
+                of.name(),
+                sh.fall_fraction
+            ),
         )
-    } else if inside {
+    } else if rise == Outcome::Fails {
         (
-            Verdict::Inconclusive,
-            format!("{interval} lies inside [{w0}, {w1}]{censored}: the maximum may lie beyond the range"),
+            Verdict::NotReproduced,
+            format!(
+                "not a peak: {} does not rise into [{w0}, {w1}] (95% interval below 0)",
+                of.name()
+            ),
         )
     } else {
         (
             Verdict::Inconclusive,
-            format!("{interval} reaches both inside and outside [{w0}, {w1}]{censored}"),
+            format!(
+                "rise {}, contrast {}: neither shown",
+                crate::claims::sweeps::outcome_word(rise),
+                crate::claims::sweeps::outcome_word(contrast)
+            ),
         )
     };
-    Ok(c.judged(ours, verdict, reason))
+    let decide = [&sh.rise, &sh.contrast]
+        .iter()
+        .filter_map(|e| e.disks_to_decide(&up, plan.equivalence_level, plan.level))
+        .reduce(DisksToDecide::max);
+    Ok(c.judged(ours, verdict, reason).deciding(decide))
 }
 
 /// C4: the peak of e.
@@ -315,7 +394,8 @@ pub fn slow_peak_moves(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledger
     let Some(r) = shift(&main.e, &slow.e, &plan) else {
         return Ok(c.missing("sweeps with at least 3 angles"));
     };
-    let (Some((lo, hi)), Some(pm), Some(ps)) = (
+    let (Some((lo, _)), Some((lo95, hi)), Some(pm), Some(ps)) = (
+        r[0].interval_at(plan.equivalence_level),
         r[0].interval(),
         position(&main.e.means(), plan.peak_estimator, &plan),
         position(&slow.e.means(), plan.peak_estimator, &plan),
@@ -372,22 +452,37 @@ pub fn slow_peak_moves(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledger
             ),
         )
     };
+    let decide = if pm.at_last {
+        Some(DisksToDecide::never(
+            "the main sweep's largest mean sits at its last angle in the measured range: a move beyond it cannot be seen; it needs a sweep past that angle",
+        ))
+    } else {
+        plan.estimate(&r[0], disks).and_then(|e| {
+            e.disks_to_decide(
+                &Region::at_least(need),
+                plan.equivalence_level,
+                plan.level,
+            )
+        })
+    };
     Ok(c.judged(
         format!(
-            "0.1c: {}; 0.01c: {}; paired shift {} with {:.0}% interval [{}, {}] ({}, seeds resampled together); P(shift ≥ {}) = {:.2}",
+            "0.1c: {}; 0.01c: {}; paired shift {} with {:.0}% interval [{}, {}] (90% lower end {}; {}, seeds resampled together); P(shift ≥ {}) = {:.2}",
             peak_text(&pm, &r[1]),
             peak_text(&ps, &r[2]),
             g(r[0].estimate),
             100.0 * plan.level,
-            g(lo),
+            g(lo95),
             g(hi),
+            g(lo),
             estimator_name(plan.peak_estimator),
             g(need),
             r[0].share(|v| v >= need - SAME_ANGLE)
         ),
         verdict,
         why,
-    ))
+    )
+    .deciding(decide))
 }
 
 /// The position rule this version retired, for the report's comparison: the 3-point running mean

@@ -23,10 +23,8 @@ use crate::claims::mechanism_report as mechanism;
 use crate::claims::paired_report::{self, PairedComparison};
 use crate::claims::range_report;
 use crate::claims::report::{self, validation_verdicts_md};
-use crate::ensemble::presets;
 use crate::ensemble::run::{sweep, SweepOptions};
 use crate::ensemble::spec::RunSpec;
-use crate::ensemble::summary;
 use crate::ensemble::transition::{self, TransitionRow};
 use crate::ensemble::EnsembleError;
 use crate::files::{write_atomic, WriteError};
@@ -42,6 +40,67 @@ pub const SEED_BASE: u64 = 1;
 
 /// Presets of the paper's variants, in the order of the report.
 pub const VARIANTS: [&str; 5] = ["hard-wall", "fixed-vn", "slow", "small", "smooth"];
+
+/// A run behind a verdict that is a preset with changes: its directory under `paper/results/`
+/// and the sweep it is (the ledger's command for it says the same; tests/ledger.rs).
+#[derive(Clone, Copy, Debug)]
+pub struct ExtraRun {
+    pub dir: &'static str,
+    pub preset: &'static str,
+    /// The angle grid, where it is not the preset's.
+    pub psi: Option<&'static str>,
+    /// `--set` changes.
+    pub set: &'static [&'static str],
+}
+
+impl ExtraRun {
+    /// The sweep as `restitution sweep` would be asked for it (seed base [`SEED_BASE`]).
+    pub fn request(&self) -> crate::ensemble::spec::SweepRequest {
+        crate::ensemble::spec::SweepRequest {
+            psi: self.psi.map(str::to_string),
+            preset: Some(self.preset.to_string()),
+            seed: SEED_BASE,
+            set: self.set.iter().map(|s| s.to_string()).collect(),
+            ..Default::default()
+        }
+    }
+}
+
+/// C9 at v_n = 0.01c, where the 8R wall holds every impact.
+pub const FIXED_VN_SLOW: ExtraRun = ExtraRun {
+    dir: "fixed-vn-slow",
+    preset: "fixed-vn",
+    psi: None,
+    set: &["speed=0.01"],
+};
+
+/// C21: normal incidence at the impact speeds besides `slow`'s 0.01c and `main`'s 0.1c.
+pub const HERTZ_RUNS: [ExtraRun; 4] = [
+    ExtraRun {
+        dir: "hertz/v0.005",
+        preset: "main",
+        psi: Some("0"),
+        set: &["speed=0.005"],
+    },
+    ExtraRun {
+        dir: "hertz/v0.02",
+        preset: "main",
+        psi: Some("0"),
+        set: &["speed=0.02"],
+    },
+    ExtraRun {
+        dir: "hertz/v0.05",
+        preset: "main",
+        psi: Some("0"),
+        set: &["speed=0.05"],
+    },
+    ExtraRun {
+        dir: "hertz/v0.2",
+        preset: "main",
+        psi: Some("0"),
+        set: &["speed=0.2"],
+    },
+];
 
 /// Errors of the reproduction.
 #[derive(Debug, thiserror::Error)]
@@ -64,6 +123,8 @@ pub enum ReproduceError {
     Mechanism(#[from] mechanism::MechanismError),
     #[error(transparent)]
     Write(#[from] WriteError),
+    #[error("--reuse runs nothing new, and {what} is missing: make it with `{command}` (run from the repository root)")]
+    Missing { what: String, command: String },
     #[error("cannot read {path}: {source}")]
     Read {
         path: String,
@@ -128,6 +189,9 @@ pub struct Reproduction {
     pub transitions: Vec<(String, Vec<TransitionRow>, Option<f64>)>,
     /// The cells of [`DECIDING_DIR`], judged (full mode; partial cells marked by `complete`).
     pub deciding: Vec<crate::claims::cells::CellResult>,
+    /// The verdicts of the last report of another program version, and those that changed.
+    pub previous: Option<report::Previous>,
+    pub changes: Vec<report::Change>,
 }
 
 /// The small-angle grid of issue 22 (`paper/scan-small-angle.toml`): the s = 300, σ = 0.01R
@@ -153,15 +217,20 @@ fn variant_dir(name: &str) -> PathBuf {
 }
 
 fn sweep_preset(name: &str, dir: &Path, opts: &ReproduceOptions) -> Result<(), ReproduceError> {
-    let p = presets::preset(name).map_err(|e| ReproduceError::Validation(e.to_string()))?;
-    let spec = RunSpec::new(
-        p.params(),
-        p.angles.clone(),
-        p.disks,
-        SEED_BASE,
-        Some(name.to_string()),
-        None,
-    )?;
+    let request = crate::ensemble::spec::SweepRequest {
+        preset: Some(name.to_string()),
+        seed: SEED_BASE,
+        ..Default::default()
+    };
+    sweep_request(&request, dir, opts)
+}
+
+fn sweep_request(
+    request: &crate::ensemble::spec::SweepRequest,
+    dir: &Path,
+    opts: &ReproduceOptions,
+) -> Result<(), ReproduceError> {
+    let spec = request.spec()?;
     sweep(
         &spec,
         dir,
@@ -180,8 +249,6 @@ fn part(name: &str, dir: &Path) -> Result<Option<(SweepPart, Sweep)>, ReproduceE
     }
     let (spec, sweep, failed) = read_sweep(dir)?;
     let rows = sweep.rows.clone();
-    // The run directory's own summary files follow its impacts (tests/artifacts.rs).
-    summary::summarize_dir(dir, false)?;
     Ok(Some((
         SweepPart {
             preset: name.to_string(),
@@ -225,6 +292,20 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
             }
             if let Some((p, s)) = part(name, &dir)? {
                 variant_rows.insert(name, s);
+                sweeps.push(p);
+            }
+        }
+    }
+    // The runs behind C9 and C21 (presets with changes).
+    let mut extra: BTreeMap<&str, (RunSpec, Sweep)> = BTreeMap::new();
+    if opts.full {
+        for run in std::iter::once(&FIXED_VN_SLOW).chain(HERTZ_RUNS.iter()) {
+            let dir = variant_dir(run.dir);
+            if run_now {
+                sweep_request(&run.request(), &dir, opts)?;
+            }
+            if let Some((p, s)) = part(run.dir, &dir)? {
+                extra.insert(run.dir, (RunSpec::load(&dir)?, s));
                 sweeps.push(p);
             }
         }
@@ -281,6 +362,30 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         mode: validation.mode.clone(),
         recommended_reading: validation.audit.choice.reading.clone(),
     };
+    // The parameters are the main run's own, as its run.json records them.
+    let main_spec = if main_dir.join(crate::ensemble::SPEC_JSON).exists() {
+        Some(RunSpec::load(&main_dir)?)
+    } else {
+        None
+    };
+    let speed = main_spec
+        .as_ref()
+        .map_or(crate::theory::V0_PAPER, |s| s.params.speed);
+    // C21's sweeps at normal incidence, by impact speed: the Hertz runs, slow's and main's Ψ1 = 0.
+    let mut speeds: Vec<(f64, Sweep)> = HERTZ_RUNS
+        .iter()
+        .filter_map(|r| extra.get(r.dir))
+        .map(|(spec, s)| (spec.params.speed, s.clone()))
+        .collect();
+    if opts.full {
+        if let (Some(s), Ok(spec)) = (variant_rows.get("slow"), RunSpec::load(&variant_dir("slow"))) {
+            speeds.push((spec.params.speed, s.clone()));
+        }
+        if let (Some(s), Some(spec)) = (main_sweep.as_ref(), main_spec.as_ref()) {
+            speeds.push((spec.params.speed, s.clone()));
+        }
+    }
+    speeds.sort_by(|a, b| a.0.total_cmp(&b.0));
     let inputs = ClaimInputs {
         validation: Some(Box::new(validation)),
         main: main_sweep,
@@ -289,11 +394,11 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         slow: variant_rows.remove("slow"),
         small: variant_rows.remove("small"),
         smooth: variant_rows.remove("smooth"),
+        fixed_vn_slow: extra.remove(FIXED_VN_SLOW.dir).map(|x| x.1),
+        speeds,
         mu_fit_main: fit.as_ref().map(pair),
         mu_fit_small: small_fit.as_ref().map(pair),
-        speed: presets::preset(&main_name)
-            .map(|p| p.params().speed)
-            .unwrap_or(0.1),
+        speed,
         alpha: None,
     };
     // C17's rows: the main run's measured tilt against eq. (5) with the validation's ν.
@@ -349,9 +454,17 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         crate::validation::markdown::write_report(v, &opts.out, &head)
             .map_err(|e| ReproduceError::Validation(e.to_string()))?;
     }
-    let params = presets::preset(&main_name)
-        .map(|p| serde_json::to_value(p.params()).expect("serialisable"))
+    let params = main_spec
+        .as_ref()
+        .map(|s| serde_json::to_value(&s.params).expect("serialisable"))
         .unwrap_or(serde_json::Value::Null);
+    let version = env!("CARGO_PKG_VERSION");
+    let previous = std::fs::read_to_string(opts.out.join("reproduction.json"))
+        .ok()
+        .and_then(|t| report::previous_of(&t, version));
+    let changes = previous.as_ref().map_or(Vec::new(), |p| {
+        report::changes(p, &claims, &crate::claims::ledger::claims())
+    });
     let rep = Reproduction {
         program: env!("CARGO_PKG_NAME").into(),
         version: env!("CARGO_PKG_VERSION").into(),
@@ -373,6 +486,8 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         },
         transitions,
         deciding,
+        previous,
+        changes,
     };
     write_atomic(
         &opts.out.join("reproduction.json"),
@@ -407,6 +522,12 @@ pub fn validation_for(opts: &ReproduceOptions) -> Result<ValidationReport, Repro
     let stored = PathBuf::from(STORED_VALIDATION);
     if opts.full && stored.exists() {
         return read_validation(&stored);
+    }
+    if opts.full && opts.reuse {
+        return Err(ReproduceError::Missing {
+            what: STORED_VALIDATION.into(),
+            command: "restitution validate --full".into(),
+        });
     }
     let plan = if opts.full {
         validate::Plan::full()
@@ -446,6 +567,11 @@ pub fn markdown(r: &Reproduction) -> String {
         "## Claims\n\n{}",
         report::markdown_table(&r.claims, r.best.as_ref().map(|b| b.column()).as_ref())
     );
+    s.push_str(&report::kinds_markdown(&r.claims));
+    s.push_str(&report::deciding_markdown(&r.claims));
+    if let Some(p) = &r.previous {
+        s.push_str(&report::changes_markdown(p, &r.changes, &r.version));
+    }
     s.push_str(&paired_report::markdown(
         &r.paired,
         r.best.as_ref().map_or(&[][..], |b| &b.pairing_changes[..]),

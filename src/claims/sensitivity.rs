@@ -166,8 +166,32 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
     let _ = writeln!(
         s,
         "\n✅ reproduced, ❌ not reproduced, ❔ inconclusive. What each verdict measured is in \
-         `sensitivity.json` (`ours`).\n"
+         `sensitivity.json` (`ours`). Each cell is judged on its own: a table of many cells is \
+         many tests, so a verdict picked out of it must be confirmed on fresh disks \
+         (`REPRODUCTION.md`, the best-matching cell) or survive the family-wise bound below.\n"
     );
+    for j in &r.joint {
+        let _ = writeln!(
+            s,
+            "**C3 family-wise over the table.** The {} cells that run the same seeds are {} tests \
+             of e > 1 (cells × angles); their joint bootstrap-t bound is {:.2} SE. Of the cells \
+             whose C3 is reproduced on its own ({}), the excess over 1 survives the joint bound \
+             in {}.\n",
+            j.cells.len(),
+            j.tests,
+            j.c_joint,
+            if j.reproduced.is_empty() {
+                "none".to_string()
+            } else {
+                j.reproduced.iter().map(|c| format!("`{c}`")).collect::<Vec<_>>().join(", ")
+            },
+            if j.survive.is_empty() {
+                "none".to_string()
+            } else {
+                j.survive.iter().map(|c| format!("`{c}`")).collect::<Vec<_>>().join(", ")
+            }
+        );
+    }
     s.push_str(&peaks_markdown(&r.cells, "##"));
     if r.pairing_changes.is_empty() {
         let _ = writeln!(

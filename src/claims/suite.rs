@@ -7,6 +7,7 @@
 use crate::claims::evidence::ClaimInputs;
 use crate::claims::ledger::{Claim, ClaimResult, LedgerError, Verdict};
 use crate::model::params::{ContactForm, ModelParams, UnitsReading};
+use crate::stats::decide::{DisksToDecide, Outcome, Region};
 use crate::stats::Stat;
 use crate::validation::elastic::{CaseResult, Protocol};
 use crate::validation::validate::{case_label, ValidationReport};
@@ -15,15 +16,14 @@ use serde::Deserialize;
 /// The claims whose evidence is the validation suite: the verdicts `VALIDATION.md` shows.
 pub const VALIDATION_CLAIMS: [&str; 3] = ["C1", "C2", "C14"];
 
-/// The numbers of C1 and C2: the case named in advance, the tolerance, the fewest lattices for
-/// a miss, and (C2) the readings a miss must hold under.
+/// The numbers of C1 and C2: the case named in advance, the margin, the fewest lattices for a
+/// miss, and (C2) the readings a miss must hold under.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ConstantNumbers {
     protocol: Protocol,
     aspect: f64,
-    agreement_se: f64,
-    relative_tolerance: f64,
+    margin_relative: f64,
     min_lattices: usize,
     #[serde(default)]
     readings: Vec<UnitsReading>,
@@ -36,8 +36,10 @@ struct Candidate {
     named: bool,
 }
 
-/// The three-way rule of C1 and C2: the named case decides a match; a miss needs every
-/// candidate to miss and enough lattices.
+/// The three-way rule of C1 and C2 (equivalence, [`crate::stats::decide`]): d = ours − paper with
+/// the combined SE √(u_paper² + sem²); the named case is reproduced when d's 90% interval lies
+/// within ±margin; a miss needs every candidate's 95% interval outside ±margin and enough
+/// lattices.
 fn judge_constant(
     c: &Claim,
     p: &ConstantNumbers,
@@ -45,10 +47,10 @@ fn judge_constant(
     digits: usize,
 ) -> Result<ClaimResult, LedgerError> {
     let (pv, pu) = c.paper_number()?;
-    let tolerance = |m: &Stat| {
-        (p.agreement_se * (pu * pu + m.sem() * m.sem()).sqrt()).max(p.relative_tolerance * pv.abs())
-    };
-    let within = |m: &Stat| (m.mean - pv).abs() <= tolerance(m);
+    let plan = c.evidence()?;
+    let margin = p.margin_relative * pv.abs();
+    let region = Region::around(0.0, margin);
+    let estimate = |m: &Stat| plan.normal(m.mean - pv, (pu * pu + m.sem() * m.sem()).sqrt(), m.n);
     let Some(named) = candidates.iter().find(|k| k.named) else {
         return Ok(c.missing(&format!(
             "the elastic-constant measurement of the named case ({}, aspect {}, linear)",
@@ -56,11 +58,11 @@ fn judge_constant(
         )));
     };
     let m = named.stat;
-    let miss = m.mean - pv;
-    let tol = tolerance(&m);
+    let d = estimate(&m);
+    let outcome = d.against(&region);
     let others: Vec<&Candidate> = candidates
         .iter()
-        .filter(|k| !k.named && within(&k.stat))
+        .filter(|k| !k.named && estimate(&k.stat).against(&region) != Outcome::Fails)
         .collect();
     let closest = candidates
         .iter()
@@ -70,38 +72,42 @@ fn judge_constant(
         })
         .expect("the named case is a candidate");
     let mut reason = format!(
-        "misses by {:.*} ({:+.0}%), tolerance {:.*}",
+        "ours − paper = {} ({:+.0}%), margin ±{:.*}",
+        plan.text(&d, digits),
+        100.0 * d.value / pv,
         digits,
-        miss,
-        100.0 * miss / pv,
-        digits,
-        tol
+        margin
     );
-    let verdict = if within(&m) {
-        Verdict::Reproduced
-    } else if let Some(o) = others.first() {
-        reason.push_str(&format!(
-            "; met only by {} ({:.*}), a case the paper does not name",
-            o.label, digits, o.stat.mean
-        ));
-        Verdict::Inconclusive
-    } else if m.n < p.min_lattices {
-        reason.push_str(&format!(
-            "; {} lattices, fewer than the {} a miss needs",
-            m.n, p.min_lattices
-        ));
-        Verdict::Inconclusive
-    } else {
-        reason.push_str(&format!(
-            "; none of {} cases within tolerance (closest: {}, {:.*}, {:+.0}%)",
-            candidates.len(),
-            closest.label,
-            digits,
-            closest.stat.mean,
-            100.0 * (closest.stat.mean / pv - 1.0)
-        ));
-        Verdict::NotReproduced
+    let verdict = match outcome {
+        Outcome::Holds => Verdict::Reproduced,
+        _ if !others.is_empty() => {
+            reason.push_str(&format!(
+                "; not excluded for {} ({:.*}), a case the paper does not name",
+                others[0].label, digits, others[0].stat.mean
+            ));
+            Verdict::Inconclusive
+        }
+        Outcome::Fails if m.n < p.min_lattices => {
+            reason.push_str(&format!(
+                "; {} lattices, fewer than the {} a miss needs",
+                m.n, p.min_lattices
+            ));
+            Verdict::Inconclusive
+        }
+        Outcome::Fails => {
+            reason.push_str(&format!(
+                "; every one of {} cases lies outside the margin by its 95% interval (closest: {}, {:.*}, {:+.0}%)",
+                candidates.len(),
+                closest.label,
+                digits,
+                closest.stat.mean,
+                100.0 * (closest.stat.mean / pv - 1.0)
+            ));
+            Verdict::NotReproduced
+        }
+        Outcome::Open => Verdict::Inconclusive,
     };
+    let decide = d.disks_to_decide(&region, plan.equivalence_level, plan.level);
     Ok(c.judged(
         format!(
             "{:.*} ± {:.*} (sd, n = {})",
@@ -109,7 +115,11 @@ fn judge_constant(
         ),
         verdict,
         reason,
-    ))
+    )
+    .deciding(decide.map(|d| DisksToDecide {
+        note: format!("lattices, not disks: {}", d.note),
+        ..d
+    })))
 }
 
 fn is_named(case: &CaseResult, p: &ConstantNumbers) -> bool {
@@ -216,24 +226,33 @@ pub fn energy_conservation(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Le
             p.sweep_energy_error_max
         ));
     }
-    // The paper's contact (nearest segment) traced at the paper's Δτ, under the audit's reading
-    // where it was traced, else under every reading traced.
+    // The paper's contact (nearest segment) traced at the paper's Δτ, under every reading the
+    // validation traced it; the default reading decides, the others stand beside it.
     let paper_dt = ModelParams::default().time_step;
-    let chosen: Option<UnitsReading> = v
-        .audit
-        .choice
-        .reading
-        .parse()
-        .ok()
-        .filter(|r| cons.impacts.iter().any(|i| i.reading == *r));
-    let traced: Vec<f64> = cons
+    let default = ModelParams::default().reading;
+    let mut by_reading: Vec<(UnitsReading, f64)> = Vec::new();
+    for i in cons
         .impacts
         .iter()
         .filter(|i| i.time_step == paper_dt && i.contact_form == ContactForm::Gradient)
-        .filter(|i| chosen.is_none_or(|r| i.reading == r))
-        .map(|i| i.max_error)
+    {
+        match by_reading.iter_mut().find(|(r, _)| *r == i.reading) {
+            Some(e) => e.1 = e.1.max(i.max_error),
+            None => by_reading.push((i.reading, i.max_error)),
+        }
+    }
+    let within = |e: f64| e <= p.paper_contact_energy_error_max;
+    let per_reading: Vec<String> = by_reading
+        .iter()
+        .map(|(r, e)| {
+            format!(
+                "{r}{}: {e:.1e}, {}",
+                if *r == default { " (default)" } else { "" },
+                if within(*e) { "reproduced" } else { "inconclusive" }
+            )
+        })
         .collect();
-    let paper_contact = (!traced.is_empty()).then(|| traced.iter().copied().fold(0.0, f64::max));
+    let paper_contact = by_reading.iter().find(|(r, _)| *r == default).map(|x| x.1);
     let orders = |order: u32| {
         cons.orders
             .iter()
@@ -243,13 +262,16 @@ pub fn energy_conservation(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Le
             .join(", ")
     };
     let ours = format!(
-        "orders {} (fourth-order schemes) and {} (Verlet); drift ratio {:.3} over {} steps; largest impact energy error {sweep_worst:.1e} (main sweep), {} (paper's nearest-segment contact at Δτ = {paper_dt}{})",
+        "orders {} (fourth-order schemes) and {} (Verlet); drift ratio {:.3} over {} steps; largest impact energy error {sweep_worst:.1e} (main sweep); the paper's nearest-segment contact at Δτ = {paper_dt} by reading: {}",
         orders(4),
         orders(2),
         cons.drift.drift_ratio,
         cons.drift.steps,
-        paper_contact.map_or("not traced".into(), |e| format!("{e:.1e}")),
-        chosen.map_or(String::new(), |r| format!(", {r}")),
+        if per_reading.is_empty() {
+            "not traced".to_string()
+        } else {
+            per_reading.join("; ")
+        },
     );
     let rule = format!(
         "orders 4 ± {} and 2 ± {}, drift ratio within {}, energy error below {:e}",
@@ -264,23 +286,42 @@ pub fn energy_conservation(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Le
         match paper_contact {
             None => (
                 Verdict::Inconclusive,
-                format!("{rule}: all hold; the paper's contact was not traced at its Δτ"),
+                format!(
+                    "{rule}: all hold; the paper's contact was not traced at its Δτ under the default reading"
+                ),
             ),
-            Some(e) if e > p.paper_contact_energy_error_max => (
+            Some(e) if !within(e) => (
                 Verdict::Inconclusive,
                 format!(
-                    "{rule}: all hold; but the paper's nearest-segment contact errs by {e:.1e} at its Δτ, above the {:e} at which e is trusted",
-                    p.paper_contact_energy_error_max
+                    "{rule}: all hold; under the default reading ({default}) the paper's nearest-segment contact errs by {e:.1e} at its Δτ, above the {:e} at which e is trusted{}",
+                    p.paper_contact_energy_error_max,
+                    {
+                        let ok: Vec<String> = by_reading
+                            .iter()
+                            .filter(|(_, e)| within(*e))
+                            .map(|(r, _)| r.to_string())
+                            .collect();
+                        if ok.is_empty() {
+                            String::new()
+                        } else {
+                            format!("; under {} it stays below it (reproduced there)", ok.join(", "))
+                        }
+                    }
                 ),
             ),
             Some(_) => (
                 Verdict::Reproduced,
                 format!(
-                    "{rule}, and below {:e} with the paper's contact",
+                    "{rule}, and below {:e} with the paper's contact under the default reading",
                     p.paper_contact_energy_error_max
                 ),
             ),
         }
     };
-    Ok(c.judged(ours, verdict, reason))
+    let decide = (verdict == Verdict::Inconclusive).then(|| {
+        DisksToDecide::never(
+            "not a matter of disks: the paper's nearest-segment contact under the default reading needs a smaller Δτ than the paper's (or another reading) to stay within the energy bound",
+        )
+    });
+    Ok(c.judged(ours, verdict, reason).deciding(decide))
 }

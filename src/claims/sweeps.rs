@@ -1,27 +1,28 @@
-//! The rules of the claims judged on the sweeps, but the peaks (C3, C6–C9, C11–C13, C15, C16 of
-//! `paper/claims.toml`; the peaks C4, C5, C10 are [`crate::claims::peaks`]): one function per
-//! claim, each reading its numbers from the ledger entry's `numbers` table.
+//! The rules of the claims judged on the main sweep alone, but the peaks: C3, C6, C7, C13, C15,
+//! C16 of `paper/claims.toml`, and C20, a property of eq. (11) fed with the main sweep's e. The
+//! peaks (C4, C5, C10) are [`crate::claims::peaks`], the variants' claims
+//! [`crate::claims::variants`], C17 [`crate::claims::mechanism`].
 //!
-//! A rule that compares angles (C3's slope, C8's level, C13's average over angles) or sweeps
-//! with the same seeds (C12) takes its interval from the whole-disk bootstrap of the ledger's
-//! `[evidence]` plan ([`crate::stats::paired`]); a rule that tests each angle on its own (C9,
-//! C15, C16) uses the angle's standard error, which pairing does not change. An angle enters a
-//! rule only with at least the rule's `min_impacts` finished impacts (C9 also asks that they be a
-//! share of the impacts run, so that a few survivors do not decide it).
+//! Each rule reads its numbers from the ledger entry's `numbers` table. A statistic over angles
+//! (C3's slope, C6's gap, C7's deviation) takes its intervals from the whole-disk bootstrap of
+//! the ledger's `[evidence]` plan ([`crate::stats::paired`]); a statistic at one angle (C13, C15,
+//! C16) from its standard error, which pairing does not change. A claim about a size is decided
+//! by the three-way rule of [`crate::stats::decide`] against its region, and an open verdict
+//! carries the disks that would decide it.
 
-use crate::claims::evidence::{AngleStats, ClaimInputs, Sweep};
-use crate::claims::ledger::{Claim, ClaimResult, LedgerError, Verdict};
+use crate::claims::bounds::{against_level, rms_relative};
+use crate::claims::evidence::{ClaimInputs, Sweep};
+use crate::claims::ledger::{Claim, ClaimResult, EvidencePlan, LedgerError, Verdict};
+use crate::stats::decide::{all_of, DisksToDecide, Estimate, Outcome, Region};
 use crate::stats::paired::{line_fit, Curve, SAME_ANGLE};
 use crate::theory::{self, TanAlphaSign};
 use serde::Deserialize;
 
 /// Fewest points of a line fit with a standard error: two points fit any line exactly.
 const MIN_POINTS_FOR_SLOPE: usize = 3;
-/// A standard error of zero would make a weight infinite; below this it counts as this.
-const SE_FLOOR: f64 = 1e-6;
 
 /// The ordinary least-squares slope of a curve's means over the angles `psi1 <= up_to`.
-fn slope_of(c: &Curve, up_to: f64) -> Option<f64> {
+pub(crate) fn slope_of(c: &Curve, up_to: f64) -> Option<f64> {
     let pts: Vec<(f64, f64, f64)> = c
         .points()
         .into_iter()
@@ -34,17 +35,45 @@ fn slope_of(c: &Curve, up_to: f64) -> Option<f64> {
     line_fit(&pts).map(|f| f.slope)
 }
 
-/// The same angle of another sweep.
-fn same_angle(rows: &[AngleStats], psi1: f64) -> Option<&AngleStats> {
-    rows.iter().find(|m| (m.psi1 - psi1).abs() < SAME_ANGLE)
+/// The angle of a curve's largest mean.
+pub(crate) fn argmax(c: &Curve) -> Option<f64> {
+    c.points()
+        .into_iter()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|p| p.0)
 }
 
-/// A sweep of `x` on its angles with at least `min_impacts` finished impacts.
-fn ok_sweep(s: Option<&Sweep>, min_impacts: usize) -> Option<Sweep> {
+/// A sweep on its angles with at least `min_impacts` finished impacts.
+pub(crate) fn ok_sweep(s: Option<&Sweep>, min_impacts: usize) -> Option<Sweep> {
     s.map(|s| s.with_min_impacts(min_impacts))
 }
 
-/// The numbers of C3.
+/// Inconclusive for too few disks, with the rule's minimum as the disks that would decide it.
+pub(crate) fn too_few(c: &Claim, fewest: usize, plan: &EvidencePlan) -> ClaimResult {
+    c.judged(
+        format!("{fewest} disks at the thinnest angle"),
+        Verdict::Inconclusive,
+        format!(
+            "too few disks for the whole-disk bootstrap: {fewest} at the thinnest angle, {} needed",
+            plan.min_disks
+        ),
+    )
+    .deciding(Some(DisksToDecide {
+        disks: Some(plan.min_disks),
+        note: "the fewest disks per angle a rule is trusted with ([evidence].min_disks)".into(),
+    }))
+}
+
+/// The outcome of a part in words.
+pub(crate) fn outcome_word(o: Outcome) -> &'static str {
+    match o {
+        Outcome::Holds => "holds",
+        Outcome::Fails => "fails",
+        Outcome::Open => "open",
+    }
+}
+
+/// The numbers of C3 (and of the family-wise tests of C8, C9, C18).
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RisesNumbers {
@@ -52,14 +81,11 @@ struct RisesNumbers {
     min_impacts: usize,
 }
 
-/// C3: some angle's mean e exceeds 1 at the family-wise level `family_alpha` over the m angles,
-/// and e rises up to the largest mean: the whole-disk interval of the least-squares slope over
-/// [0, argmax] lies above 0. The family-wise test is the paired max-t bound: with c the
-/// (1 − α) quantile over whole-disk resamples of max over angles of (ē*(Ψ1) − ē(Ψ1))/SE(Ψ1),
-/// e exceeds 1 where ē − c·SE > 1 (simultaneous over the angles, and less conservative than
-/// Bonferroni where neighbouring angles of one disk correlate, as they do).
-/// Not reproduced needs evidence against the claim: e below 1 at every angle by the same bound
-/// (ē + c·SE < 1) or the slope's interval at or below 0; anything between is inconclusive.
+/// C3: some angle's mean e exceeds 1 at the family-wise level `family_alpha` over the angles
+/// ([`crate::claims::bounds::FamilyBounds`]) and e rises up to its largest mean (the 90% interval
+/// of the least-squares slope over [0, argmax], the argmax found again in each resample, lies
+/// above 0). Not reproduced needs evidence against the claim: e below 1 at every angle by the
+/// upper simultaneous bound, or the slope's 95% interval below 0.
 pub fn e_rises_past_one(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: RisesNumbers = c.numbers()?;
     if !(p.family_alpha > 0.0 && p.family_alpha < 1.0) {
@@ -69,71 +95,107 @@ pub fn e_rises_past_one(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledge
     let Some(sweep) = ok_sweep(x.main.as_ref(), p.min_impacts) else {
         return Ok(c.missing("the main sweep"));
     };
-    let rows = &sweep.rows;
-    let Some(top) = rows
-        .iter()
-        .max_by(|a, b| a.e_mean.total_cmp(&b.e_mean))
-        .copied()
-    else {
+    let fewest = sweep.fewest_disks();
+    if fewest < plan.min_disks {
+        return Ok(too_few(c, fewest, &plan));
+    }
+    let means = sweep.e.means();
+    let (Some(level), Some(top)) = (
+        against_level(&sweep.e, &plan, p.family_alpha, 1.0),
+        means
+            .0
+            .iter()
+            .filter(|a| a.mean.is_finite())
+            .max_by(|a, b| a.mean.total_cmp(&b.mean))
+            .copied(),
+    ) else {
         return Ok(c.missing("the main sweep"));
     };
-    let full = sweep.e.means();
-    let max_t = plan.bootstrap().replicate_one(&[&sweep.e], |cv| {
-        full.0
-            .iter()
-            .zip(&cv[0].0)
-            .filter_map(|(f, r)| Some((r.mean - f.mean) / f.sem()?))
-            .filter(|t| t.is_finite())
-            .reduce(f64::max)
-    });
-    let z = max_t.as_ref().map_or(f64::NAN, |r| {
-        let mut d = statrs::statistics::Data::new(r.values.clone());
-        statrs::statistics::OrderStatistics::quantile(&mut d, 1.0 - p.family_alpha)
-    });
-    let above = rows.iter().any(|r| r.e_mean - 1.0 > z * r.e_sem());
-    let below = rows.iter().all(|r| r.e_mean + z * r.e_sem() < 1.0);
-    let boot = plan.bootstrap();
-    let slope = boot.replicate_one(&[&sweep.e], |cv| slope_of(&cv[0], top.psi1));
-    let interval = slope.as_ref().and_then(|r| r.interval());
-    let ours = format!(
-        "max e = {:.3} ± {:.3} at Ψ1 = {}; slope on [0, {}] = {} (whole-disk bootstrap)",
-        top.e_mean,
-        top.e_sem(),
-        top.psi1,
-        top.psi1,
-        match (&slope, interval) {
-            (Some(r), Some((lo, hi))) => format!(
-                "{:.4} ± {:.4}, {:.0}% interval [{lo:.4}, {hi:.4}]",
-                r.estimate,
-                r.se().unwrap_or(f64::NAN),
-                100.0 * plan.level
+    let slope = plan
+        .bootstrap()
+        .replicate_one(&[&sweep.e], |cv| slope_of(&cv[0], argmax(&cv[0])?));
+    let slope_est = slope.as_ref().and_then(|r| plan.estimate(r, fewest));
+    let failed = slope.as_ref().map_or(1.0, |r| r.failed_share());
+    let (Some(slope_est), true) = (slope_est, failed <= plan.max_failed_share) else {
+        return Ok(c.judged(
+            "slope over [0, argmax] undefined".into(),
+            Verdict::Inconclusive,
+            format!(
+                "the slope is undefined in {:.1}% of the resamples (at most {:.1}% allowed)",
+                100.0 * failed,
+                100.0 * plan.max_failed_share
             ),
-            _ => "n/a".into(),
-        }
+        ));
+    };
+    let up = Region::Between {
+        lo: f64::MIN_POSITIVE,
+        hi: f64::INFINITY,
+    };
+    let rise = slope_est.against(&up);
+    let top_se = top.sem().unwrap_or(f64::NAN);
+    let ours = format!(
+        "max e = {:.3} ± {:.3} at Ψ1 = {}; slope on [0, argmax] = {} (whole-disk bootstrap)",
+        top.mean,
+        top_se,
+        top.psi1,
+        plan.text(&slope_est, 4)
     );
-    let rises = interval.is_some_and(|(lo, _)| lo > 0.0);
-    let falls = interval.is_some_and(|(_, hi)| hi <= 0.0);
-    let thin = sweep.fewest_disks() < plan.min_disks;
-    let verdict = match (above, rises) {
-        _ if interval.is_none() || thin => Verdict::Inconclusive,
-        (true, true) => Verdict::Reproduced,
-        _ if below || falls => Verdict::NotReproduced,
-        _ => Verdict::Inconclusive,
-    };
-    let reason = if thin {
-        format!(
-            "too few disks for the whole-disk bootstrap: {} at the thinnest angle, {} needed",
-            sweep.fewest_disks(),
-            plan.min_disks
-        )
+    let above = !level.above.is_empty();
+    let verdict = if above && rise == Outcome::Holds {
+        Verdict::Reproduced
+    } else if level.all_below || rise == Outcome::Fails {
+        Verdict::NotReproduced
     } else {
-        format!(
-            "e above 1 at family-wise {} over {} angles (paired max-t bound, {z:.2} SE): {above}; below 1 at every angle: {below}; slope's interval above 0: {rises}, at or below 0: {falls}",
-            p.family_alpha,
-            rows.len()
-        )
+        Verdict::Inconclusive
     };
-    Ok(c.judged(ours, verdict, reason))
+    // Open: the excess of the largest mean must clear c_hi SE, and the slope its edge.
+    let t = (top.mean - 1.0) / top_se;
+    let excess = (!above).then(|| {
+        if t > 0.0 {
+            // The largest mean's t = (ē − 1)/SE grows as √n; it must reach c_hi.
+            let need = fewest as f64 * (level.bounds.c_hi / t).powi(2);
+            DisksToDecide {
+                disks: Some(need.ceil().max(fewest as f64 + 1.0) as usize),
+                note: format!(
+                    "the largest mean {:.3} lies {t:.2} SE above 1 at {fewest} disks, and {:.2} SE are needed",
+                    top.mean, level.bounds.c_hi
+                ),
+            }
+        } else {
+            DisksToDecide::never(
+                "the largest mean lies below 1: more disks would show e below 1, not above it",
+            )
+        }
+    });
+    let slope_more = slope_est.disks_to_decide(&up, plan.equivalence_level, plan.level);
+    let decide = match (excess, slope_more) {
+        (Some(a), Some(b)) => Some(a.max(b)),
+        (a, b) => a.or(b),
+    };
+    let reason = format!(
+        "e above 1 at family-wise {} over {} angles (bootstrap-t bound, {:.2} SE): {} ({}); below 1 at every angle ({:.2} SE): {}; rise (slope's 90% interval above 0): {}",
+        p.family_alpha,
+        sweep.rows.len(),
+        level.bounds.c_hi,
+        above,
+        if above {
+            format!(
+                "at Ψ1 = {}",
+                level
+                    .above
+                    .iter()
+                    .map(|q| crate::format::trimmed(*q, 2))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        } else {
+            "none".into()
+        },
+        level.bounds.c_lo,
+        level.all_below,
+        outcome_word(rise)
+    );
+    Ok(c.judged(ours, verdict, reason).deciding(decide))
 }
 
 /// The numbers of C6.
@@ -145,92 +207,156 @@ struct TheoryNumbers {
     min_impacts: usize,
 }
 
-/// C6: eqs. (4)–(9) with the simulated μ rise with Ψ1 as the simulation does and lie a little
-/// below it.
+/// C6: eqs. (4)–(9) with the simulated μ, the paper's ν, e_α and |x_c − x_a| and tan α ≥ 0
+/// lie a little below the simulated e (the mean gap over the grid in (gap_min, gap_max]) and
+/// rise where it rises (both OLS slopes of the same sign), with whole-disk intervals.
 pub fn rotated_normal_theory(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: TheoryNumbers = c.numbers()?;
-    let Some(rows) = ok_sweep(x.main.as_ref(), p.min_impacts).map(|s| s.rows) else {
+    let plan = c.evidence()?;
+    let Some(sweep) = ok_sweep(x.main.as_ref(), p.min_impacts) else {
         return Ok(c.missing("the main sweep"));
     };
-    let gaps: Vec<f64> = rows
-        .iter()
-        .map(|r| {
-            r.e_mean
-                - theory::theory_restitution(
-                    r.psi1,
-                    r.mu_mean,
-                    theory::NU_PAPER,
-                    theory::E_ALPHA_PAPER,
-                    theory::XC_XA_PAPER,
-                    TanAlphaSign::Derived,
-                )
-        })
-        .collect();
-    let th: Vec<(f64, f64, f64)> = rows
-        .iter()
-        .zip(&gaps)
-        .map(|(r, g)| (r.psi1, r.e_mean - g, 1.0))
-        .collect();
-    let sim: Vec<(f64, f64, f64)> = rows
-        .iter()
-        .map(|r| (r.psi1, r.e_mean, r.e_sem().max(SE_FLOOR)))
-        .collect();
-    // (x, y, se) → a weighted line fit with weights 1/se².
-    let slope = |pts: &[(f64, f64, f64)]| {
-        let w: Vec<(f64, f64, f64)> = pts.iter().map(|p| (p.0, p.1, 1.0 / (p.2 * p.2))).collect();
-        (pts.len() >= MIN_POINTS_FOR_SLOPE)
-            .then(|| line_fit(&w).map(|f| f.slope))
-            .flatten()
-    };
-    let (Some(ts), Some(ss)) = (slope(&th), slope(&sim)) else {
+    let fewest = sweep.fewest_disks();
+    if sweep.rows.len() < MIN_POINTS_FOR_SLOPE {
         return Ok(c.missing("a sweep with at least 3 angles"));
+    }
+    if fewest < plan.min_disks {
+        return Ok(too_few(c, fewest, &plan));
+    }
+    let theory_at = |q: f64, mu: f64| {
+        theory::theory_restitution(
+            q,
+            mu,
+            theory::NU_PAPER,
+            theory::E_ALPHA_PAPER,
+            theory::XC_XA_PAPER,
+            TanAlphaSign::Derived,
+        )
     };
-    let mean_gap = gaps.iter().sum::<f64>() / gaps.len() as f64;
-    let same_trend = ts.signum() == ss.signum();
-    let in_gap = mean_gap > p.gap_min && mean_gap <= p.gap_max;
+    let r = plan.bootstrap().replicate(&[&sweep.e, &sweep.mu], |cv| {
+        let (e, mu) = (&cv[0], &cv[1]);
+        let pairs: Vec<(f64, f64, f64)> = e
+            .points()
+            .into_iter()
+            .filter_map(|(q, ev)| Some((q, ev, theory_at(q, mu.at(q)?))))
+            .filter(|t| t.2.is_finite())
+            .collect();
+        if pairs.len() < MIN_POINTS_FOR_SLOPE {
+            return None;
+        }
+        let gap = pairs.iter().map(|t| t.1 - t.2).sum::<f64>() / pairs.len() as f64;
+        let line = |f: fn(&(f64, f64, f64)) -> f64| {
+            line_fit(&pairs.iter().map(|t| (t.0, f(t), 1.0)).collect::<Vec<_>>()).map(|l| l.slope)
+        };
+        Some(vec![gap, line(|t| t.1)?, line(|t| t.2)?])
+    });
+    let Some(r) = r else {
+        return Ok(c.missing("the theory at the sweep's angles"));
+    };
+    let (Some(gap), Some(sim), Some(th)) = (
+        plan.estimate(&r[0], fewest),
+        plan.estimate(&r[1], fewest),
+        plan.estimate(&r[2], fewest),
+    ) else {
+        return Ok(c.missing("resamples of the main sweep"));
+    };
+    let region = Region::Between {
+        lo: p.gap_min + f64::EPSILON,
+        hi: p.gap_max,
+    };
+    let gap_o = gap.against(&region);
+    // The trends agree when both slopes are shown on the same side of 0, and differ when shown
+    // on opposite sides.
+    let side = |e: &Estimate, level: fn(&Estimate) -> (f64, f64)| {
+        let (a, b) = level(e);
+        if a > 0.0 {
+            1
+        } else if b < 0.0 {
+            -1
+        } else {
+            0
+        }
+    };
+    let (sn, tn) = (side(&sim, |e| e.narrow), side(&th, |e| e.narrow));
+    let (sw, tw) = (side(&sim, |e| e.wide), side(&th, |e| e.wide));
+    let trend = if sn != 0 && sn == tn {
+        Outcome::Holds
+    } else if sw != 0 && tw != 0 && sw != tw {
+        Outcome::Fails
+    } else {
+        Outcome::Open
+    };
+    let verdict: Verdict = all_of(&[gap_o, trend]).into();
+    let decide = gap.disks_to_decide(&region, plan.equivalence_level, plan.level);
     Ok(c.judged(
-        format!("mean e_sim − e_theory = {mean_gap:.3}; slopes sim {ss:.4}, theory {ts:.4}"),
-        Verdict::holds(same_trend && in_gap),
         format!(
-            "same trend: {same_trend}; gap in ({}, {}]: {in_gap}",
-            p.gap_min, p.gap_max
+            "mean e_sim − e_theory = {}; slopes sim {:.4}, theory {:.4}",
+            plan.text(&gap, 3),
+            sim.value,
+            th.value
         ),
-    ))
+        verdict,
+        format!(
+            "gap in ({}, {}]: {}; same trend: {}",
+            p.gap_min,
+            p.gap_max,
+            outcome_word(gap_o),
+            outcome_word(trend)
+        ),
+    )
+    .deciding(decide))
 }
 
 /// The numbers of C7.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct FrictionNumbers {
-    chi2_max: f64,
+    margin_relative: f64,
     min_angles: usize,
     min_impacts: usize,
 }
 
-/// C7: the paper's eq. (11) parameters against our μ(Ψ1).
+/// C7: the rms deviation of the paper's eq. (11) curve (its β and η0ρR, our e at each angle)
+/// from our angle means of μ over the oblique angles, relative to their level, at most
+/// `margin_relative` by its whole-disk interval.
 pub fn asperity_friction(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: FrictionNumbers = c.numbers()?;
-    let Some(rows) = ok_sweep(x.main.as_ref(), p.min_impacts).map(|s| s.rows) else {
+    let plan = c.evidence()?;
+    let Some(sweep) = ok_sweep(x.main.as_ref(), p.min_impacts) else {
         return Ok(c.missing("the main sweep"));
     };
-    let pts: Vec<&AngleStats> = rows.iter().filter(|r| r.mu_sem() > 0.0).collect();
-    if pts.len() < p.min_angles {
-        return Ok(c.missing(&format!("a sweep with at least {} angles", p.min_angles)));
+    let fewest = sweep.fewest_disks();
+    if sweep.rows.iter().filter(|r| r.psi1 > 0.0).count() < p.min_angles {
+        return Ok(c.missing(&format!(
+            "a sweep with at least {} oblique angles",
+            p.min_angles
+        )));
     }
-    let chi2: f64 = pts
-        .iter()
-        .map(|r| {
-            let m = theory::asperity_friction(
-                r.psi1,
-                r.e_mean,
-                theory::ETA0_RHO_R_PAPER,
-                theory::BETA_PAPER,
-                x.speed,
-            );
-            ((r.mu_mean - m) / r.mu_sem()).powi(2)
+    if fewest < plan.min_disks {
+        return Ok(too_few(c, fewest, &plan));
+    }
+    let speed = x.speed;
+    let r = plan.bootstrap().replicate_one(&[&sweep.mu, &sweep.e], |cv| {
+        let e = &cv[1];
+        rms_relative(&cv[0], p.min_angles, |q| {
+            (q > 0.0).then(|| {
+                e.at(q).map(|ev| {
+                    theory::asperity_friction(
+                        q,
+                        ev,
+                        theory::ETA0_RHO_R_PAPER,
+                        theory::BETA_PAPER,
+                        speed,
+                    )
+                })
+            })?
         })
-        .sum::<f64>()
-        / pts.len() as f64;
+    });
+    let Some(est) = r.as_ref().and_then(|r| plan.estimate(r, fewest)) else {
+        return Ok(c.missing("resamples of the main sweep"));
+    };
+    let region = Region::at_most(p.margin_relative);
+    let (o, decide) = plan.decide(&est, &region);
     let fitted = x.mu_fit_main.map_or("not fitted".into(), |[eta, beta]| {
         format!(
             "refit η0ρR = {:.3} ± {:.3}, β = {:.3} ± {:.3}",
@@ -238,359 +364,31 @@ pub fn asperity_friction(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledg
         )
     });
     Ok(c.judged(
-        format!("χ²/n of the paper's curve = {chi2:.1}; {fitted}"),
-        Verdict::holds(chi2 < p.chi2_max),
-        format!("χ²/n < {} needed", p.chi2_max),
-    ))
-}
-
-/// The numbers of C8.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct HardWallNumbers {
-    level_psi_max: f64,
-    flat_psi_max: f64,
-    jump_window: [f64; 2],
-    significance_se: f64,
-    flat_se_floor: f64,
-    min_impacts_for_verdict: usize,
-    min_impacts: usize,
-}
-
-/// C8: with the hard wall, e level up to a point and first significantly above 1 in the window.
-/// "Level" is paired: each angle's difference from the mean over Ψ1 ≤ `level_psi_max` has the
-/// whole-disk standard error of that difference (the level and the angle share their disks);
-/// the jump is each angle's own test against 1.
-pub fn hard_wall_jump(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
-    let p: HardWallNumbers = c.numbers()?;
-    let plan = c.evidence()?;
-    let Some(sweep) = ok_sweep(x.hard_wall.as_ref(), p.min_impacts) else {
-        return Ok(c.missing("the hard-wall sweep"));
-    };
-    let rows = &sweep.rows;
-    let base = |cv: &Curve| -> Option<f64> {
-        let v: Vec<f64> = cv
-            .points()
-            .into_iter()
-            .filter(|q| q.0 <= p.level_psi_max + SAME_ANGLE)
-            .map(|q| q.1)
-            .collect();
-        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
-    };
-    let flat_angles: Vec<f64> = rows
-        .iter()
-        .map(|r| r.psi1)
-        .filter(|&q| q <= p.flat_psi_max + SAME_ANGLE)
-        .collect();
-    let diffs = plan.bootstrap().replicate(&[&sweep.e], |cv| {
-        let level = base(&cv[0])?;
-        flat_angles
-            .iter()
-            .map(|&q| cv[0].at(q).map(|m| m - level))
-            .collect()
-    });
-    let Some(level) = base(&sweep.e.means()) else {
-        return Ok(c.missing(&format!("the hard-wall sweep at Ψ1 ≤ {}", p.level_psi_max)));
-    };
-    let first_above = rows
-        .iter()
-        .find(|r| r.e_mean - 1.0 > p.significance_se * r.e_sem());
-    let flat = diffs.as_ref().is_some_and(|d| {
-        d.iter().all(|r| {
-            let se = r.se().unwrap_or(0.0).max(p.flat_se_floor);
-            r.estimate.abs() <= p.significance_se * se
-        })
-    });
-    let ours = format!(
-        "e ≈ {level:.3} for Ψ1 ≤ {}; first significantly above 1 at {}",
-        p.level_psi_max,
-        first_above.map_or("none".into(), |r| format!("Ψ1 = {}", r.psi1))
-    );
-    let window = p.jump_window[0]..=p.jump_window[1];
-    let verdict = match first_above {
-        Some(r) if flat && window.contains(&r.psi1) => Verdict::Reproduced,
-        _ if rows.iter().all(|r| r.n < p.min_impacts_for_verdict) => Verdict::Inconclusive,
-        _ => Verdict::NotReproduced,
-    };
-    Ok(c.judged(
-        ours,
-        verdict,
         format!(
-            "flat up to {} (each angle within {} paired SE of the level): {flat}",
-            p.flat_psi_max, p.significance_se
+            "rms deviation of the paper's curve / mean μ = {}; {fitted}",
+            plan.text(&est, 3)
         ),
-    ))
-}
-
-/// The numbers of C9.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct FixedVnNumbers {
-    significance_se: f64,
-    min_impacts: usize,
-    min_finished_share: f64,
-    psi1_required: f64,
-}
-
-/// C9: with v_n fixed, no mean e above 1 significantly, over the paper's range of Ψ1. An angle
-/// tests the claim only if at least `min_impacts` of its impacts finished and they are at least
-/// `min_finished_share` of those run: where most disks slide off the paper's 8R wall (once v_t
-/// is large), the few that finish are the ones that left the wall soonest, a selected sample
-/// whose mean e says nothing about the ensemble. The tested range runs from the first angle up
-/// to the first that fails this; if it stops short of `psi1_required`, the claim is untestable
-/// there, and the verdict says so with the failures counted and the survivors' e named.
-pub fn fixed_normal_speed(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
-    let p: FixedVnNumbers = c.numbers()?;
-    if !(0.0..=1.0).contains(&p.min_finished_share) {
-        return Err(c.bad_numbers(format!(
-            "min_finished_share = {} must lie in [0, 1]",
-            p.min_finished_share
-        )));
-    }
-    let Some(all) = x.fixed_vn.as_ref().map(|s| s.rows.as_slice()) else {
-        return Ok(c.missing("the fixed-v_n sweep"));
-    };
-    let testable = |r: &AngleStats| {
-        r.n >= p.min_impacts && r.n as f64 >= p.min_finished_share * (r.n + r.n_failed) as f64
-    };
-    let rows: Vec<AngleStats> = all.iter().copied().take_while(testable).collect();
-    let Some(w) = rows.iter().max_by(|a, b| a.e_mean.total_cmp(&b.e_mean)) else {
-        return Ok(c.missing("the fixed-v_n sweep"));
-    };
-    let exceeds = w.e_mean - 1.0 > p.significance_se * w.e_sem();
-    let tested_to = rows.iter().map(|r| r.psi1).fold(0.0, f64::max);
-    // The angles beyond the tested range, how their impacts ended, and the survivors' e.
-    let beyond: Vec<&AngleStats> = all.iter().filter(|r| r.psi1 > tested_to).collect();
-    let failed: usize = beyond.iter().map(|r| r.n_failed).sum();
-    let finished: usize = beyond.iter().map(|r| r.n).sum();
-    let survivors_e = beyond
-        .iter()
-        .filter(|r| r.n > 0)
-        .map(|r| r.e_mean)
-        .reduce(f64::max);
-    let short = tested_to + SAME_ANGLE < p.psi1_required;
-    let ours = format!(
-        "max e = {:.3} ± {:.3} at Ψ1 = {} (angles where at least {} impacts and a share {} of \
-         them finished: Ψ1 ≤ {tested_to})",
-        w.e_mean,
-        w.e_sem(),
-        w.psi1,
-        p.min_impacts,
-        p.min_finished_share,
-    );
-    let (verdict, reason) = if exceeds {
-        (
-            Verdict::NotReproduced,
-            format!("exceeds 1 by {} SE at Ψ1 = {}", p.significance_se, w.psi1),
-        )
-    } else if short {
-        let first = beyond.first().map_or(p.psi1_required, |r| r.psi1);
-        let survivors = survivors_e.map_or(String::new(), |e| {
-            format!(
-                " (the survivors, a selected few, average e up to {e:.2} at an angle: not a test)"
-            )
-        });
-        (
-            Verdict::Inconclusive,
-            format!(
-                "untestable in the paper's geometry beyond Ψ1 = {tested_to}: at Ψ1 ≥ {first}, {failed} \
-                 impacts failed (slid off the wall or captured) and {finished} finished{survivors}; up \
-                 to Ψ1 = {tested_to} e stays below 1 + {} SE",
-                p.significance_se
-            ),
-        )
-    } else {
-        (
-            Verdict::Reproduced,
-            format!(
-                "exceeds 1 by {} SE: false, over Ψ1 ≤ {tested_to}",
-                p.significance_se
-            ),
-        )
-    };
-    Ok(c.judged(ours, verdict, reason))
-}
-
-/// The numbers of C11.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SmallNumbers {
-    mean_difference_max: f64,
-    agreement_se: f64,
-    min_impacts: usize,
-}
-
-/// C11: the small system's e is close to the main run's and its eq. (11) fit agrees. The two
-/// systems are different lattices (400/2000 against 800/4000 points), so they do not pair: the
-/// fits' standard errors (each from its own whole-disk bootstrap, [`ClaimInputs::mu_fit_main`])
-/// combine in quadrature.
-pub fn small_system(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
-    let p: SmallNumbers = c.numbers()?;
-    let (Some(main), Some(small)) = (
-        ok_sweep(x.main.as_ref(), p.min_impacts).map(|s| s.rows),
-        ok_sweep(x.small.as_ref(), p.min_impacts).map(|s| s.rows),
-    ) else {
-        return Ok(c.missing("the main or the small sweep"));
-    };
-    let diffs: Vec<f64> = small
-        .iter()
-        .filter_map(|s| same_angle(&main, s.psi1).map(|m| (s.e_mean - m.e_mean).abs()))
-        .collect();
-    if diffs.is_empty() {
-        return Ok(c.missing("common angles of the main and small sweeps"));
-    }
-    let mean_diff = diffs.iter().sum::<f64>() / diffs.len() as f64;
-    let fits_agree =
-        match (x.mu_fit_main, x.mu_fit_small) {
-            (Some(a), Some(b)) => Some(a.iter().zip(&b).all(|(u, v)| {
-                (u.0 - v.0).abs() <= p.agreement_se * (u.1 * u.1 + v.1 * v.1).sqrt()
-            })),
-            _ => None,
-        };
-    let verdict = match fits_agree {
-        Some(true) if mean_diff < p.mean_difference_max => Verdict::Reproduced,
-        Some(_) => Verdict::NotReproduced,
-        None => Verdict::Inconclusive,
-    };
-    Ok(c.judged(
+        o.into(),
         format!(
-            "mean |Δe| = {mean_diff:.3} over {} angles; fits agree: {}{}",
-            diffs.len(),
-            fits_agree.map_or("not fitted".into(), |b| b.to_string()),
-            match (x.mu_fit_main, x.mu_fit_small) {
-                (Some(a), Some(b)) => format!(
-                    " (η0ρR {:.3} ± {:.3} small vs {:.3} ± {:.3} main; β {:.3} ± {:.3} vs {:.3} ± {:.3})",
-                    b[0].0, b[0].1, a[0].0, a[0].1, b[1].0, b[1].1, a[1].0, a[1].1
-                ),
-                _ => String::new(),
-            }
+            "the rms deviation must lie at or below {} of μ's level (90% interval to reproduce, 95% to refute)",
+            p.margin_relative
         ),
-        verdict,
-        format!(
-            "mean |Δe| < {} and eq. (11) parameters within {} combined SE",
-            p.mean_difference_max, p.agreement_se
-        ),
-    ))
+    )
+    .deciding(decide))
 }
 
-/// The numbers of C12.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SmoothNumbers {
-    ratio_max: f64,
-    min_impacts: usize,
-}
-
-/// C12: the smooth disk's spin is a small fraction of the rough one's at every oblique angle.
-/// Both sweeps run the same seeds, so the ratio of mean |ω| at each angle has a whole-disk
-/// interval with the seeds resampled together: reproduced if every angle's interval lies below
-/// `ratio_max`, not reproduced if some angle's lies above it, inconclusive otherwise.
-pub fn smooth_no_spin(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
-    let p: SmoothNumbers = c.numbers()?;
-    let plan = c.evidence()?;
-    let (Some(main), Some(smooth)) = (
-        ok_sweep(x.main.as_ref(), p.min_impacts),
-        ok_sweep(x.smooth.as_ref(), p.min_impacts),
-    ) else {
-        return Ok(c.missing("the main or the smooth sweep"));
-    };
-    let common: Vec<f64> = smooth
-        .rows
-        .iter()
-        .filter(|s| s.psi1 > 0.0 && same_angle(&main.rows, s.psi1).is_some())
-        .map(|s| s.psi1)
-        .collect();
-    if common.is_empty() {
-        return Ok(c.missing("common oblique angles"));
-    }
-    let Some(ratios) = plan
-        .bootstrap()
-        .replicate(&[&smooth.omega_abs, &main.omega_abs], |cv| {
-            common
-                .iter()
-                .map(|&q| Some(cv[0].at(q)? / cv[1].at(q)?))
-                .collect()
-        })
-    else {
-        return Ok(c.missing("common oblique angles with finished impacts"));
-    };
-    let bounds: Vec<(f64, f64, f64, f64)> = common
-        .iter()
-        .zip(&ratios)
-        .map(|(&q, r)| {
-            let (lo, hi) = r.interval().unwrap_or((f64::NAN, f64::NAN));
-            (q, r.estimate, lo, hi)
-        })
-        .collect();
-    let worst = bounds
-        .iter()
-        .copied()
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .expect("at least one common angle");
-    let all_below = bounds.iter().all(|b| b.3 < p.ratio_max);
-    let some_above: Vec<f64> = bounds
-        .iter()
-        .filter(|b| b.2 > p.ratio_max)
-        .map(|b| b.0)
-        .collect();
-    let thin = main.fewest_disks().min(smooth.fewest_disks()) < plan.min_disks;
-    let level = 100.0 * plan.level;
-    let (verdict, why) = if thin {
-        (
-            Verdict::Inconclusive,
-            format!("too few disks: fewer than {} at an angle", plan.min_disks),
-        )
-    } else if all_below {
-        (
-            Verdict::Reproduced,
-            format!(
-                "the {level:.0}% interval of the ratio lies below {} at every common angle",
-                p.ratio_max
-            ),
-        )
-    } else if !some_above.is_empty() {
-        (
-            Verdict::NotReproduced,
-            format!(
-                "the {level:.0}% interval of the ratio lies above {} at Ψ1 = {}",
-                p.ratio_max,
-                some_above
-                    .iter()
-                    .map(|q| q.to_string())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        )
-    } else {
-        (
-            Verdict::Inconclusive,
-            format!(
-                "the {level:.0}% interval of the ratio reaches {} at some angle without lying above it",
-                p.ratio_max
-            ),
-        )
-    };
-    Ok(c.judged(
-        format!(
-            "largest |ω| ratio smooth/rough = {:.3} at Ψ1 = {} ({level:.0}% interval [{:.3}, {:.3}], seeds resampled together)",
-            worst.1, worst.0, worst.2, worst.3
-        ),
-        verdict,
-        why,
-    ))
-}
-
-/// The numbers of C13 (the target is the paper's value).
+/// The numbers of C13.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RearNumbers {
-    tolerance: f64,
+    psi1: f64,
+    margin: f64,
     min_impacts: usize,
 }
 
-/// C13: the rear extent x_c − x_a at maximum compression, averaged over the oblique angles,
-/// with the whole-disk interval of that average: reproduced if it lies within `tolerance` of the
-/// paper's value, not reproduced if it lies clear of that band, inconclusive otherwise.
+/// C13: x_c − x_a at maximum compression at the largest compression (normal incidence, `psi1`)
+/// within `margin` of the paper's 0.55R by its whole-disk intervals; the mean over the oblique
+/// angles beside it.
 pub fn rear_extent(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: RearNumbers = c.numbers()?;
     let (target, _) = c.paper_number()?;
@@ -598,84 +396,61 @@ pub fn rear_extent(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerErro
     let Some(sweep) = ok_sweep(x.main.as_ref(), p.min_impacts) else {
         return Ok(c.missing("the main sweep"));
     };
+    let boot = plan.bootstrap();
+    let at = boot.replicate_one(&[&sweep.xc_xa], |cv| cv[0].at(p.psi1));
+    let n = sweep
+        .xc_xa
+        .means()
+        .0
+        .iter()
+        .find(|a| (a.psi1 - p.psi1).abs() < SAME_ANGLE)
+        .map_or(0, |a| a.n);
+    let Some(est) = at.as_ref().and_then(|r| plan.estimate(r, n)) else {
+        return Ok(c.missing(&format!("maximum-compression data at Ψ1 = {}", p.psi1)));
+    };
+    if n < plan.min_disks {
+        return Ok(too_few(c, n, &plan));
+    }
     let oblique = sweep.xc_xa.select_angles(|q| q > 0.0);
-    let average = |cv: &Curve| -> Option<f64> {
-        let v = cv.points();
-        (!v.is_empty()).then(|| v.iter().map(|q| q.1).sum::<f64>() / v.len() as f64)
-    };
-    let Some(r) = plan
-        .bootstrap()
-        .replicate_one(&[&oblique], |cv| average(&cv[0]))
-    else {
-        return Ok(c.missing("maximum-compression data"));
-    };
-    let n = oblique.means().points().len();
-    let (lo, hi) = r.interval().unwrap_or((r.estimate, r.estimate));
-    let (a, b) = (target - p.tolerance, target + p.tolerance);
-    let verdict = if lo >= a && hi <= b {
-        Verdict::Reproduced
-    } else if hi < a || lo > b {
-        Verdict::NotReproduced
-    } else {
-        Verdict::Inconclusive
-    };
+    let mean_oblique = boot
+        .replicate_one(&[&oblique], |cv| {
+            let v = cv[0].points();
+            (!v.is_empty()).then(|| v.iter().map(|q| q.1).sum::<f64>() / v.len() as f64)
+        })
+        .and_then(|r| Some((r.estimate, r.interval()?)));
+    let region = Region::around(target, p.margin);
+    let (o, decide) = plan.decide(&est, &region);
     Ok(c.judged(
         format!(
-            "mean x_c − x_a = {:.3} R over {n} oblique angles ({:.0}% interval [{lo:.3}, {hi:.3}], whole-disk bootstrap)",
-            r.estimate,
-            100.0 * plan.level
+            "x_c − x_a at Ψ1 = {} (the largest compression) = {} R; over the oblique angles {}",
+            p.psi1,
+            plan.text(&est, 3),
+            mean_oblique.map_or("–".into(), |(m, (lo, hi))| format!(
+                "{m:.3} R (95% [{lo:.3}, {hi:.3}])"
+            ))
         ),
-        verdict,
-        format!("the interval within {} R of {target} R", p.tolerance),
-    ))
+        o.into(),
+        format!(
+            "at the largest compression, within {target} ± {} R (90% interval to reproduce, 95% to refute)",
+            p.margin
+        ),
+    )
+    .deciding(decide))
 }
 
 /// The numbers of C15.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ContactTimeNumbers {
-    relative_tolerance: f64,
+    margin_relative: f64,
     min_impacts: usize,
 }
 
-/// C15: τc at normal incidence against the formula.
+/// C15, an input of eq. (11): τc at normal incidence against the formula, the relative
+/// difference within ±`margin_relative` by its normal intervals.
 pub fn contact_time(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: ContactTimeNumbers = c.numbers()?;
-    let Some(r) = x.main.as_ref().and_then(|s| {
-        s.rows
-            .iter()
-            .find(|a| a.psi1 == 0.0 && a.n >= p.min_impacts.max(1))
-            .copied()
-    }) else {
-        return Ok(c.missing("the main sweep at Ψ1 = 0"));
-    };
-    let formula = theory::contact_duration(x.speed);
-    let rel = r.tau_c_mean / formula - 1.0;
-    Ok(c.result(
-        format!("{formula:.2} R/c at v_n = {}c", x.speed),
-        format!("τc = {:.2} R/c", r.tau_c_mean),
-        Verdict::holds(rel.abs() <= p.relative_tolerance),
-        format!(
-            "{:+.0}% from the formula; {:.0}% allowed",
-            100.0 * rel,
-            100.0 * p.relative_tolerance
-        ),
-    ))
-}
-
-/// The numbers of C16 (the target is the paper's value).
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct NormalNumbers {
-    tolerance: f64,
-    significance_se: f64,
-    min_impacts: usize,
-}
-
-/// C16: e at normal incidence against e_α.
-pub fn normal_restitution(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
-    let p: NormalNumbers = c.numbers()?;
-    let (target, _) = c.paper_number()?;
+    let plan = c.evidence()?;
     let Some(r) = x.main.as_ref().and_then(|s| {
         s.rows
             .iter()
@@ -684,16 +459,146 @@ pub fn normal_restitution(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Led
     }) else {
         return Ok(c.missing("the main sweep at Ψ1 = 0"));
     };
-    let tol = p.tolerance.max(p.significance_se * r.e_sem());
-    let miss = (r.e_mean - target).abs();
-    Ok(c.judged(
+    let tau = x
+        .main
+        .as_ref()
+        .and_then(|s| s.tau_c.means().0.first().copied())
+        .filter(|a| a.psi1 == 0.0);
+    let Some(se) = tau.and_then(|a| a.sem()) else {
+        return Ok(c.missing("τc at Ψ1 = 0 from at least two disks"));
+    };
+    let formula = theory::contact_duration(x.speed);
+    let est = plan.normal(r.tau_c_mean / formula - 1.0, se / formula, r.n);
+    let region = Region::around(0.0, p.margin_relative);
+    let (o, decide) = plan.decide(&est, &region);
+    Ok(c.result(
+        format!("{formula:.2} R/c at v_n = {}c", x.speed),
         format!(
-            "e(0) = {:.3} ± {:.3} (SE, n = {})",
-            r.e_mean,
-            r.e_sem(),
-            r.n
+            "τc = {:.2} ± {:.2} R/c (SE, n = {}); τc/formula − 1 = {}",
+            r.tau_c_mean,
+            se,
+            r.n,
+            plan.text(&est, 3)
         ),
-        Verdict::holds(miss <= tol),
-        format!("|e(0) − {target}| = {miss:.3}, tolerance {tol:.3}"),
+        o.into(),
+        format!(
+            "within ±{:.0}% of the formula (90% interval to reproduce, 95% to refute); an input of eq. (11)",
+            100.0 * p.margin_relative
+        ),
+    )
+    .deciding(decide))
+}
+
+/// The numbers of C16.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NormalNumbers {
+    margin: f64,
+    min_impacts: usize,
+}
+
+/// C16: e at normal incidence within ±`margin` of e_α by its normal intervals.
+pub fn normal_restitution(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
+    let p: NormalNumbers = c.numbers()?;
+    let (target, _) = c.paper_number()?;
+    let plan = c.evidence()?;
+    let Some(r) = x.main.as_ref().and_then(|s| {
+        s.rows
+            .iter()
+            .find(|a| a.psi1 == 0.0 && a.n >= p.min_impacts)
+            .copied()
+    }) else {
+        return Ok(c.missing("the main sweep at Ψ1 = 0"));
+    };
+    if r.n < plan.min_disks {
+        return Ok(too_few(c, r.n, &plan));
+    }
+    let est = plan.normal(r.e_mean, r.e_sem(), r.n);
+    let region = Region::around(target, p.margin);
+    let (o, decide) = plan.decide(&est, &region);
+    Ok(c.judged(
+        format!("e(0) = {} (n = {})", plan.text(&est, 3), r.n),
+        o.into(),
+        format!(
+            "within {target} ± {} (90% interval to reproduce, 95% to refute)",
+            p.margin
+        ),
+    )
+    .deciding(decide))
+}
+
+/// The numbers of C20.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RiseNumbers {
+    beta_min: f64,
+    beta_max: f64,
+    beta_step: f64,
+    psi1_max: f64,
+    grid_step: f64,
+}
+
+/// C20: a property of eq. (11): some β in [beta_min, beta_max] makes μ rise at every step of the
+/// grid (η0ρR only scales μ), with the main sweep's e at each angle (e = 1 without it).
+pub fn friction_can_rise(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
+    let p: RiseNumbers = c.numbers()?;
+    if !(p.beta_step > 0.0 && p.grid_step > 0.0 && p.beta_max >= p.beta_min) {
+        return Err(c.bad_numbers("beta_step and grid_step must be positive, beta_max ≥ beta_min"));
+    }
+    let steps = (p.psi1_max / p.grid_step).round() as usize;
+    let grid: Vec<f64> = (0..=steps).map(|k| k as f64 * p.grid_step).collect();
+    let e_at = |q: f64| -> f64 {
+        x.main
+            .as_ref()
+            .and_then(|s| s.rows.iter().find(|r| (r.psi1 - q).abs() < SAME_ANGLE))
+            .map(|r| r.e_mean)
+            .filter(|e| e.is_finite())
+            .unwrap_or(1.0)
+    };
+    let speed = if x.speed > 0.0 {
+        x.speed
+    } else {
+        theory::V0_PAPER
+    };
+    let mu = |beta: f64| -> Vec<f64> {
+        grid.iter()
+            .map(|&q| theory::asperity_friction(q, e_at(q), theory::ETA0_RHO_R_PAPER, beta, speed))
+            .collect()
+    };
+    let rises = |beta: f64| mu(beta).windows(2).all(|w| w[1] > w[0]);
+    let n = ((p.beta_max - p.beta_min) / p.beta_step).round() as usize;
+    let largest = (0..=n)
+        .map(|k| p.beta_min + k as f64 * p.beta_step)
+        .filter(|&b| rises(b))
+        .reduce(f64::max);
+    let paper = mu(theory::BETA_PAPER);
+    let peak_at = grid[paper
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .map_or(0, |(k, _)| k)];
+    let with_e = if x.main.is_some() {
+        "the main sweep's e"
+    } else {
+        "e = 1"
+    };
+    Ok(c.judged(
+        match largest {
+            Some(b) => format!(
+                "μ of eq. (11) ({with_e}) rises over Ψ1 ∈ [0, {}] for β ≤ {b:.4}; the paper's β = {} puts its peak at Ψ1 = {}",
+                p.psi1_max,
+                theory::BETA_PAPER,
+                peak_at
+            ),
+            None => format!(
+                "μ of eq. (11) ({with_e}) rises over Ψ1 ∈ [0, {}] for no β in [{}, {}]",
+                p.psi1_max, p.beta_min, p.beta_max
+            ),
+        },
+        Verdict::holds(largest.is_some()),
+        format!(
+            "some β in [{}, {}] (step {}) makes μ rise at every step of 0:{}:{}",
+            p.beta_min, p.beta_max, p.beta_step, p.psi1_max, p.grid_step
+        ),
     ))
 }

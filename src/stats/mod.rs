@@ -67,6 +67,7 @@ impl Stat {
     }
 }
 
+pub mod decide;
 pub mod paired;
 
 /// The ordinary least-squares slope of the points (xs[i], ys[i]), from the centred sums

@@ -23,6 +23,7 @@
 //! - Statistics of a curve of per-angle means: [`peak_position`] (argmax or local quadratic
 //!   vertex) and [`line_fit`] (the least-squares line, the slope of every rule).
 
+use super::decide::Estimate;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -259,16 +260,56 @@ impl Bootstrap {
         tables: &[&DiskTable],
         stat: impl Fn(&[Curve]) -> Option<Vec<f64>>,
     ) -> Option<Vec<Replicates>> {
-        let mut seeds: Vec<u64> = tables.iter().flat_map(|t| t.seeds.clone()).collect();
-        seeds.sort_unstable();
-        seeds.dedup();
-        let curves = |counts: &[u32]| -> Vec<Curve> {
-            tables.iter().map(|t| t.curve(&seeds, counts)).collect()
+        self.replicate_groups(&[tables], stat)
+    }
+
+    /// [`Bootstrap::replicate`] over groups of tables that do not share their disks (two
+    /// different lattices, as the small and the main system): each group's seeds are resampled
+    /// on their own stream (group g from the plan's seed + g), the tables within a group
+    /// together. `stat` gets the curves of every table, in the order of the groups. One group
+    /// is [`Bootstrap::replicate`], to the bit.
+    pub fn replicate_groups(
+        &self,
+        groups: &[&[&DiskTable]],
+        stat: impl Fn(&[Curve]) -> Option<Vec<f64>>,
+    ) -> Option<Vec<Replicates>> {
+        let seeds: Vec<Vec<u64>> = groups
+            .iter()
+            .map(|tables| {
+                let mut s: Vec<u64> = tables.iter().flat_map(|t| t.seeds.clone()).collect();
+                s.sort_unstable();
+                s.dedup();
+                s
+            })
+            .collect();
+        let curves = |counts: &[Vec<u32>]| -> Vec<Curve> {
+            groups
+                .iter()
+                .zip(&seeds)
+                .zip(counts)
+                .flat_map(|((tables, s), c)| tables.iter().map(move |t| t.curve(s, c)))
+                .collect()
         };
-        let estimate = stat(&curves(&vec![1; seeds.len()]))?;
+        let ones: Vec<Vec<u32>> = seeds.iter().map(|s| vec![1; s.len()]).collect();
+        let estimate = stat(&curves(&ones))?;
         let mut values: Vec<Vec<f64>> = vec![Vec::with_capacity(self.resamples); estimate.len()];
         let mut failed = 0;
-        for counts in self.draws(seeds.len()) {
+        let mut streams: Vec<_> = seeds
+            .iter()
+            .enumerate()
+            .map(|(g, s)| {
+                Bootstrap {
+                    seed: self.seed.wrapping_add(g as u64),
+                    ..*self
+                }
+                .draws(s.len())
+            })
+            .collect();
+        for _ in 0..self.resamples {
+            let counts: Vec<Vec<u32>> = streams
+                .iter_mut()
+                .map(|d| d.next().expect("one draw per resample"))
+                .collect();
             match stat(&curves(&counts)) {
                 Some(v) if v.len() == estimate.len() && v.iter().all(|x| x.is_finite()) => {
                     for (k, x) in v.into_iter().enumerate() {
@@ -324,6 +365,39 @@ impl Replicates {
         let mut d = Data::new(self.values.clone());
         let tail = (1.0 - self.level) / 2.0;
         Some((d.quantile(tail), d.quantile(1.0 - tail)))
+    }
+
+    /// The percentile interval at another `level` (the narrow interval of an equivalence test,
+    /// [`crate::stats::decide`]); `None` without two values.
+    pub fn interval_at(&self, level: f64) -> Option<(f64, f64)> {
+        Replicates {
+            level,
+            ..self.clone()
+        }
+        .interval()
+    }
+
+    /// The statistic as an [`Estimate`] with percentile intervals at `narrow` and `wide` levels
+    /// and its bootstrap SE, resting on `disks` disks; `None` without two resampled values.
+    pub fn estimate_at(&self, narrow: f64, wide: f64, disks: usize) -> Option<Estimate> {
+        Some(Estimate {
+            value: self.estimate,
+            narrow: self.interval_at(narrow)?,
+            wide: self.interval_at(wide)?,
+            se: self.se()?,
+            disks,
+            narrow_level: narrow,
+            wide_level: wide,
+        })
+    }
+
+    /// The share of the resamples on which the statistic was undefined.
+    pub fn failed_share(&self) -> f64 {
+        let all = self.failed + self.values.len();
+        if all == 0 {
+            return 1.0;
+        }
+        self.failed as f64 / all as f64
     }
 
     /// The bootstrap standard error: the sd of the resampled values.

@@ -49,6 +49,7 @@ pub fn sweep(rows: &[AngleStats], pairing: Pairing) -> Sweep {
                     omega: r.omega_abs_mean,
                     tau_c: r.tau_c_mean,
                     xc_xa: r.xc_xa_mean.unwrap_or(f64::NAN),
+                    tilt: f64::NAN,
                     energy_error: r.energy_error_max,
                 }),
             });

@@ -1,0 +1,193 @@
+//! Tests shared by several rules, each on whole-disk resamples ([`crate::stats::paired`]):
+//!
+//! - [`FamilyBounds`]: simultaneous bounds on a curve of angle means (C3, C8, C9, C18). With
+//!   SE*(Ψ1) the standard error of a resample's own mean at Ψ1, c_hi is the (1 − α) quantile of
+//!   max over Ψ1 of (ē*(Ψ1) − ē(Ψ1))/SE*(Ψ1) and c_lo that of max over Ψ1 of
+//!   (ē(Ψ1) − ē*(Ψ1))/SE*(Ψ1): ē − c_hi·SE > x says the mean exceeds x at some angle, and
+//!   ē + c_lo·SE < x at every angle says it lies below x everywhere, each family-wise at α over
+//!   the angles (the bootstrap-t form of the max-t bound: each resample brings its own SE, so an
+//!   angle whose spread grows does not undercover).
+//! - [`per_angle`]: one statistic per angle with its narrow interval and a Bonferroni-widened wide
+//!   one, for rules that need every angle inside a region (the intersection needs no correction)
+//!   and refute on some angle outside it (a union, which does).
+//! - [`rms_relative`]: the root-mean-square deviation of angle means from a model curve, relative
+//!   to their mean (C7, C11).
+
+use crate::claims::ledger::EvidencePlan;
+use crate::stats::decide::Estimate;
+use crate::stats::paired::{Curve, DiskTable, Replicates};
+use statrs::statistics::{Data, OrderStatistics};
+
+/// Simultaneous bootstrap-t bounds on a table's angle means (module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FamilyBounds {
+    /// Standard errors below the mean: its lower simultaneous bound is ē − c_hi·SE.
+    pub c_hi: f64,
+    /// Standard errors above the mean: its upper simultaneous bound is ē + c_lo·SE.
+    pub c_lo: f64,
+    /// The share of resamples on which the statistic was undefined.
+    pub failed_share: f64,
+}
+
+/// The bounds of `table` at family-wise level `alpha` over its angles.
+pub fn family_bounds(table: &DiskTable, plan: &EvidencePlan, alpha: f64) -> Option<FamilyBounds> {
+    let full = table.means();
+    let r = plan.bootstrap().replicate(&[table], |cv| {
+        let mut hi = f64::NEG_INFINITY;
+        let mut lo = f64::NEG_INFINITY;
+        for (f, r) in full.0.iter().zip(&cv[0].0) {
+            let (Some(se), true) = (r.sem(), f.mean.is_finite() && r.mean.is_finite()) else {
+                continue;
+            };
+            if se > 0.0 {
+                hi = hi.max((r.mean - f.mean) / se);
+                lo = lo.max((f.mean - r.mean) / se);
+            }
+        }
+        (hi.is_finite() && lo.is_finite()).then(|| vec![hi, lo])
+    })?;
+    let q = |v: &Replicates| {
+        let mut d = Data::new(v.values.clone());
+        d.quantile(1.0 - alpha)
+    };
+    Some(FamilyBounds {
+        c_hi: q(&r[0]),
+        c_lo: q(&r[1]),
+        failed_share: r[0].failed_share(),
+    })
+}
+
+/// Where a curve of means stands against a level `x` by [`FamilyBounds`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct AgainstLevel {
+    /// The angles whose mean exceeds `x` by the lower simultaneous bound.
+    pub above: Vec<f64>,
+    /// Every angle's mean lies below `x` by the upper simultaneous bound.
+    pub all_below: bool,
+    pub bounds: FamilyBounds,
+}
+
+/// The angle means of `table` against the level `x` (family-wise `alpha` over its angles).
+pub fn against_level(
+    table: &DiskTable,
+    plan: &EvidencePlan,
+    alpha: f64,
+    x: f64,
+) -> Option<AgainstLevel> {
+    let bounds = family_bounds(table, plan, alpha)?;
+    let means = table.means();
+    let with_se: Vec<(f64, f64, f64)> = means
+        .0
+        .iter()
+        .filter_map(|a| Some((a.psi1, a.mean, a.sem()?)))
+        .filter(|(_, m, _)| m.is_finite())
+        .collect();
+    Some(AgainstLevel {
+        above: with_se
+            .iter()
+            .filter(|(_, m, se)| m - bounds.c_hi * se > x)
+            .map(|a| a.0)
+            .collect(),
+        all_below: !with_se.is_empty()
+            && with_se.iter().all(|(_, m, se)| m + bounds.c_lo * se < x),
+        bounds,
+    })
+}
+
+/// One statistic per angle of `angles`, `stat(curves, Ψ1)` on the curves of `tables` (resampled
+/// together), as estimates whose wide interval is Bonferroni-widened over the angles (level
+/// 1 − (1 − level)/m): every one inside a region is a match; one outside it, a miss controlled
+/// family-wise. `None` where the statistic is undefined on the full sample.
+pub fn per_angle(
+    tables: &[&DiskTable],
+    angles: &[f64],
+    plan: &EvidencePlan,
+    disks: usize,
+    stat: impl Fn(&[Curve], f64) -> Option<f64>,
+) -> Option<Vec<(f64, Estimate)>> {
+    let r = plan
+        .bootstrap()
+        .replicate(tables, |cv| angles.iter().map(|&q| stat(cv, q)).collect())?;
+    let m = angles.len().max(1) as f64;
+    let wide = 1.0 - (1.0 - plan.level) / m;
+    angles
+        .iter()
+        .zip(&r)
+        .map(|(&q, r)| Some((q, r.estimate_at(plan.equivalence_level, wide, disks)?)))
+        .collect()
+}
+
+/// The rms of (mean − model(Ψ1, curve)) over the points of `c` where the model is defined,
+/// relative to the mean of the means there; `None` with fewer than `min_points`.
+pub fn rms_relative(
+    c: &Curve,
+    min_points: usize,
+    model: impl Fn(f64) -> Option<f64>,
+) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = c
+        .points()
+        .into_iter()
+        .filter_map(|(q, m)| Some((m, model(q)?)))
+        .filter(|(_, f)| f.is_finite())
+        .collect();
+    if pts.len() < min_points {
+        return None;
+    }
+    let n = pts.len() as f64;
+    let level = pts.iter().map(|p| p.0).sum::<f64>() / n;
+    let ms = pts.iter().map(|(m, f)| (m - f).powi(2)).sum::<f64>() / n;
+    (level > 0.0).then(|| ms.sqrt() / level)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::claims::ledger::evidence_plan;
+
+    fn table(rows: &[(f64, &[f64])]) -> DiskTable {
+        let angles: Vec<f64> = rows.iter().map(|r| r.0).collect();
+        DiskTable::new(
+            &angles,
+            rows.iter().flat_map(|(q, v)| {
+                v.iter()
+                    .enumerate()
+                    .map(move |(k, x)| (k as u64, *q, Some(*x)))
+            }),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_mean_well_above_a_level_is_above_it_and_one_well_below_is_below() {
+        let hi: Vec<f64> = (0..40).map(|k| 1.2 + 0.01 * (k % 7) as f64).collect();
+        let lo: Vec<f64> = (0..40).map(|k| 0.8 + 0.01 * (k % 5) as f64).collect();
+        let t = table(&[(0.0, &lo), (1.0, &hi)]);
+        let a = against_level(&t, &evidence_plan(), 0.05, 1.0).unwrap();
+        assert_eq!(a.above, vec![1.0]);
+        assert!(!a.all_below);
+        assert!(a.bounds.c_hi > 1.0 && a.bounds.c_hi < 4.0, "{:?}", a.bounds);
+        let t = table(&[(0.0, &lo), (1.0, &lo)]);
+        assert!(against_level(&t, &evidence_plan(), 0.05, 1.0).unwrap().all_below);
+    }
+
+    #[test]
+    fn the_rms_deviation_is_relative_to_the_level() {
+        let c = Curve(vec![
+            crate::stats::paired::AngleMean {
+                psi1: 1.0,
+                n: 3,
+                mean: 2.0,
+                sd: 0.1,
+            },
+            crate::stats::paired::AngleMean {
+                psi1: 2.0,
+                n: 3,
+                mean: 2.0,
+                sd: 0.1,
+            },
+        ]);
+        let r = rms_relative(&c, 2, |_| Some(1.8)).unwrap();
+        assert!((r - 0.1).abs() < 1e-12);
+        assert!(rms_relative(&c, 3, |_| Some(1.8)).is_none());
+    }
+}

@@ -1,0 +1,662 @@
+//! The rules of the claims judged on the paper's variant sweeps, each beside the main run where
+//! the claim compares them: C8 (hard wall), C9 (fixed v_n), C11 (the smaller system), C12 and
+//! C18 (smooth surfaces), C19 (soft against hard wall), C21 (the contact time against the impact
+//! speed, at normal incidence).
+//!
+//! Sweeps of the same seeds are the same disks (the variants change the walls, the surfaces or
+//! the speed, not the lattices), so they are resampled together; the small system is another
+//! lattice and is resampled on its own stream ([`crate::stats::paired::Bootstrap::replicate_groups`]).
+//! Each rule decides by the three-way rule of [`crate::stats::decide`]; a rule that needs every
+//! angle inside a region takes the intersection, one that refutes on some angle outside it uses
+//! a family-wise bound ([`crate::claims::bounds`]).
+
+use crate::claims::bounds::{against_level, per_angle, rms_relative};
+use crate::claims::evidence::{AngleStats, ClaimInputs, Sweep};
+use crate::claims::ledger::{Claim, ClaimResult, EvidencePlan, LedgerError, Verdict};
+use crate::claims::sweeps::{ok_sweep, outcome_word, too_few};
+use crate::stats::decide::{all_of, DisksToDecide, Estimate, Outcome, Region};
+use crate::stats::paired::{line_fit, Curve, SAME_ANGLE};
+use crate::theory;
+use serde::Deserialize;
+
+/// The outcome of estimates that must all lie in `region`, with the disks that would decide
+/// the open ones (the most any needs).
+fn every(
+    estimates: &[(f64, Estimate)],
+    region: &Region,
+    plan: &EvidencePlan,
+) -> (Outcome, Option<DisksToDecide>) {
+    let outcomes: Vec<Outcome> = estimates.iter().map(|(_, e)| e.against(region)).collect();
+    let decide = estimates
+        .iter()
+        .filter_map(|(_, e)| e.disks_to_decide(region, plan.equivalence_level, plan.level))
+        .reduce(DisksToDecide::max);
+    (all_of(&outcomes), decide)
+}
+
+/// Angles where an estimate fails `region`, in words.
+fn failing(estimates: &[(f64, Estimate)], region: &Region) -> String {
+    let v: Vec<String> = estimates
+        .iter()
+        .filter(|(_, e)| e.against(region) == Outcome::Fails)
+        .map(|(q, _)| crate::format::trimmed(*q, 2))
+        .collect();
+    if v.is_empty() {
+        "none".into()
+    } else {
+        v.join(", ")
+    }
+}
+
+/// The numbers of C8.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HardWallNumbers {
+    level_psi_max: f64,
+    flat_psi_max: f64,
+    jump_window: [f64; 2],
+    flat_margin: f64,
+    family_alpha: f64,
+    min_impacts: usize,
+}
+
+/// C8: with the hard wall, e level (every angle up to `flat_psi_max` within ±`flat_margin` of
+/// the mean over Ψ1 ≤ `level_psi_max`, by paired whole-disk intervals) and first above 1, by
+/// C3's family-wise bound, inside `jump_window`.
+pub fn hard_wall_jump(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
+    let p: HardWallNumbers = c.numbers()?;
+    let plan = c.evidence()?;
+    let Some(sweep) = ok_sweep(x.hard_wall.as_ref(), p.min_impacts) else {
+        return Ok(c.missing("the hard-wall sweep"));
+    };
+    let fewest = sweep.fewest_disks();
+    if fewest < plan.min_disks {
+        return Ok(too_few(c, fewest, &plan));
+    }
+    let base = |cv: &Curve| -> Option<f64> {
+        let v: Vec<f64> = cv
+            .points()
+            .into_iter()
+            .filter(|q| q.0 <= p.level_psi_max + SAME_ANGLE)
+            .map(|q| q.1)
+            .collect();
+        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+    };
+    let flat_angles: Vec<f64> = sweep
+        .rows
+        .iter()
+        .map(|r| r.psi1)
+        .filter(|&q| q <= p.flat_psi_max + SAME_ANGLE)
+        .collect();
+    let (Some(level), Some(diffs), Some(jump)) = (
+        base(&sweep.e.means()),
+        per_angle(&[&sweep.e], &flat_angles, &plan, fewest, |cv, q| {
+            Some(cv[0].at(q)? - base(&cv[0])?)
+        }),
+        against_level(&sweep.e, &plan, p.family_alpha, 1.0),
+    ) else {
+        return Ok(c.missing(&format!(
+            "the hard-wall sweep at Ψ1 ≤ {}",
+            p.level_psi_max
+        )));
+    };
+    let band = Region::around(0.0, p.flat_margin);
+    let (flat, decide) = every(&diffs, &band, &plan);
+    let first = jump.above.iter().copied().reduce(f64::min);
+    let [w0, w1] = p.jump_window;
+    let jumped = match first {
+        Some(q) if q >= w0 - SAME_ANGLE && q <= w1 + SAME_ANGLE => Outcome::Holds,
+        Some(_) => Outcome::Fails,
+        None if jump.all_below => Outcome::Fails,
+        None => Outcome::Open,
+    };
+    let widest = diffs
+        .iter()
+        .map(|(_, e)| e.value.abs())
+        .fold(0.0, f64::max);
+    Ok(c.judged(
+        format!(
+            "e ≈ {level:.3} for Ψ1 ≤ {}; the largest |difference| from it up to {} is {widest:.3}; first above 1 (family-wise) at {}",
+            p.level_psi_max,
+            p.flat_psi_max,
+            first.map_or("none".into(), |q| format!("Ψ1 = {}", crate::format::trimmed(q, 2)))
+        ),
+        all_of(&[flat, jumped]).into(),
+        format!(
+            "flat (every angle up to {} within ±{} of the level, 90% intervals; a miss by Bonferroni): {} (outside at {}); first excess over 1 in [{w0}, {w1}]: {}",
+            p.flat_psi_max,
+            p.flat_margin,
+            outcome_word(flat),
+            failing(&diffs, &band),
+            outcome_word(jumped)
+        ),
+    )
+    .deciding(decide))
+}
+
+/// The numbers of C9.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FixedVnNumbers {
+    family_alpha: f64,
+    min_impacts: usize,
+    min_finished_share: f64,
+    psi1_required: f64,
+}
+
+/// The angles of a sweep that test a claim: from the first, while at least `min_impacts` of the
+/// impacts finished and they are `share` of those run.
+fn tested_angles(rows: &[AngleStats], min_impacts: usize, share: f64) -> Vec<f64> {
+    rows.iter()
+        .take_while(|r| r.n >= min_impacts && r.n as f64 >= share * (r.n + r.n_failed) as f64)
+        .map(|r| r.psi1)
+        .collect()
+}
+
+/// C9: with v_n fixed, e never above 1, on the sweep at v_n = 0.01c (the 8R wall holds every
+/// impact there); the sweep at the paper's 0.1c, whose disks slide off, is described beside it.
+pub fn fixed_normal_speed(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
+    let p: FixedVnNumbers = c.numbers()?;
+    let plan = c.evidence()?;
+    if !(0.0..=1.0).contains(&p.min_finished_share) {
+        return Err(c.bad_numbers(format!(
+            "min_finished_share = {} must lie in [0, 1]",
+            p.min_finished_share
+        )));
+    }
+    let beside = x.fixed_vn.as_ref().map_or(String::new(), |s| {
+        let tested = tested_angles(&s.rows, p.min_impacts, p.min_finished_share);
+        let to = tested.last().copied().unwrap_or(0.0);
+        let failed: usize = s.rows.iter().filter(|r| r.psi1 > to).map(|r| r.n_failed).sum();
+        format!(
+            "; at v_n = 0.1c (8R wall) the impacts test Ψ1 ≤ {to} only: beyond it {failed} failed (slid off or captured)"
+        )
+    });
+    let Some(sweep) = x.fixed_vn_slow.as_ref() else {
+        return Ok(c.missing("the fixed-v_n sweep at v_n = 0.01c"));
+    };
+    let tested = tested_angles(&sweep.rows, p.min_impacts, p.min_finished_share);
+    let keep = |q: f64| tested.iter().any(|t| (t - q).abs() < SAME_ANGLE);
+    let e = sweep.e.select_angles(keep);
+    let rows: Vec<&AngleStats> = sweep.rows.iter().filter(|r| keep(r.psi1)).collect();
+    let fewest = rows.iter().map(|r| r.n).min().unwrap_or(0);
+    if rows.is_empty() {
+        return Ok(c.missing("the fixed-v_n sweep at v_n = 0.01c"));
+    }
+    if fewest < plan.min_disks {
+        return Ok(too_few(c, fewest, &plan));
+    }
+    let Some(level) = against_level(&e, &plan, p.family_alpha, 1.0) else {
+        return Ok(c.missing("the fixed-v_n sweep at v_n = 0.01c"));
+    };
+    let top = rows
+        .iter()
+        .max_by(|a, b| a.e_mean.total_cmp(&b.e_mean))
+        .expect("a tested angle");
+    let to = tested.last().copied().unwrap_or(0.0);
+    let reaches = to + SAME_ANGLE >= p.psi1_required;
+    let verdict = if !level.above.is_empty() {
+        Verdict::NotReproduced
+    } else if level.all_below && reaches {
+        Verdict::Reproduced
+    } else {
+        Verdict::Inconclusive
+    };
+    let decide = if !reaches {
+        DisksToDecide::never(format!(
+            "the tested range stops at Ψ1 = {to}: beyond it too few impacts finish, whatever the number of disks"
+        ))
+    } else {
+        // The angle nearest to 1 must clear c_lo SE below it: t = (1 − ē)/SE grows as √n.
+        let t = rows
+            .iter()
+            .map(|r| (1.0 - r.e_mean) / r.e_sem())
+            .fold(f64::INFINITY, f64::min);
+        if t > 0.0 {
+            DisksToDecide {
+                disks: Some(
+                    (fewest as f64 * (level.bounds.c_lo / t).powi(2))
+                        .ceil()
+                        .max(fewest as f64 + 1.0) as usize,
+                ),
+                note: format!(
+                    "the angle nearest to 1 lies {t:.2} SE below it; {:.2} are needed",
+                    level.bounds.c_lo
+                ),
+            }
+        } else {
+            DisksToDecide::never("a tested angle's mean lies above 1: more disks would show it above")
+        }
+    };
+    Ok(c.judged(
+        format!(
+            "v_n = 0.01c: max e = {:.3} ± {:.3} at Ψ1 = {} over the tested Ψ1 ≤ {to}{beside}",
+            top.e_mean,
+            top.e_sem(),
+            top.psi1
+        ),
+        verdict,
+        format!(
+            "above 1 at some angle (family-wise {}, {:.2} SE): {}; below 1 at every tested angle ({:.2} SE): {}; tested range reaches Ψ1 = {}: {reaches}",
+            p.family_alpha,
+            level.bounds.c_hi,
+            !level.above.is_empty(),
+            level.bounds.c_lo,
+            level.all_below,
+            p.psi1_required
+        ),
+    )
+    .deciding(Some(decide)))
+}
+
+/// The numbers of C11.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SmallNumbers {
+    e_margin: f64,
+    parameter_margin_relative: f64,
+    fit_margin_relative: f64,
+    min_impacts: usize,
+}
+
+/// Fewest oblique angles of a fit-quality statistic.
+const MIN_FIT_ANGLES: usize = 3;
+
+/// C11: (a) the small system's angle means of e differ from the main run's by at most
+/// `e_margin` on average, (b) the refitted eq. (11) parameters agree within
+/// ±`parameter_margin_relative`, (c) each refitted curve lies within `fit_margin_relative` rms
+/// of its own μ. The two systems are different lattices: each is resampled on its own stream.
+pub fn small_system(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
+    let p: SmallNumbers = c.numbers()?;
+    let plan = c.evidence()?;
+    let (Some(main), Some(small)) = (
+        ok_sweep(x.main.as_ref(), p.min_impacts),
+        ok_sweep(x.small.as_ref(), p.min_impacts),
+    ) else {
+        return Ok(c.missing("the main or the small sweep"));
+    };
+    let fewest = main.fewest_disks().min(small.fewest_disks());
+    if fewest < plan.min_disks {
+        return Ok(too_few(c, fewest, &plan));
+    }
+    let (Some(fm), Some(fs)) = (x.mu_fit_main, x.mu_fit_small) else {
+        return Ok(c.missing("the eq. (11) fits of the main and the small sweep"));
+    };
+    let boot = plan.bootstrap();
+    let diff = boot
+        .replicate_groups(&[&[&main.e], &[&small.e]], |cv| {
+            let d: Vec<f64> = cv[0]
+                .points()
+                .into_iter()
+                .filter_map(|(q, m)| Some((cv[1].at(q)? - m).abs()))
+                .collect();
+            (!d.is_empty()).then(|| vec![d.iter().sum::<f64>() / d.len() as f64])
+        })
+        .and_then(|mut r| r.pop());
+    let Some(diff) = diff.as_ref().and_then(|r| plan.estimate(r, fewest)) else {
+        return Ok(c.missing("common angles of the main and small sweeps"));
+    };
+    let e_region = Region::at_most(p.e_margin);
+    // (b): (small − main)/main with the delta-method SE of the ratio.
+    let rel = |m: (f64, f64), s: (f64, f64)| {
+        let se = ((s.1 / m.0).powi(2) + (s.0 * m.1 / (m.0 * m.0)).powi(2)).sqrt();
+        plan.normal(s.0 / m.0 - 1.0, se, fewest)
+    };
+    let (eta, beta) = (rel(fm[0], fs[0]), rel(fm[1], fs[1]));
+    let par_region = Region::around(0.0, p.parameter_margin_relative);
+    // (c): each system's own refitted curve against its own μ.
+    let speed = x.speed;
+    let quality = |s: &Sweep, f: [(f64, f64); 2]| -> Option<Estimate> {
+        let r = boot.replicate_one(&[&s.mu, &s.e], |cv| {
+            let e = &cv[1];
+            rms_relative(&cv[0], MIN_FIT_ANGLES, |q| {
+                (q > 0.0).then(|| {
+                    e.at(q)
+                        .map(|ev| theory::asperity_friction(q, ev, f[0].0, f[1].0, speed))
+                })?
+            })
+        })?;
+        plan.estimate(&r, s.fewest_disks())
+    };
+    let (Some(qm), Some(qs)) = (quality(&main, fm), quality(&small, fs)) else {
+        return Ok(c.missing("the refitted curves at the sweeps' oblique angles"));
+    };
+    let fit_region = Region::at_most(p.fit_margin_relative);
+    let parts = [
+        (diff, e_region),
+        (eta, par_region),
+        (beta, par_region),
+        (qm, fit_region),
+        (qs, fit_region),
+    ];
+    let outcomes: Vec<Outcome> = parts.iter().map(|(e, r)| e.against(r)).collect();
+    let decide = parts
+        .iter()
+        .filter_map(|(e, r)| e.disks_to_decide(r, plan.equivalence_level, plan.level))
+        .reduce(DisksToDecide::max);
+    let t = |e: &Estimate| plan.text(e, 3);
+    Ok(c.judged(
+        format!(
+            "mean |Δe| = {}; η0ρR {:.3} ± {:.3} small vs {:.3} ± {:.3} main, relative difference {}; β {:.3} ± {:.3} vs {:.3} ± {:.3}, {}; rms deviation of each refit from its μ / mean μ: main {}, small {}",
+            t(&diff),
+            fs[0].0, fs[0].1, fm[0].0, fm[0].1, t(&eta),
+            fs[1].0, fs[1].1, fm[1].0, fm[1].1, t(&beta),
+            t(&qm), t(&qs)
+        ),
+        all_of(&outcomes).into(),
+        format!(
+            "(a) mean |Δe| ≤ {}: {}; (b) η0ρR and β within ±{:.0}%: {}, {}; (c) each refit within {:.0}% rms of its μ: {}, {}",
+            p.e_margin,
+            outcome_word(outcomes[0]),
+            100.0 * p.parameter_margin_relative,
+            outcome_word(outcomes[1]),
+            outcome_word(outcomes[2]),
+            100.0 * p.fit_margin_relative,
+            outcome_word(outcomes[3]),
+            outcome_word(outcomes[4])
+        ),
+    )
+    .deciding(decide))
+}
+
+/// The numbers of C12.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SmoothNumbers {
+    ratio_max: f64,
+    min_impacts: usize,
+}
+
+/// C12: the smooth disk's spin is an order of magnitude below the rough one's at every oblique
+/// angle: each angle's ratio of mean |ω| smooth/rough (seeds resampled together) below
+/// `ratio_max` by its 90% interval; a miss where some angle's Bonferroni interval lies above.
+pub fn smooth_no_spin(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
+    let p: SmoothNumbers = c.numbers()?;
+    let plan = c.evidence()?;
+    let (Some(main), Some(smooth)) = (
+        ok_sweep(x.main.as_ref(), p.min_impacts),
+        ok_sweep(x.smooth.as_ref(), p.min_impacts),
+    ) else {
+        return Ok(c.missing("the main or the smooth sweep"));
+    };
+    let common: Vec<f64> = smooth
+        .rows
+        .iter()
+        .filter(|s| s.psi1 > 0.0 && main.rows.iter().any(|m| (m.psi1 - s.psi1).abs() < SAME_ANGLE))
+        .map(|s| s.psi1)
+        .collect();
+    if common.is_empty() {
+        return Ok(c.missing("common oblique angles"));
+    }
+    let fewest = main.fewest_disks().min(smooth.fewest_disks());
+    if fewest < plan.min_disks {
+        return Ok(too_few(c, fewest, &plan));
+    }
+    let Some(ratios) = per_angle(
+        &[&smooth.omega_abs, &main.omega_abs],
+        &common,
+        &plan,
+        fewest,
+        |cv, q| Some(cv[0].at(q)? / cv[1].at(q)?),
+    ) else {
+        return Ok(c.missing("common oblique angles with finished impacts"));
+    };
+    let region = Region::at_most(p.ratio_max);
+    let (o, decide) = every(&ratios, &region, &plan);
+    let worst = ratios
+        .iter()
+        .max_by(|a, b| a.1.value.total_cmp(&b.1.value))
+        .expect("a common angle");
+    Ok(c.judged(
+        format!(
+            "largest |ω| ratio smooth/rough = {} at Ψ1 = {} (seeds resampled together; the wide interval Bonferroni over {} angles)",
+            plan.text(&worst.1, 3),
+            worst.0,
+            common.len()
+        ),
+        o.into(),
+        format!(
+            "every angle's 90% interval below {}: {}; above it (Bonferroni) at Ψ1 = {}",
+            p.ratio_max,
+            outcome_word(o),
+            failing(&ratios, &region)
+        ),
+    )
+    .deciding(decide))
+}
+
+/// The numbers of C18.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DeformationNumbers {
+    family_alpha: f64,
+    min_impacts: usize,
+}
+
+/// C18: without asperities (the smooth sweep) e still exceeds 1 by C3's family-wise bound, so
+/// the wall's deformation alone lifts it; below 1 at every angle says the roughness does.
+pub fn deformation_lifts_e(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
+    let p: DeformationNumbers = c.numbers()?;
+    let plan = c.evidence()?;
+    let Some(sweep) = ok_sweep(x.smooth.as_ref(), p.min_impacts) else {
+        return Ok(c.missing("the smooth sweep"));
+    };
+    let fewest = sweep.fewest_disks();
+    if fewest < plan.min_disks {
+        return Ok(too_few(c, fewest, &plan));
+    }
+    let Some(level) = against_level(&sweep.e, &plan, p.family_alpha, 1.0) else {
+        return Ok(c.missing("the smooth sweep"));
+    };
+    let top = sweep
+        .rows
+        .iter()
+        .max_by(|a, b| a.e_mean.total_cmp(&b.e_mean))
+        .expect("an angle");
+    let verdict = if !level.above.is_empty() {
+        Verdict::Reproduced
+    } else if level.all_below {
+        Verdict::NotReproduced
+    } else {
+        Verdict::Inconclusive
+    };
+    let t = (top.e_mean - 1.0) / top.e_sem();
+    let decide = (t > 0.0).then(|| DisksToDecide {
+        disks: Some(
+            (fewest as f64 * (level.bounds.c_hi / t).powi(2))
+                .ceil()
+                .max(fewest as f64 + 1.0) as usize,
+        ),
+        note: format!(
+            "the largest mean lies {t:.2} SE above 1; {:.2} are needed",
+            level.bounds.c_hi
+        ),
+    });
+    Ok(c.judged(
+        format!(
+            "smooth surfaces (σ = 0): max e = {:.3} ± {:.3} at Ψ1 = {}",
+            top.e_mean,
+            top.e_sem(),
+            top.psi1
+        ),
+        verdict,
+        format!(
+            "above 1 at some angle (family-wise {}, {:.2} SE): {}; below 1 at every angle ({:.2} SE): {}",
+            p.family_alpha,
+            level.bounds.c_hi,
+            !level.above.is_empty(),
+            level.bounds.c_lo,
+            level.all_below
+        ),
+    )
+    .deciding(decide))
+}
+
+/// The numbers of C19.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ShapeNumbers {
+    smooth_share_max: f64,
+    min_impacts: usize,
+}
+
+/// The share of a curve's rise (largest mean − first mean) made in its largest single step;
+/// `None` where the curve does not rise.
+fn largest_step_share(c: &Curve) -> Option<f64> {
+    let pts = c.points();
+    let first = pts.first()?.1;
+    let top = pts.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+    let rise = top - first;
+    let step = pts
+        .windows(2)
+        .map(|w| w[1].1 - w[0].1)
+        .fold(f64::NEG_INFINITY, f64::max);
+    (rise > 0.0 && pts.len() >= 3).then(|| step.max(0.0) / rise)
+}
+
+/// C19: on the soft wall (main) e rises smoothly (no step carries more than
+/// `smooth_share_max` of the rise), and the hard wall's rise is more concentrated
+/// (J_hard − J_soft > 0), the two sweeps' seeds resampled together.
+pub fn soft_wall_smooth_rise(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
+    let p: ShapeNumbers = c.numbers()?;
+    let plan = c.evidence()?;
+    let (Some(soft), Some(hard)) = (
+        ok_sweep(x.main.as_ref(), p.min_impacts),
+        ok_sweep(x.hard_wall.as_ref(), p.min_impacts),
+    ) else {
+        return Ok(c.missing("the main or the hard-wall sweep"));
+    };
+    let fewest = soft.fewest_disks().min(hard.fewest_disks());
+    if fewest < plan.min_disks {
+        return Ok(too_few(c, fewest, &plan));
+    }
+    let r = plan.bootstrap().replicate(&[&soft.e, &hard.e], |cv| {
+        let (s, h) = (largest_step_share(&cv[0])?, largest_step_share(&cv[1])?);
+        Some(vec![s, h - s, h])
+    });
+    let Some(r) = r else {
+        return Ok(c.missing("a rise of e on both walls"));
+    };
+    let failed = r[0].failed_share();
+    let (Some(js), Some(jd)) = (plan.estimate(&r[0], fewest), plan.estimate(&r[1], fewest)) else {
+        return Ok(c.missing("resamples of both walls"));
+    };
+    if failed > plan.max_failed_share {
+        return Ok(c.judged(
+            format!("J undefined in {:.1}% of the resamples", 100.0 * failed),
+            Verdict::Inconclusive,
+            "one wall's e does not rise in too many resamples".into(),
+        ));
+    }
+    let smooth = Region::at_most(p.smooth_share_max);
+    let sharper = Region::Between {
+        lo: f64::MIN_POSITIVE,
+        hi: f64::INFINITY,
+    };
+    let parts = [(js, smooth), (jd, sharper)];
+    let outcomes: Vec<Outcome> = parts.iter().map(|(e, r)| e.against(r)).collect();
+    let decide = parts
+        .iter()
+        .filter_map(|(e, r)| e.disks_to_decide(r, plan.equivalence_level, plan.level))
+        .reduce(DisksToDecide::max);
+    Ok(c.judged(
+        format!(
+            "largest one-step share of e's rise: soft wall {}, hard wall {:.3}; hard − soft {}",
+            plan.text(&js, 3),
+            r[2].estimate,
+            plan.text(&jd, 3)
+        ),
+        all_of(&outcomes).into(),
+        format!(
+            "soft wall smooth (share ≤ {}): {}; hard wall more abrupt: {}",
+            p.smooth_share_max,
+            outcome_word(outcomes[0]),
+            outcome_word(outcomes[1])
+        ),
+    )
+    .deciding(decide))
+}
+
+/// The numbers of C21.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HertzNumbers {
+    hertz_exponent: f64,
+    margin: f64,
+    min_impacts: usize,
+}
+
+/// C21: the exponent p of τc ∝ ln(4c/v_n)^p at normal incidence over the sweeps of
+/// [`ClaimInputs::speeds`] (their seeds resampled together), outside the Hertz band
+/// `hertz_exponent` ± `margin`.
+pub fn hertz_not_recovered(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
+    let p: HertzNumbers = c.numbers()?;
+    let plan = c.evidence()?;
+    let normal: Vec<(f64, Sweep)> = x
+        .speeds
+        .iter()
+        .map(|(v, s)| (*v, s.with_min_impacts(p.min_impacts)))
+        .filter(|(_, s)| s.rows.iter().any(|r| r.psi1 == 0.0))
+        .collect();
+    if normal.len() < 3 {
+        return Ok(c.missing("sweeps at normal incidence at three or more speeds"));
+    }
+    let tables: Vec<_> = normal
+        .iter()
+        .map(|(_, s)| s.tau_c.select_angles(|q| q == 0.0))
+        .collect();
+    let fewest = normal
+        .iter()
+        .filter_map(|(_, s)| s.rows.iter().find(|r| r.psi1 == 0.0).map(|r| r.n))
+        .min()
+        .unwrap_or(0);
+    if fewest < plan.min_disks {
+        return Ok(too_few(c, fewest, &plan));
+    }
+    let log_log: Vec<f64> = normal
+        .iter()
+        .map(|(v, _)| (theory::CONTACT_TIME_LOG_FACTOR / v).ln().ln())
+        .collect();
+    let refs: Vec<&_> = tables.iter().collect();
+    let r = plan.bootstrap().replicate_one(&refs, |cv| {
+        let pts: Vec<(f64, f64, f64)> = cv
+            .iter()
+            .zip(&log_log)
+            .filter_map(|(c, &x)| Some((x, c.at(0.0)?.ln(), 1.0)))
+            .collect();
+        (pts.len() >= 3).then(|| line_fit(&pts).map(|f| f.slope))?
+    });
+    let Some(est) = r.as_ref().and_then(|r| plan.estimate(r, fewest)) else {
+        return Ok(c.missing("τc at normal incidence"));
+    };
+    let band = Region::Outside {
+        lo: p.hertz_exponent - p.margin,
+        hi: p.hertz_exponent + p.margin,
+    };
+    let (o, decide) = plan.decide(&est, &band);
+    let levels: Vec<String> = normal
+        .iter()
+        .zip(&tables)
+        .filter_map(|((v, _), t)| {
+            let m = t.means().0.first().copied()?;
+            Some(format!(
+                "{:.2} at {v}c (formula {:.2})",
+                m.mean,
+                theory::contact_duration(*v)
+            ))
+        })
+        .collect();
+    Ok(c.judged(
+        format!(
+            "τc(0) (R/c) = {}; exponent p = {}",
+            levels.join(", "),
+            plan.text(&est, 3)
+        ),
+        o.into(),
+        format!(
+            "2D Hertz has p = {}; not recovered if p lies outside {} ± {} (90% interval), recovered if inside (95% interval)",
+            p.hertz_exponent, p.hertz_exponent, p.margin
+        ),
+    )
+    .deciding(decide))
+}
