@@ -135,6 +135,7 @@ fn a_sweep_writes_the_same_table_whatever_the_lanes() {
             threads: Some(2),
             quiet: true,
             lanes,
+            ..Default::default()
         };
         sweep(&spec, &dir, &options).unwrap();
         std::fs::read(dir.join(restitution::ensemble::RESULTS_FILE)).unwrap()

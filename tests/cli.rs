@@ -176,6 +176,145 @@ fn export_lammps_writes_the_network_and_the_input() {
     assert!(input.contains("read_data       network.data"));
 }
 
+/// A tiny sweep's options: 60/300 points, Ψ1 ∈ {0, 2}, 2 disks, plus `extra`.
+fn tiny_sweep(out: &std::path::Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "sweep",
+        "--psi",
+        "0,2",
+        "--disks",
+        "2",
+        "--set",
+        "disk_points=60",
+        "--set",
+        "wall_points=300",
+        "--quiet",
+        "--threads",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    restitution(&args)
+}
+
+/// Issue 33: `sweep --out DIR` alone continues the run DIR/run.json describes, values are
+/// compared rather than text, `run.toml` is a `--config`, a refusal names the stored and the
+/// given value, and a resume says what is done and what will run.
+#[test]
+fn a_sweep_resumes_from_its_own_directory() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("mine");
+    let shown = dir.display().to_string();
+    let out = tiny_sweep(&dir, &["--set", "roughness=0.02"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    // Interrupted: only two of the four impacts had finished.
+    let records = dir.join("impacts.jsonl");
+    let text = std::fs::read_to_string(&records).unwrap();
+    let kept: String = text.lines().take(2).map(|l| format!("{l}\n")).collect();
+    std::fs::write(&records, kept).unwrap();
+    let out = restitution(&["sweep", "--out", &shown, "--quiet", "--threads", "1"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains(&format!(
+            "resuming {shown}: 2 of 4 pairs already done, 2 to run now"
+        )) && err.contains("keeps only the impacts it had finished"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&records).unwrap().lines().count(),
+        4
+    );
+
+    // The same values in other words resume it, and so does its run.toml as the config.
+    let out = tiny_sweep(&dir, &["--set", "roughness=0.020"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("4 of 4 pairs already done, 0 to run now"),
+        "{err}"
+    );
+    let run_toml = dir.join("run.toml");
+    let out = restitution(&[
+        "sweep",
+        "--psi",
+        "0,2",
+        "--disks",
+        "2",
+        "--config",
+        run_toml.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        &shown,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = restitution(&[
+        "impact",
+        "--psi",
+        "0",
+        "--config",
+        run_toml.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        String::from_utf8_lossy(&run_toml_text(&dir)).contains("\"roughness=0.02\""),
+        "the stored overrides keep their text"
+    );
+
+    // Other values are refused, field by field, stored and given named.
+    assert_refused(
+        &[
+            "sweep",
+            "--psi",
+            "0,2",
+            "--disks",
+            "2",
+            "--set",
+            "disk_points=60",
+            "--set",
+            "wall_points=300",
+            "--set",
+            "roughness=0.03",
+            "--out",
+            &shown,
+        ],
+        &format!(
+            "params.roughness: 0.02 in {}, 0.03 on the command line",
+            dir.join("run.json").display()
+        ),
+    );
+    // A folder with no run to continue, and a run.toml key outside [params].
+    let empty = root.path().join("empty");
+    assert_refused(
+        &["sweep", "--out", empty.to_str().unwrap()],
+        "holds no run.json to continue",
+    );
+    let mixed = root.path().join("mixed.toml");
+    std::fs::write(&mixed, "roughness = 0.02\n[params]\ndisk_points = 60\n").unwrap();
+    assert_refused(
+        &["impact", "--psi", "0", "--config", mixed.to_str().unwrap()],
+        "`roughness` lies outside the [params] table",
+    );
+}
+
+fn run_toml_text(dir: &std::path::Path) -> Vec<u8> {
+    std::fs::read(dir.join("run.toml")).unwrap()
+}
+
 #[test]
 fn referee_only_needs_a_full_report() {
     // paper/quick/validation.json is the default plan's report: nothing is re-run on it.

@@ -68,7 +68,7 @@ fn the_slurm_script_parses_and_its_shards_cover_every_pair_once() {
         let spec = SweepRequest {
             preset: Some(preset.to_string()),
             shard: Some(format!("{id}/{n}")),
-            seed: 1,
+            seed: Some(1),
             ..SweepRequest::default()
         }
         .spec()

@@ -243,8 +243,10 @@ fn resuming_with_other_parameters_is_refused() {
     let err = sweep(&other, reference(), &quiet(1)).unwrap_err();
     match &err {
         EnsembleError::Mismatch { differences, .. } => {
+            // Which value is stored and which is given (issue 33).
             assert!(
-                differences.contains("params.speed: 0.1 vs 0.05"),
+                differences.contains("params.speed: 0.1 in ")
+                    && differences.contains("run.json, 0.05 on the command line"),
                 "{differences}"
             );
             assert!(differences.contains("seed_base"), "{differences}");

@@ -15,7 +15,9 @@ pub struct SweepArgs {
     /// Disks (lattice realisations) per angle; overrides the preset's.
     #[arg(long)]
     pub disks: Option<usize>,
-    /// Run directory: created if new, resumed if it holds the same sweep.
+    /// Run directory: created if new, resumed if it holds the same sweep. Without --preset,
+    /// --psi, --seed, --config, --reading and --set, it continues the sweep that DIR/run.json
+    /// describes (and --disks N grows it).
     #[arg(long)]
     pub out: PathBuf,
     /// Named sweep: main, hard-wall, fixed-vn, slow, small, smooth, quick.
@@ -31,9 +33,9 @@ pub struct SweepArgs {
     /// 4), or 1 (one at a time), 2, 4 or 8. Does not change the results.
     #[arg(long, default_value = "auto", value_parser = super::bench::parse_lanes)]
     pub lanes: usize,
-    /// Seed base: disk k uses realisation seed BASE + k at every angle.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
+    /// Seed base: disk k uses realisation seed BASE + k at every angle (default 1).
+    #[arg(long)]
+    pub seed: Option<u64>,
     /// TOML file of model parameters; omitted fields keep the paper's values. A preset's
     /// changes are applied on top.
     #[arg(long)]
@@ -89,13 +91,24 @@ pub struct SummarizeArgs {
     pub json: bool,
 }
 
-/// The `sweep` command.
+/// The `sweep` command: the spec of the options, or the one `--out` holds when they name none;
+/// then the sweep, saying on a resume what is done and what will run.
 pub fn run_sweep(args: SweepArgs) -> Result<(), Failure> {
-    let spec = args.request().spec().map_err(ensemble_failure)?;
+    let spec = args
+        .request()
+        .spec_in(&args.out)
+        .map_err(ensemble_failure)?;
     let options = ensemble::run::SweepOptions {
         threads: args.threads,
         quiet: args.quiet,
         lanes: args.lanes,
+        on_start: Some(|start| {
+            if start.grown_from.is_some() {
+                eprintln!("growing {start}");
+            } else if start.already_done > 0 || start.torn_line_dropped {
+                eprintln!("resuming {start}");
+            }
+        }),
     };
     let report = ensemble::run::sweep(&spec, &args.out, &options).map_err(ensemble_failure)?;
     println!("{report}");

@@ -12,6 +12,7 @@ pub mod reproduce;
 pub mod scan;
 pub mod validate;
 
+use restitution::ensemble::spec::read_config;
 use restitution::ensemble::EnsembleError;
 use restitution::model::overrides::parse_overrides;
 use restitution::model::params::{ModelParams, UnitsReading};
@@ -34,9 +35,11 @@ pub struct ModelArgs {
 }
 
 impl ModelArgs {
+    /// The parameters these options give: the config file (a run.toml's `[params]` too), the
+    /// reading, then each `--set`.
     pub fn params(&self) -> Result<ModelParams, String> {
         let mut p = match &self.config {
-            Some(path) => ModelParams::from_toml_file(path).map_err(|e| e.to_string())?,
+            Some(path) => read_config(path).map_err(|e| e.to_string())?,
             None => ModelParams::default(),
         };
         if let Some(r) = &self.reading {

@@ -2,7 +2,7 @@
 
 use crate::ensemble::records::{read_records, results_table, ImpactRecord};
 use crate::ensemble::run::{lock_run_dir, open_run_dir};
-use crate::ensemble::spec::RunSpec;
+use crate::ensemble::spec::{describe_differences, RunSpec};
 use crate::ensemble::{EnsembleError, RECORDS_FILE, RESULTS_FILE, SPEC_JSON};
 use crate::files::write_atomic;
 use serde::Serialize;
@@ -66,9 +66,13 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, EnsembleErro
         let diff = base.differences(&spec.whole());
         if !diff.is_empty() {
             return Err(EnsembleError::MergeMismatch {
+                differences: describe_differences(
+                    &diff,
+                    &format!("in {}", first.display()),
+                    &format!("in {}", dir.display()),
+                ),
                 a: first.display().to_string(),
                 b: dir.display().to_string(),
-                differences: diff.join("; "),
             });
         }
         sources.push((dir.clone(), spec));
@@ -79,9 +83,14 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, EnsembleErro
         let spec = RunSpec::load(out)?;
         let diff = base.differences(&spec);
         if !diff.is_empty() {
-            return Err(EnsembleError::Mismatch {
-                dir: out.display().to_string(),
-                differences: diff.join("; "),
+            return Err(EnsembleError::MergeMismatch {
+                differences: describe_differences(
+                    &diff,
+                    &format!("in {}", first.display()),
+                    &format!("in {}", out.display()),
+                ),
+                a: first.display().to_string(),
+                b: out.display().to_string(),
             });
         }
         sources.push((out.to_path_buf(), spec));

@@ -11,9 +11,12 @@
 //! noisy than the ±1 sd error bars (up to 0.6 in e, MODEL.md §6) suggest.
 //!
 //! # The run directory
-//! - `run.json` (canonical) and `run.toml` (for people; its `[params]` table is a valid
-//!   `--config` file): the spec, the preset, the shard and the program version. A sweep into a
-//!   directory that holds a different spec is refused with every difference named.
+//! - `run.json` (canonical) and `run.toml` (for people; it is a valid `--config` file, of which
+//!   the `[params]` table is read, [`spec::read_config`]): the spec, the preset, the shard and
+//!   the program version. A sweep into a directory that holds a different spec (its values
+//!   compared, [`spec::RunSpec::differences`]) is refused with every difference named, stored
+//!   and given; a sweep given no settings continues the stored one
+//!   ([`spec::SweepRequest::spec_in`]).
 //! - `impacts.jsonl`: one [`ImpactRecord`](records::ImpactRecord) a line, appended and flushed
 //!   as each impact finishes (one writer thread; workers send records over a channel). A rerun of
 //!   the same command reads it back and runs only the pairs that are missing; a torn last line (a kill mid-write) is
@@ -81,6 +84,14 @@ pub enum EnsembleError {
     BadThreads,
     #[error("no angles given: use --psi (e.g. 0:10:0.5) or --preset")]
     NoAngles,
+    #[error("{path} holds no run.json to continue, and no sweep is given: name one with --preset (e.g. --preset quick) or --psi and --disks")]
+    NothingToResume { path: String },
+    #[error("{dir} holds a run of results version {stored}, which this program (results version {current}) cannot continue with the same bits; start a new --out")]
+    OtherVersion {
+        dir: String,
+        stored: String,
+        current: String,
+    },
     #[error("no number of disks given: use --disks (e.g. 100) or --preset")]
     NoDisks,
     #[error(transparent)]
@@ -91,7 +102,7 @@ pub enum EnsembleError {
     BadOut { path: String, reason: String },
     #[error("{path} is not a run directory (no run.json)")]
     NotRun { path: String },
-    #[error("{dir} holds a run with other settings ({differences}); repeat the original command or use another --out")]
+    #[error("{dir} holds a run with other settings ({differences}); run `restitution sweep --out {dir}` alone to continue it, or use another --out")]
     Mismatch { dir: String, differences: String },
     #[error("cannot merge {a} with {b}: their settings differ ({differences})")]
     MergeMismatch {

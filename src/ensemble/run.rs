@@ -4,7 +4,7 @@
 use crate::ensemble::lock::{RunLock, LOCK_FILE};
 use crate::ensemble::records::{read_records, results_table, run_disk, ImpactRecord};
 use crate::ensemble::spec::Pair;
-use crate::ensemble::spec::RunSpec;
+use crate::ensemble::spec::{describe_differences, RunSpec};
 use crate::ensemble::{io, EnsembleError, RECORDS_FILE, RESULTS_FILE, SPEC_JSON};
 use crate::files::write_atomic;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -31,6 +31,57 @@ pub struct SweepOptions {
     /// ([`crate::model::batch::auto_lanes`]), 1 for one impact at a time. The results are the
     /// same bits either way.
     pub lanes: usize,
+    /// Called once the directory is opened and its records read, before any impact runs: what
+    /// is done and what will run (the command line prints it on a resume).
+    pub on_start: Option<fn(&SweepStart)>,
+}
+
+/// A sweep's state as it starts ([`SweepOptions::on_start`]).
+#[derive(Clone, Debug, Serialize)]
+pub struct SweepStart {
+    pub dir: PathBuf,
+    /// Pairs of this directory's share.
+    pub share: usize,
+    /// Pairs recorded before this run (finished or failed).
+    pub already_done: usize,
+    /// Pairs this run will run.
+    pub to_run: usize,
+    /// Whether a torn last line of `impacts.jsonl` (a kill mid-write) was dropped.
+    pub torn_line_dropped: bool,
+    /// The disks per angle of the run before this sweep grew it, if it did.
+    pub grown_from: Option<usize>,
+}
+
+impl fmt::Display for SweepStart {
+    /// `DIR: 2 of 28 pairs already done, 26 to run now`, with what a kill keeps where a run
+    /// stopped part way (not where it grew).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}: {} of {} pairs already done, {} to run now",
+            self.dir.display(),
+            self.already_done,
+            self.share,
+            self.to_run
+        )?;
+        if let Some(disks) = self.grown_from {
+            write!(f, " (grown from {disks} disks per angle)")?;
+        }
+        if self.torn_line_dropped {
+            write!(
+                f,
+                " (a torn last line of impacts.jsonl is dropped and rerun)"
+            )?;
+        }
+        if self.already_done > 0 && self.to_run > 0 && self.grown_from.is_none() {
+            write!(
+                f,
+                " (an interrupted sweep keeps only the impacts it had finished: those under way \
+                 when it stopped run again from their start)"
+            )?;
+        }
+        Ok(())
+    }
 }
 
 /// What a sweep did.
@@ -85,14 +136,16 @@ fn grows(old: &RunSpec, spec: &RunSpec) -> bool {
         && spec.shard.is_none()
         && RunSpec {
             disks: spec.disks,
-            ..old.identity()
-        } == spec.identity()
+            ..old.clone()
+        }
+        .same_identity(spec)
 }
 
 /// Grows the run in `dir` from `old.disks` to `spec.disks` disks per angle: disk k keeps seed
 /// `seed_base + k` at every angle, so every recorded impact stays what it is; only its pair
 /// number (`a · disks + k`) is renumbered for the new count. The records are rewritten in one
-/// atomic step, then the spec; the new disks' pairs are then missing and the sweep runs them.
+/// atomic step, then the spec (with the `--set` texts the run was made with); the new disks'
+/// pairs are then missing and the sweep runs them.
 fn grow_run_dir(dir: &Path, old: &RunSpec, spec: &RunSpec) -> Result<(), EnsembleError> {
     let existing = read_records(dir, old)?;
     let mut text = String::new();
@@ -103,15 +156,20 @@ fn grow_run_dir(dir: &Path, old: &RunSpec, spec: &RunSpec) -> Result<(), Ensembl
         text.push('\n');
     }
     write_atomic(&dir.join(RECORDS_FILE), text.as_bytes())?;
-    spec.save(dir).map_err(|e| EnsembleError::BadOut {
+    let grown = RunSpec {
+        overrides: old.overrides.clone(),
+        ..spec.clone()
+    };
+    grown.save(dir).map_err(|e| EnsembleError::BadOut {
         path: dir.display().to_string(),
         reason: e.to_string(),
     })
 }
 
 /// Creates `dir` for `spec`, or checks that the run it holds has the same spec. A run that
-/// differs only in having fewer disks per angle grows into `spec` ([`grow_run_dir`]).
-pub(super) fn open_run_dir(dir: &Path, spec: &RunSpec) -> Result<(), EnsembleError> {
+/// differs only in having fewer disks per angle grows into `spec` ([`grow_run_dir`]); its
+/// disks per angle before are returned.
+pub(super) fn open_run_dir(dir: &Path, spec: &RunSpec) -> Result<Option<usize>, EnsembleError> {
     let shown = dir.display().to_string();
     let bad = |reason: String| EnsembleError::BadOut {
         path: shown.clone(),
@@ -124,16 +182,20 @@ pub(super) fn open_run_dir(dir: &Path, spec: &RunSpec) -> Result<(), EnsembleErr
         if dir.join(SPEC_JSON).exists() {
             let old = RunSpec::load(dir)?;
             if grows(&old, spec) {
-                return grow_run_dir(dir, &old, spec);
+                return grow_run_dir(dir, &old, spec).map(|_| Some(old.disks));
             }
             let diff = old.differences(spec);
             if !diff.is_empty() {
                 return Err(EnsembleError::Mismatch {
+                    differences: describe_differences(
+                        &diff,
+                        &format!("in {}", dir.join(SPEC_JSON).display()),
+                        "on the command line",
+                    ),
                     dir: shown,
-                    differences: diff.join("; "),
                 });
             }
-            return Ok(());
+            return Ok(None);
         }
         let mut entries = fs::read_dir(dir)
             .map_err(|e| bad(e.to_string()))?
@@ -144,7 +206,8 @@ pub(super) fn open_run_dir(dir: &Path, spec: &RunSpec) -> Result<(), EnsembleErr
     } else {
         fs::create_dir_all(dir).map_err(|e| bad(e.to_string()))?;
     }
-    spec.save(dir).map_err(|e| bad(e.to_string()))
+    spec.save(dir).map_err(|e| bad(e.to_string()))?;
+    Ok(None)
 }
 
 /// A rayon pool of `threads` workers (all cores for `None`).
@@ -213,7 +276,7 @@ fn run_sweep(
     let started = Instant::now();
     let pool = pool(options.threads)?;
     let _lock = lock_run_dir(dir)?;
-    open_run_dir(dir, spec)?;
+    let grown_from = open_run_dir(dir, spec)?;
     let records_path = dir.join(RECORDS_FILE);
     let existing = read_records(dir, spec)?;
     let share = spec.share();
@@ -248,6 +311,16 @@ fn run_sweep(
             .map_err(io("cannot truncate", &records_path))?;
     }
 
+    if let Some(announce) = options.on_start {
+        announce(&SweepStart {
+            dir: dir.to_path_buf(),
+            share: share.len(),
+            already_done: existing.records.len(),
+            to_run: pending.len(),
+            torn_line_dropped: existing.torn_last_line,
+            grown_from,
+        });
+    }
     let bar = match external {
         Some(bar) => {
             bar.inc(existing.records.len() as u64);

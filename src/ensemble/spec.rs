@@ -5,8 +5,8 @@
 use crate::ensemble::presets;
 use crate::ensemble::{io, EnsembleError, SPEC_JSON, SPEC_TOML};
 use crate::files::write_atomic;
-use crate::model::overrides::{parse_overrides, recorded};
-use crate::model::params::{validate_psi1, ModelParams, UnitsReading};
+use crate::model::overrides::{params_from_table, parse_overrides, recorded};
+use crate::model::params::{validate_psi1, ModelParams, ParamsError, UnitsReading};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::fs;
@@ -143,12 +143,64 @@ pub struct RunSpec {
     /// The share this directory runs; `None` for a whole sweep (or a merge).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<Shard>,
-    /// The `--set key=value` overrides the parameters were made with, in order (already applied
-    /// to `params`; recorded because they are part of what the run was asked to be: a resume
-    /// with other overrides is refused like one with other parameters).
+    /// The `--set key=value` overrides the parameters were made with, in order, as typed
+    /// (already applied to `params`). Recorded, not compared: `params` holds the values they
+    /// gave, and a resume is refused only where those differ, so `roughness=0.020` resumes a run
+    /// made with `roughness=0.02`, and so does a `--config` of its `run.toml`.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub overrides: Vec<String>,
     pub params: ModelParams,
+}
+
+/// The top-level keys of `run.toml` beside its `[params]` table: the sweep's own settings, the
+/// fields of [`RunSpec`] but `params`.
+pub const RUN_FILE_KEYS: [&str; 9] = [
+    "program",
+    "version",
+    "program_version",
+    "preset",
+    "angles",
+    "disks",
+    "seed_base",
+    "shard",
+    "overrides",
+];
+
+/// The seed base of a sweep that names none: disk k has seed 1 + k.
+pub const DEFAULT_SEED_BASE: u64 = 1;
+
+/// Reads a `--config` file: the fields of [`ModelParams`] at its top level (those it omits keep
+/// the paper's values), or a run directory's `run.toml`, of which only the `[params]` table is
+/// read: its other keys ([`RUN_FILE_KEYS`]) describe the sweep, not the model, and any other
+/// key beside `[params]` is refused. The parameters are validated. (`--set` texts recorded under
+/// `overrides` are already applied to `[params]`.)
+pub fn read_config(path: &Path) -> Result<ModelParams, ParamsError> {
+    let shown = path.display().to_string();
+    let text = fs::read_to_string(path).map_err(|source| ParamsError::Read {
+        path: shown.clone(),
+        source,
+    })?;
+    let malformed = |message: String| ParamsError::Malformed {
+        path: shown.clone(),
+        message,
+    };
+    let mut table: toml::Table =
+        toml::from_str(&text).map_err(|e| malformed(e.message().to_string()))?;
+    let params = match table.remove("params") {
+        Some(toml::Value::Table(inner)) => {
+            if let Some(key) = table.keys().find(|k| !RUN_FILE_KEYS.contains(&k.as_str())) {
+                return Err(malformed(format!(
+                    "`{key}` lies outside the [params] table; in a file with a [params] table \
+                     (a run.toml) every model parameter goes in it"
+                )));
+            }
+            params_from_table(inner, &shown)?
+        }
+        Some(_) => return Err(malformed("`params` must be a table, [params]".into())),
+        None => params_from_table(table, &shown)?,
+    };
+    params.validate()?;
+    Ok(params)
 }
 
 /// One (Ψ1, disk) pair of a sweep.
@@ -257,22 +309,29 @@ impl RunSpec {
     }
 
     /// The spec as an identity: what decides the results, without the program version that
-    /// wrote it.
+    /// wrote it and the `--set` texts that gave its parameters.
     pub fn identity(&self) -> RunSpec {
         RunSpec {
             program_version: String::new(),
+            overrides: Vec::new(),
             ..self.clone()
         }
     }
 
-    /// Every difference of identity from `other`, as `field: ours vs theirs`, field by field
-    /// (the program versions may differ).
-    pub fn differences(&self, other: &RunSpec) -> Vec<String> {
+    /// Every difference of identity between `self` (the left side) and `other` (the right),
+    /// field by field, comparing values ([`RunSpec::identity`]): `--set roughness=0.020` and
+    /// `--set roughness=0.02` give the same `params`, and so no difference.
+    pub fn differences(&self, other: &RunSpec) -> Vec<Difference> {
         let a = serde_json::to_value(self.identity()).expect("a spec serialises");
         let b = serde_json::to_value(other.identity()).expect("a spec serialises");
         let mut out = Vec::new();
         diff_values("", &a, &b, &mut out);
         out
+    }
+
+    /// Whether `self` and `other` have the same identity ([`RunSpec::differences`] is empty).
+    pub fn same_identity(&self, other: &RunSpec) -> bool {
+        self.differences(other).is_empty()
     }
 
     pub(super) fn whole(&self) -> RunSpec {
@@ -323,7 +382,40 @@ impl RunSpec {
     }
 }
 
-fn diff_values(path: &str, a: &serde_json::Value, b: &serde_json::Value, out: &mut Vec<String>) {
+/// One field in which two specs differ: its path in `run.json` (`params.roughness`) and the
+/// value on each side, as JSON text (shortened past 60 characters).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Difference {
+    pub field: String,
+    pub left: String,
+    pub right: String,
+}
+
+/// The differences in words, field by field: `params.roughness: 0.02 in run.json, 0.03 on the
+/// command line; …`, with `left` and `right` naming the two sides.
+///
+/// ```
+/// use restitution::ensemble::spec::{describe_differences, Difference};
+/// let d = Difference { field: "disks".into(), left: "3".into(), right: "5".into() };
+/// assert_eq!(
+///     describe_differences(&[d], "in run.json", "on the command line"),
+///     "disks: 3 in run.json, 5 on the command line"
+/// );
+/// ```
+pub fn describe_differences(diffs: &[Difference], left: &str, right: &str) -> String {
+    diffs
+        .iter()
+        .map(|d| format!("{}: {} {left}, {} {right}", d.field, d.left, d.right))
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+fn diff_values(
+    path: &str,
+    a: &serde_json::Value,
+    b: &serde_json::Value,
+    out: &mut Vec<Difference>,
+) {
     use serde_json::Value;
     match (a, b) {
         (Value::Object(x), Value::Object(y)) => {
@@ -345,14 +437,21 @@ fn diff_values(path: &str, a: &serde_json::Value, b: &serde_json::Value, out: &m
         }
         _ if a != b => {
             let show = |v: &Value| {
-                let s = v.to_string();
+                let s = match v {
+                    Value::Null => "none".to_string(),
+                    other => other.to_string(),
+                };
                 if s.len() > 60 {
                     format!("{}…", &s[..s.floor_char_boundary(57)])
                 } else {
                     s
                 }
             };
-            out.push(format!("{path}: {} vs {}", show(a), show(b)));
+            out.push(Difference {
+                field: path.to_string(),
+                left: show(a),
+                right: show(b),
+            });
         }
         _ => {}
     }
@@ -372,8 +471,9 @@ pub struct SweepRequest {
     pub shard: Option<String>,
     /// Worker threads; only checked here (it does not change the results).
     pub threads: Option<usize>,
-    /// Seed base: disk k uses realisation seed `seed + k` at every angle.
-    pub seed: u64,
+    /// Seed base: disk k uses realisation seed `seed + k` at every angle; `None` for
+    /// [`DEFAULT_SEED_BASE`].
+    pub seed: Option<u64>,
     /// TOML file of model parameters; a preset's changes are applied on top.
     pub config: Option<PathBuf>,
     /// Units reading text; overrides config and preset.
@@ -383,10 +483,63 @@ pub struct SweepRequest {
 }
 
 impl SweepRequest {
+    /// Whether the request names none of a sweep's settings but perhaps its disk count (no
+    /// preset, grid, seed, config, reading or `--set`): it asks to continue the run its
+    /// directory holds, or, with `disks`, to grow it.
+    pub fn continues_stored(&self) -> bool {
+        self.psi.is_none()
+            && self.preset.is_none()
+            && self.seed.is_none()
+            && self.config.is_none()
+            && self.reading.is_none()
+            && self.set.is_empty()
+    }
+
+    /// The spec to run in `dir`. When the request continues the stored run
+    /// ([`SweepRequest::continues_stored`]), it is the one `dir/run.json` holds, with the disk
+    /// count and the shard of the request where they are given (so `--disks` grows it, and a
+    /// different shard is refused as a mismatch); a stored run of another results version is
+    /// refused, since this program would not continue it with the same bits. Otherwise it is
+    /// [`SweepRequest::spec`].
+    pub fn spec_in(&self, dir: &Path) -> Result<RunSpec, EnsembleError> {
+        if !self.continues_stored() || (self.disks.is_some() && !dir.join(SPEC_JSON).is_file()) {
+            return self.spec();
+        }
+        if !dir.join(SPEC_JSON).is_file() {
+            return Err(EnsembleError::NothingToResume {
+                path: dir.display().to_string(),
+            });
+        }
+        let stored = RunSpec::load(dir)?;
+        if stored.version != crate::model::RESULTS_VERSION {
+            return Err(EnsembleError::OtherVersion {
+                dir: dir.display().to_string(),
+                stored: stored.version,
+                current: crate::model::RESULTS_VERSION.to_string(),
+            });
+        }
+        if self.threads == Some(0) {
+            return Err(EnsembleError::BadThreads);
+        }
+        stored.params.validate()?;
+        let shard = match self.shard.as_deref() {
+            Some(text) => Some(text.parse::<Shard>()?),
+            None => stored.shard,
+        };
+        let spec = RunSpec {
+            program_version: env!("CARGO_PKG_VERSION").to_string(),
+            disks: self.disks.unwrap_or(stored.disks),
+            shard,
+            ..stored
+        };
+        spec.check()?;
+        Ok(spec)
+    }
+
     /// The spec these options describe (checks everything; touches no file but the config).
     pub fn spec(&self) -> Result<RunSpec, EnsembleError> {
         let mut params = match &self.config {
-            Some(path) => ModelParams::from_toml_file(path)?,
+            Some(path) => read_config(path)?,
             None => ModelParams::default(),
         };
         let preset = self.preset.as_deref().map(presets::preset).transpose()?;
@@ -419,7 +572,7 @@ impl SweepRequest {
             params,
             angles,
             disks,
-            self.seed,
+            self.seed.unwrap_or(DEFAULT_SEED_BASE),
             preset.map(|p| p.name.to_string()),
             shard,
         )?;
