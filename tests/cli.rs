@@ -315,6 +315,102 @@ fn run_toml_text(dir: &std::path::Path) -> Vec<u8> {
     std::fs::read(dir.join("run.toml")).unwrap()
 }
 
+/// Issue 33: `fit --input` takes comments, tabs, unsorted rows and empty cells, and refuses a
+/// malformed table in one sentence with exit status 2, rows numbered as `row N (line M)`.
+#[test]
+fn a_fit_of_ones_own_table_speaks_in_sentences() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = |name: &str, text: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    let out_dir = dir.path().join("out");
+    let out_dir = out_dir.to_str().unwrap();
+    let rows = "0,0.85,0.0\n2,0.95,0.25\n1,0.9,0.2\n3,1.0,0.3\n4,1.02,0.3\n";
+    for (name, text) in [
+        ("unsorted.csv", format!("psi1,e,mu\n{rows}")),
+        (
+            "comment.csv",
+            format!("# my table\npsi1,e,mu\n# a note\n{rows}"),
+        ),
+        (
+            "tabs.tsv",
+            format!("psi1\te\tmu\n{}", rows.replace(',', "\t")),
+        ),
+        ("empty.csv", format!("psi1,e,mu\n{rows}5,,0.3\n")),
+    ] {
+        let out = restitution(&["fit", "--input", &file(name, &text), "--out", out_dir]);
+        let (stdout, stderr) = (
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr),
+        );
+        assert!(out.status.success(), "{name}: {stderr}");
+        assert!(stdout.contains("fit of 5 points of"), "{name}: {stdout}");
+        assert!(stdout.contains("unweighted"), "{name}: {stdout}");
+        assert!(!stdout.contains("disks to resample"), "{name}: {stdout}");
+        assert!(!stdout.contains("χ²_red = 0.000"), "{name}: {stdout}");
+        if name == "empty.csv" {
+            assert!(
+                stderr.contains("row 6 (line 7) is left out: `e` is empty (not measured)"),
+                "{stderr}"
+            );
+        }
+    }
+    for (name, text, needle) in [
+        (
+            "twice.csv",
+            "psi1,e,mu\n0,0.85,0\n1,0.9,0.2\n1,0.95,0.25\n3,1,0.3\n",
+            "row 2 (line 3) and row 3 (line 4) both have psi1 = 1",
+        ),
+        (
+            "negative.csv",
+            "psi1,e,mu\n-1,0.85,0\n1,0.9,0.2\n2,0.95,0.25\n3,1,0.3\n",
+            "row 1 (line 2) has psi1 = -1, below 0",
+        ),
+        (
+            "short.csv",
+            "psi1,e,mu\n0,0.85,0\n1,0.9\n2,0.95,0.25\n",
+            "row 2 (line 3) has 2 cells where the header names 3 columns",
+        ),
+        (
+            "zero.csv",
+            "psi1,e,mu,mu_err\n0,0.85,0.01,0\n1,0.9,0.2,0.01\n2,0.95,0.25,0.01\n",
+            "row 1 (line 2), column `mu_err`: 0 is no standard error",
+        ),
+        (
+            "mixed.csv",
+            "psi1,e,mu,e_err\n0,0.85,0.01,0.01\n1,0.9,0.2,\n2,0.95,0.25,0.01\n",
+            "column `e_err` is empty in row 2 (line 3) but given in other rows",
+        ),
+        (
+            "no_angle.csv",
+            "psi1,e,mu\n0,0.85,0.01\n,0.9,0.2\n2,0.95,0.25\n",
+            "row 2 (line 3) has no psi1",
+        ),
+        (
+            "word.csv",
+            "psi1,e,mu\n0,0.85,0.01\n1,high,0.2\n2,0.95,0.25\n",
+            "row 2 (line 3), column `e`: \"high\" is not a number",
+        ),
+        (
+            "header.csv",
+            "angle;e;mu\n0;0.85;0.01\n",
+            "the header names no column `psi1`",
+        ),
+    ] {
+        let path = file(name, text);
+        assert_refused(&["fit", "--input", &path, "--out", out_dir], needle);
+        let out = restitution(&["fit", "--input", &path, "--out", out_dir]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            err.trim_end().lines().count(),
+            1,
+            "{name}: one sentence: {err}"
+        );
+    }
+}
+
 #[test]
 fn referee_only_needs_a_full_report() {
     // paper/quick/validation.json is the default plan's report: nothing is re-run on it.

@@ -322,12 +322,12 @@ fn csv_reads_columns_in_any_order() {
     let path = write_file(
         &dir,
         "ok.csv",
-        "note,mu,e_err,psi1,e\nfirst,0.05,0.01,1.0,0.9\nsecond,0.06,,2.0,1.1\n",
+        "note,mu,e_err,psi1,e\nfirst,0.05,0.01,1.0,0.9\nsecond,0.06,0.02,2.0,1.1\n",
     );
-    let pts = read_points_csv(&path).unwrap();
-    assert_eq!(pts.len(), 2);
+    let table = read_points_csv(&path).unwrap();
+    assert_eq!(table.points.len(), 2);
     assert_eq!(
-        pts[0],
+        table.points[0],
         AnglePoint {
             psi1: 1.0,
             e: 0.9,
@@ -336,7 +336,28 @@ fn csv_reads_columns_in_any_order() {
             mu_err: None
         }
     );
-    assert_eq!(pts[1].e_err, None);
+    assert_eq!(table.separator, ',');
+    assert!(table.left_out.is_empty());
+}
+
+/// Comment lines, a tab separator, rows out of order and rows not measured (issue 33): the
+/// points come sorted by Ψ1, and a row with an empty `e` or `mu` is left out by name.
+#[test]
+fn csv_takes_comments_tabs_unsorted_rows_and_empty_cells() {
+    let dir = tempfile::tempdir().unwrap();
+    let tsv = write_file(
+        &dir,
+        "data.tsv",
+        "# my own sweep\n# Ψ1 out of order\npsi1\te\tmu\n3\t1.0\t0.3\n1\t0.9\t0.2\n# a note\n2\t\t0.25\n0\t0.85\t0.0\n",
+    );
+    let table = read_points_csv(&tsv).unwrap();
+    assert_eq!(table.separator, '\t');
+    let psis: Vec<f64> = table.points.iter().map(|p| p.psi1).collect();
+    assert_eq!(psis, vec![0.0, 1.0, 3.0]);
+    assert_eq!(table.left_out.len(), 1);
+    let (at, column) = table.left_out[0];
+    assert_eq!((at.row, at.line, column), (3, 7, "e"));
+    assert_eq!(at.to_string(), "row 3 (line 7)");
 }
 
 #[test]
@@ -366,7 +387,7 @@ fn csv_errors_name_row_and_column() {
     );
     let msg = err.to_string();
     assert!(
-        msg.contains("row 2") && msg.contains("column `e`") && msg.contains("abc"),
+        msg.contains("row 2 (line 3)") && msg.contains("column `e`") && msg.contains("abc"),
         "{msg}"
     );
 
@@ -384,23 +405,73 @@ fn csv_errors_name_row_and_column() {
         "{err}"
     );
 
-    let empty = write_file(&dir, "empty.csv", "psi1,e,mu\n1,,0.05\n");
-    let err = read_points_csv(&empty).unwrap_err();
+    let no_angle = write_file(&dir, "no_angle.csv", "psi1,e,mu\n1,0.9,0.05\n,0.9,0.05\n");
+    let err = read_points_csv(&no_angle).unwrap_err();
+    assert!(matches!(err, FitError::MissingAngle { .. }), "{err}");
+    assert!(err.to_string().contains("row 2 (line 3)"), "{err}");
+
+    let ragged = write_file(&dir, "ragged.csv", "psi1,e,mu\n1,0.9,0.05\n2,1.0\n");
+    let err = read_points_csv(&ragged).unwrap_err();
     assert!(
         matches!(
             err,
-            FitError::BadCell {
-                row: 1,
-                column: "e",
+            FitError::RowLength {
+                found: 2,
+                expected: 3,
                 ..
             }
         ),
         "{err}"
     );
+    assert!(
+        err.to_string().contains("row 2 (line 3) has 2 cells"),
+        "{err}"
+    );
 
-    let ragged = write_file(&dir, "ragged.csv", "psi1,e,mu\n1,0.9,0.05\n2,1.0\n");
-    let err = read_points_csv(&ragged).unwrap_err();
-    assert!(matches!(err, FitError::CsvRow { row: 2, .. }), "{err}");
+    let twice = write_file(
+        &dir,
+        "twice.csv",
+        "psi1,e,mu\n2,0.9,0.05\n1,1.0,0.1\n2,1.1,0.2\n",
+    );
+    let err = read_points_csv(&twice).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("row 1 (line 2) and row 3 (line 4) both have psi1 = 2"),
+        "{err}"
+    );
+
+    let negative = write_file(&dir, "negative.csv", "psi1,e,mu\n-1,0.9,0.05\n");
+    let err = read_points_csv(&negative).unwrap_err();
+    assert!(matches!(err, FitError::NegativeAngle { .. }), "{err}");
+
+    let zero_err = write_file(
+        &dir,
+        "zero.csv",
+        "psi1,e,mu,mu_err\n1,0.9,0.05,0.01\n2,1,0.1,0\n",
+    );
+    let err = read_points_csv(&zero_err).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("row 2 (line 3), column `mu_err`: 0"),
+        "{err}"
+    );
+
+    let mixed = write_file(
+        &dir,
+        "mixed.csv",
+        "psi1,e,mu,e_err\n1,0.9,0.05,0.01\n2,1,0.1,\n",
+    );
+    let err = read_points_csv(&mixed).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            FitError::MixedUncertaintyRows {
+                column: "e_err",
+                ..
+            }
+        ),
+        "{err}"
+    );
 
     let err = read_points_csv(dir.path().join("absent.csv")).unwrap_err();
     assert!(matches!(err, FitError::Io { .. }), "{err}");

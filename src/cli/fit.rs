@@ -30,8 +30,12 @@ pub fn run(args: FitArgs) -> Result<(), Failure> {
     use restitution::theory::refit;
     let (points, samples, speed, default_out) = match (&args.run, &args.input) {
         (_, Some(csv)) => {
-            let points = restitution::theory::fit::table::read_points_csv(csv)
+            let table = restitution::theory::fit::table::read_points_csv(csv)
                 .map_err(|e| Failure::Input(e.to_string()))?;
+            for (at, column) in &table.left_out {
+                eprintln!("note: {at} is left out: `{column}` is empty (not measured)");
+            }
+            let points = table.points;
             let dir = csv
                 .parent()
                 .map(PathBuf::from)
@@ -82,38 +86,58 @@ pub fn run(args: FitArgs) -> Result<(), Failure> {
         );
     } else {
         let (m, e) = (&fitted.mu_fit, &fitted.e_fit);
-        println!(
-            "fit of {} angles (|v(0)| = {speed} c, ν = {})",
-            fitted.points, args.nu
-        );
+        match &args.input {
+            Some(csv) => println!(
+                "fit of {} points of {} (|v(0)| = {speed} c, ν = {})",
+                fitted.points,
+                csv.display(),
+                args.nu
+            ),
+            None => println!(
+                "fit of {} angles (|v(0)| = {speed} c, ν = {})",
+                fitted.points, args.nu
+            ),
+        }
         // The errors shown are the refit's own (whole-disk bootstrap, or the Jacobian scaled by
-        // √χ²_red with too few disks), as fit.json's top-level estimates carry them.
+        // √χ²_red), as fit.json's top-level estimates carry them.
         println!(
-            "  eq. (11):  η0ρR = {:.4} ± {:.4}   β = {:.4} ± {:.4}   χ²_red = {:.3}   ({}, {})",
+            "  eq. (11):  η0ρR = {:.4} ± {:.4}   β = {:.4} ± {:.4}   {}   ({}, {})",
             fitted.eta0_rho_r.value,
             fitted.eta0_rho_r.stderr,
             fitted.beta.value,
             fitted.beta.stderr,
-            m.chi2_reduced,
+            goodness(m.chi2_reduced, m.weighted, "mu_err"),
             m.solver,
             m.termination
         );
         println!(
-            "  eqs. (4)-(9), derived sign:  e_α = {:.4} ± {:.4}   χ²_red = {:.3}",
-            fitted.e_alpha.value, fitted.e_alpha.stderr, e.chi2_reduced
+            "  eqs. (4)-(9), derived sign:  e_α = {:.4} ± {:.4}   {}",
+            fitted.e_alpha.value,
+            fitted.e_alpha.stderr,
+            goodness(e.chi2_reduced, e.weighted, "e_err")
         );
-        println!(
-            "  standard errors: {}",
-            match fitted.stderr_source {
-                refit::StderrSource::WholeDiskBootstrap => "refits of whole-disk resamples",
-                refit::StderrSource::ScaledJacobian =>
-                    "the Jacobian × √χ²_red (too few disks to resample)",
+        // A table of one's own has no per-disk results to resample.
+        let source = match (fitted.stderr_source, &args.input, m.weighted, e.weighted) {
+            (refit::StderrSource::WholeDiskBootstrap, ..) => "refits of whole-disk resamples",
+            (refit::StderrSource::ScaledJacobian, None, ..) => {
+                "the Jacobian × √χ²_red (too few disks to resample)"
             }
-        );
+            (_, Some(_), false, false) => "the Jacobian's × the residual sd (a table of points)",
+            (_, Some(_), true, true) => {
+                "the Jacobian's, × √χ²_red where it exceeds 1 (a table of points)"
+            }
+            (_, Some(_), ..) => {
+                "the Jacobian's, × √χ²_red where a weighted fit's exceeds 1, × the residual sd \
+                 for an unweighted one (a table of points)"
+            }
+        };
+        println!("  standard errors: {source}");
         if let Some(p) = &fitted.e_fit_as_printed {
             println!(
-                "  eqs. (4)-(9), sign as printed:  e_α = {:.4} ± {:.4}   χ²_red = {:.3}",
-                p.e_alpha.value, p.e_alpha.stderr, p.chi2_reduced
+                "  eqs. (4)-(9), sign as printed:  e_α = {:.4} ± {:.4}   {}",
+                p.e_alpha.value,
+                p.e_alpha.stderr,
+                goodness(p.chi2_reduced, p.weighted, "e_err")
             );
         }
         println!(
@@ -129,4 +153,18 @@ pub fn run(args: FitArgs) -> Result<(), Failure> {
         );
     }
     Ok(())
+}
+
+/// A fit's goodness in words: χ²_red for a fit weighted by the standard errors of `column`; for
+/// an unweighted one (no `column`), whose χ² with unit weights is the residual variance, the
+/// residual sd.
+fn goodness(chi2_reduced: f64, weighted: bool, column: &str) -> String {
+    if weighted {
+        format!("χ²_red = {chi2_reduced:.3} (weighted by {column})")
+    } else {
+        format!(
+            "residual sd = {:.4} (unweighted: no {column}, so no χ²)",
+            chi2_reduced.sqrt()
+        )
+    }
 }

@@ -74,18 +74,59 @@ pub enum FitError {
         source: std::io::Error,
     },
     /// The CSV reader failed outside a specific data row (e.g. the header).
-    #[error("{path}: CSV error: {source}")]
-    Csv { path: PathBuf, source: csv::Error },
-    /// The CSV reader failed on a data row (e.g. wrong number of fields).
-    #[error("{path}: row {row}: CSV error: {source}")]
+    #[error("{path}: the header cannot be read: {reason}")]
+    Csv { path: PathBuf, reason: String },
+    /// The CSV reader (or writer) failed on a data row (e.g. text that is not UTF-8).
+    #[error("{path}: {at} cannot be read: {reason}")]
     CsvRow {
         path: PathBuf,
-        row: usize,
-        source: csv::Error,
+        at: table::RowRef,
+        reason: String,
+    },
+    /// A data row has more or fewer cells than the header has columns.
+    #[error("{path}: {at} has {found} cells where the header names {expected} columns")]
+    RowLength {
+        path: PathBuf,
+        at: table::RowRef,
+        found: usize,
+        expected: usize,
     },
     /// A required column is absent from the header.
-    #[error("{path}: missing column `{column}` in the header")]
+    #[error("{path}: the header names no column `{column}`; its first line that is not a `#` comment must name psi1, e and mu, separated by commas or tabs")]
     MissingColumn { path: PathBuf, column: &'static str },
+    /// A row without its angle.
+    #[error("{path}: {at} has no psi1; every row needs its angle")]
+    MissingAngle { path: PathBuf, at: table::RowRef },
+    /// A negative Ψ1.
+    #[error("{path}: {at} has psi1 = {psi1}, below 0; Ψ1 = tan γ lies in [0, ∞)")]
+    NegativeAngle {
+        path: PathBuf,
+        at: table::RowRef,
+        psi1: f64,
+    },
+    /// Two rows of one angle.
+    #[error("{path}: {first} and {second} both have psi1 = {psi1}; give each angle once")]
+    DuplicateAngle {
+        path: PathBuf,
+        first: table::RowRef,
+        second: table::RowRef,
+        psi1: f64,
+    },
+    /// A standard error of zero or below in a table.
+    #[error("{path}: {at}, column `{column}`: {value} is no standard error (it must be above 0)")]
+    BadUncertaintyCell {
+        path: PathBuf,
+        at: table::RowRef,
+        column: &'static str,
+        value: f64,
+    },
+    /// A standard error column empty in some rows of a table and given in others.
+    #[error("{path}: column `{column}` is empty in {at} but given in other rows; give it in every row or in none (a fit is weighted throughout or not at all)")]
+    MixedUncertaintyRows {
+        path: PathBuf,
+        at: table::RowRef,
+        column: &'static str,
+    },
     /// A cell is not a number (or a required cell is empty).
     #[error("{path}: row {row} (line {line}), column `{column}`: {value:?} is not a number")]
     BadCell {
@@ -104,11 +145,13 @@ pub enum FitError {
         column: &'static str,
         value: String,
     },
-    /// An input value (not from a file) is NaN or infinite.
-    #[error("point {index}: `{field}` is not finite")]
+    /// An input value (not from a file) is NaN or infinite; `index` counts from 0, the message
+    /// from 1.
+    #[error("point {} of the fit's input: `{field}` is not finite", .index + 1)]
     NonFiniteInput { index: usize, field: &'static str },
-    /// An uncertainty is zero, negative or not finite.
-    #[error("point {index}: `{field}` = {value} must be a positive, finite uncertainty")]
+    /// An uncertainty is zero, negative or not finite; `index` counts from 0, the message
+    /// from 1.
+    #[error("point {} of the fit's input: `{field}` = {value} must be a positive, finite uncertainty", .index + 1)]
     InvalidUncertainty {
         index: usize,
         field: &'static str,
