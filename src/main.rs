@@ -55,7 +55,14 @@ enum Command {
     /// or --full (paper-size sweeps in paper/results/, report in paper/).
     Reproduce(cli::reproduce::ReproduceArgs),
     /// Write the spring network of one impact for LAMMPS: DIR/network.data and DIR/in.verlet
-    /// (run it as `cd DIR && lmp -in in.verlet -var nsteps 20000`).
+    /// (run it as `cd DIR && lmp -in in.verlet -var nsteps 20000`). Springs only: the disk-wall
+    /// contact is not included, so run as is the disk passes through the wall.
+    ///
+    /// The deck checks and times the springs against this program's own integration; it is no
+    /// impact. LAMMPS's `units lj` are read as the project's: length unit = R, mass unit = m (one
+    /// point), time unit = R/c, energy unit = m c². Stock LAMMPS has no pair style for the
+    /// contact (a disk point against the wall's surface segments); paper/FORMATS.md says why a
+    /// point-pair stand-in is left out.
     ExportLammps(cli::bench::ExportLammpsArgs),
     /// Time the spring network that export-lammps writes (springs only, no contact): whole
     /// steps and bare force evaluations, one thread.

@@ -174,6 +174,32 @@ fn export_lammps_writes_the_network_and_the_input() {
     let input = std::fs::read_to_string(out_dir.join("in.verlet")).unwrap();
     assert!(input.contains("fix             integrate mobile nve"));
     assert!(input.contains("read_data       network.data"));
+    // The deck says what it is: no contact, and LAMMPS's lj units as R, m, R/c and m c².
+    let header: String = input
+        .lines()
+        .take_while(|l| l.starts_with('#'))
+        .collect::<Vec<_>>()
+        .join("\n");
+    for needle in [
+        "contact of eq. (2)",
+        "is NOT included",
+        "the disk moves\n# through the wall",
+        "length unit = R",
+        "mass unit = m",
+        "time unit = R/c",
+        "energy unit = m c^2",
+    ] {
+        assert!(
+            header.contains(needle),
+            "{needle:?} not in the header:\n{header}"
+        );
+    }
+    let help = restitution(&["export-lammps", "--help"]);
+    let help = String::from_utf8_lossy(&help.stdout);
+    assert!(
+        help.contains("contact is not included") && help.contains("passes through the wall"),
+        "{help}"
+    );
 }
 
 /// A tiny sweep's options: 60/300 points, Ψ1 ∈ {0, 2}, 2 disks, plus `extra`.

@@ -5,8 +5,13 @@
 //! bond of `bond_style class2`, E = K2 (r − r0)² + K3 (r − r0)³ + K4 (r − r0)⁴, with r0 = l,
 //! K2 = k_a/2, K3 = 0, K4 = k_b/4; every bond has its own type, which carries its rest length.
 //! Units are LAMMPS's `lj` with m = 1 per point, lengths in R, times in R/c, energies in m c²
-//! (the project's units, [`crate::model::system`]). The contact has no LAMMPS counterpart, so only the
-//! springs are exported.
+//! (the project's units, [`crate::model::system`]). The contact is not exported: it acts between a
+//! disk surface point and the wall's surface *segments* (the distance l to the nearest ones), and
+//! stock LAMMPS's pair styles act between points. A pair style of V0 exp(−a r) between surface
+//! points (`buck` with C = 0, or a `table`) would make another surface: with a = 300/R and the
+//! wall's surface points s ≈ 0.07 R apart, 0.02 R above the wall the repulsion midway between two
+//! of them is 2 e^{−a(√(h² + s²/4) − h)} ≈ 1/170 of that above one, a corrugated wall with a
+//! friction of its own. So the deck says that it has no contact.
 //!
 //! `network.data` (`atom_style bond`, 2D, z = 0): molecule 1 the disk, 2 the mobile wall, 3 the
 //! fixed wall points; one atom type of mass 1; the positions and velocities of the system as
@@ -168,12 +173,25 @@ pub fn data_file(sys: &System, title: &str) -> String {
     s
 }
 
-/// The text of `in.verlet`: velocity Verlet (`fix nve`) at time step `dt` (R/c).
+/// The text of `in.verlet`: velocity Verlet (`fix nve`) at time step `dt` (R/c). Its header
+/// says what the deck is: the springs without the contact, and the project's units read as
+/// LAMMPS's `lj` ones.
 pub fn input_file(dt: f64, title: &str) -> String {
     let line = title.replace('\n', " ");
     format!(
         "# {line}
 # Run: lmp -in in.verlet -var nsteps N [-var dump_every K]
+#
+# The spring network only: the disk-wall contact of eq. (2), U = V0 exp(-a l) from each disk
+# surface point to the wall's surface segments, is NOT included. Run as is, the disk moves
+# through the wall. The deck checks and times the springs (restitution bench, validation/lammps.rs);
+# it is no impact.
+#
+# Units: LAMMPS lj, read as the project's units:
+#   length unit = R (the mean disk radius), mass unit = m (one point; every mass is 1),
+#   time unit = R/c (c the paper's 1D sound speed), energy unit = m c^2;
+#   so velocities are in c, forces in m c^2/R, K2 in m c^2/R^2 and K4 in m c^2/R^4.
+# timestep = the model's time_step (the disk's step), in R/c.
 units           lj
 dimension       2
 boundary        f f p
