@@ -341,6 +341,58 @@ fn run_toml_text(dir: &std::path::Path) -> Vec<u8> {
     std::fs::read(dir.join("run.toml")).unwrap()
 }
 
+/// Issue 33: a time step past the integrator's stable range is refused before anything runs,
+/// naming ω_max Δτ and a Δτ that would do; one past the scan's margin but stable is warned of.
+#[test]
+fn a_time_step_past_the_stable_range_is_refused_before_the_run() {
+    assert_refused(
+        &[
+            "impact",
+            "--psi",
+            "3",
+            "--set",
+            "time_step=0.01",
+            "--reading",
+            "scale:300",
+        ],
+        "is past the stable range of respa-forest-ruth: ω_max Δτ = 6.",
+    );
+    assert_refused(
+        &[
+            "impact",
+            "--psi",
+            "3",
+            "--set",
+            "time_step=0.01",
+            "--reading",
+            "scale:300",
+        ],
+        "--set time_step=0.0005 keeps it at 0.3",
+    );
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("unstable");
+    let out = tiny_sweep(&dir, &["--set", "time_step=0.01", "--reading", "scale:300"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("ω_max Δτ"), "{err}");
+    assert!(!dir.exists(), "nothing is written before the check");
+    // Stable but under-resolved: it runs, with a warning.
+    let out = restitution(&[
+        "impact",
+        "--psi",
+        "0",
+        "--set",
+        "disk_points=200",
+        "--set",
+        "wall_points=1000",
+        "--set",
+        "time_step=0.003",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("warning: ω_max Δτ = 0.5"), "{err}");
+}
+
 /// Issue 33: `fit --input` takes comments, tabs, unsorted rows and empty cells, and refuses a
 /// malformed table in one sentence with exit status 2, rows numbered as `row N (line M)`.
 #[test]

@@ -1,6 +1,7 @@
 //! `restitution sweep`, `merge` and `summarize`: options as typed on the command line.
 
 use super::{ensemble_failure, Failure};
+use restitution::ensemble::scan::OMEGA_SEEDS;
 use restitution::ensemble::spec::SweepRequest;
 use restitution::ensemble::{self, summary};
 use std::path::PathBuf;
@@ -92,12 +93,15 @@ pub struct SummarizeArgs {
 }
 
 /// The `sweep` command: the spec of the options, or the one `--out` holds when they name none;
-/// then the sweep, saying on a resume what is done and what will run.
+/// its time step checked ([`super::check_time_step`]); then the sweep, saying on a resume what
+/// is done and what will run.
 pub fn run_sweep(args: SweepArgs) -> Result<(), Failure> {
     let spec = args
         .request()
         .spec_in(&args.out)
         .map_err(ensemble_failure)?;
+    let seeds = spec.seed_base..spec.seed_base + spec.disks.min(OMEGA_SEEDS) as u64;
+    super::check_time_step(&spec.params, seeds)?;
     let options = ensemble::run::SweepOptions {
         threads: args.threads,
         quiet: args.quiet,

@@ -60,6 +60,7 @@ pub fn run(args: ImpactArgs) -> Result<(), Failure> {
         trace,
     } = args;
     let params = model.params().map_err(Failure::Input)?;
+    super::check_time_step(&params, [seed])?;
     let options = RunOptions {
         keep_snapshot: picture.is_some(),
     };

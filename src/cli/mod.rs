@@ -16,6 +16,7 @@ use restitution::ensemble::spec::read_config;
 use restitution::ensemble::EnsembleError;
 use restitution::model::overrides::parse_overrides;
 use restitution::model::params::{ModelParams, UnitsReading};
+use restitution::model::stability::{self, MAX_OMEGA_DT};
 use restitution::plot::PlotError;
 use std::path::PathBuf;
 
@@ -49,6 +50,42 @@ impl ModelArgs {
         let p = p.with_overrides(&set).map_err(|e| e.to_string())?;
         Ok(p)
     }
+}
+
+/// The time-step check of `impact` and `sweep`, on the lattices of `seeds`: ω_max Δτ past the
+/// scheme's stable range is refused (exit 2) with a Δτ that would do; past the margin a scan
+/// keeps ([`MAX_OMEGA_DT`]) but stable, a warning on standard error. A lattice that cannot be
+/// built is left to the run, which reports it.
+pub fn check_time_step(
+    params: &ModelParams,
+    seeds: impl IntoIterator<Item = u64>,
+) -> Result<(), Failure> {
+    let Ok(c) = stability::check_time_step(params, seeds) else {
+        return Ok(());
+    };
+    let integrator = serde_json::to_value(params.integrator).expect("an integrator serialises");
+    let integrator = integrator.as_str().unwrap_or("the integrator");
+    let fix = format!(
+        "--set time_step={} keeps it at {:.2}",
+        c.suggested,
+        c.omega_max.estimate * c.suggested
+    );
+    if !c.stable() {
+        return Err(Failure::Input(format!(
+            "time_step = {} R/c is past the stable range of {integrator}: ω_max Δτ = {:.2} \
+             (ω_max = {:.1} c/R, the stiffer body's fastest spring mode) against its limit {:.3}; \
+             {fix}",
+            c.time_step, c.omega_dt, c.omega_max.estimate, c.limit
+        )));
+    }
+    if c.omega_dt > MAX_OMEGA_DT {
+        eprintln!(
+            "warning: ω_max Δτ = {:.2} (time_step = {} R/c, ω_max = {:.1} c/R) is stable under \
+             {integrator} (limit {:.3}) but above {MAX_OMEGA_DT}, the margin a scan keeps; {fix}",
+            c.omega_dt, c.time_step, c.omega_max.estimate, c.limit
+        );
+    }
+    Ok(())
 }
 
 pub fn ensemble_failure(e: EnsembleError) -> Failure {

@@ -1,5 +1,6 @@
-//! The sensitivity scan: a grid of sweeps over any [`ModelParams`] fields (issue 11), read from a
-//! TOML file such as `paper/scan.toml`.
+//! The sensitivity scan: a grid of sweeps over any
+//! [`ModelParams`](crate::model::params::ModelParams) fields (issue 11), read from a TOML file
+//! such as `paper/scan.toml`.
 //!
 //! ```toml
 //! [cell]                 # the sweep of every cell
@@ -40,10 +41,10 @@ use crate::ensemble::EnsembleError;
 use crate::files::{write_atomic, WriteError};
 use crate::model::impact::{prepare, ImpactError};
 use crate::model::integrator::Scheme;
-use crate::model::lattice::Lattice;
 use crate::model::overrides::{params_from_table, recorded, Override};
-use crate::model::params::{ModelParams, ParamsError};
-use crate::model::stability::{halved_time_step, omega_max, OmegaMax, MAX_OMEGA_DT};
+use crate::model::params::ParamsError;
+pub use crate::model::stability::stiffest_mode;
+use crate::model::stability::{halved_time_step, OmegaMax, MAX_OMEGA_DT};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -267,29 +268,6 @@ pub struct Cell {
     pub axes: Vec<(String, String)>,
     pub spec: RunSpec,
     pub time_step: TimeStepChoice,
-}
-
-/// ω_max of the stiffer body of `params`, largest over the lattices of `seeds`.
-pub fn stiffest_mode(
-    params: &ModelParams,
-    seeds: impl IntoIterator<Item = u64>,
-) -> Result<OmegaMax, crate::model::lattice::LatticeError> {
-    let mut best = OmegaMax {
-        estimate: 0.0,
-        bound: 0.0,
-    };
-    for seed in seeds {
-        let lattice = Lattice::build(params, seed)?;
-        let (kd, kw) = params.spring_constants(
-            lattice.disk.mean_rest_length(),
-            lattice.wall.mean_rest_length(),
-        );
-        for w in [omega_max(&lattice.disk, kd), omega_max(&lattice.wall, kw)] {
-            best.estimate = best.estimate.max(w.estimate);
-            best.bound = best.bound.max(w.bound);
-        }
-    }
-    Ok(best)
 }
 
 /// The cells of `grid` with the command's `set` overrides and shard, in the file's order

@@ -5,13 +5,21 @@
 //! K = Σ_springs k n nᵀ ⊗ [[1, −1], [−1, 1]] (n a spring's unit vector), and its fastest normal
 //! mode has ω_max = √λ_max(K) (c/R) on the free points (fixed wall points do not move). A
 //! symplectic scheme of step Δτ resolves that mode while ω_max Δτ stays well below its
-//! stability limit (about 1.57 for Forest–Ruth, 2 for Verlet); [`MAX_OMEGA_DT`] keeps a margin.
+//! stability limit (1.573 for Forest–Ruth, 2 for Verlet, 1.086 for the inner steps of
+//! `respa-forest-ruth`; [`stability_limit`]); [`MAX_OMEGA_DT`] keeps a margin. ω_max is the
+//! springs' linear stiffness only: the contact's and the cubic term's are left out.
 //!
 //! λ_max is estimated by power iteration on K (matrix-free, a fixed start vector, so the result
 //! is the same on every run); the Rayleigh quotient approaches λ_max from below, and the
 //! Gershgorin bound max_rows Σ_j |K_ij| bounds it from above.
+//!
+//! [`stability_limit`] is a scheme's limit on ω Δτ, from its own sequence of drifts and kicks on
+//! a harmonic oscillator; [`check_time_step`] compares ω_max Δτ of a model with it, as `impact`
+//! and `sweep` do before they run.
 
-use crate::model::lattice::Body;
+use crate::model::integrator::{Op, Scheme};
+use crate::model::lattice::{Body, Lattice, LatticeError};
+use crate::model::params::{IntegratorKind, ModelParams};
 
 /// Largest ω_max Δτ a scan accepts before it halves Δτ (the brief of issue 11: resolve the
 /// stiffest body's fastest mode with a margin below the integrators' stability limits).
@@ -120,4 +128,136 @@ pub fn halved_time_step(base: f64, omega: f64, max_omega_dt: f64) -> f64 {
         dt /= 2.0;
     }
     dt
+}
+
+/// ω_max of the stiffer body of `params`, largest over the lattices of `seeds` (c/R).
+pub fn stiffest_mode(
+    params: &ModelParams,
+    seeds: impl IntoIterator<Item = u64>,
+) -> Result<OmegaMax, LatticeError> {
+    let mut best = OmegaMax {
+        estimate: 0.0,
+        bound: 0.0,
+    };
+    for seed in seeds {
+        let lattice = Lattice::build(params, seed)?;
+        let (kd, kw) = params.spring_constants(
+            lattice.disk.mean_rest_length(),
+            lattice.wall.mean_rest_length(),
+        );
+        for w in [omega_max(&lattice.disk, kd), omega_max(&lattice.wall, kw)] {
+            best.estimate = best.estimate.max(w.estimate);
+            best.bound = best.bound.max(w.bound);
+        }
+    }
+    Ok(best)
+}
+
+/// Step of the scan for the first unstable ω Δτ in [`stability_limit`]; the limit is then
+/// bisected to far below it.
+const LIMIT_SCAN_STEP: f64 = 1e-3;
+/// Bisections of that step: 2⁻³⁰ of it, far below any margin that matters.
+const LIMIT_BISECTIONS: usize = 30;
+
+/// The trace of one step's matrix on the oscillator x'' = −ω² x, state (x, v/ω), at h = ω Δτ.
+/// Under `respa-forest-ruth` the disk's modes move only in the inner velocity-Verlet steps of
+/// d Δτ, M of them for each drift d (the outer kicks carry the wall's springs).
+fn step_trace(scheme: &Scheme, h: f64) -> f64 {
+    let mut m = [[1.0, 0.0], [0.0, 1.0]];
+    let mut apply = |op: Op| {
+        let [[a, b], [c, d]] = m;
+        m = match op {
+            Op::Drift(k) => [[a + k * h * c, b + k * h * d], [c, d]],
+            Op::Kick(k) => [[a, b], [c - k * h * a, d - k * h * b]],
+        };
+    };
+    for &op in &scheme.ops {
+        match (scheme.kind, op) {
+            (IntegratorKind::RespaForestRuth, Op::Kick(_)) => {}
+            (IntegratorKind::RespaForestRuth, Op::Drift(d)) => {
+                for _ in 0..scheme.substeps {
+                    apply(Op::Kick(d / 2.0));
+                    apply(Op::Drift(d));
+                    apply(Op::Kick(d / 2.0));
+                }
+            }
+            (_, op) => apply(op),
+        }
+    }
+    m[0][0] + m[1][1]
+}
+
+/// The largest ω Δτ at which `scheme` is stable on a harmonic oscillator of frequency ω: below
+/// it, the step's matrix (determinant 1) has |trace| < 2 and the motion stays bounded; past it,
+/// it grows by a factor each step. Δτ is the model's `time_step` (the disk's step), so under
+/// `respa-forest-ruth` the limit is that of the disk's inner velocity-Verlet steps of θ Δτ,
+/// (1 − 2θ) Δτ and θ Δτ, M of each, in sequence: 1.086 (the wall's outer step M Δτ is kept
+/// below the disk's by [`ModelParams::validate`]). Forest–Ruth's is 1.573 and Verlet's 2.
+///
+/// ```
+/// use restitution::model::integrator::Scheme;
+/// use restitution::model::params::IntegratorKind;
+/// use restitution::model::stability::stability_limit;
+/// assert!((stability_limit(&Scheme::new(IntegratorKind::Verlet)) - 2.0).abs() < 1e-6);
+/// assert!((stability_limit(&Scheme::new(IntegratorKind::ForestRuth)) - 1.573).abs() < 1e-3);
+/// assert!((stability_limit(&Scheme::new(IntegratorKind::RespaForestRuth)) - 1.086).abs() < 1e-3);
+/// ```
+pub fn stability_limit(scheme: &Scheme) -> f64 {
+    let stable = |h: f64| step_trace(scheme, h).abs() < 2.0;
+    let mut lo = 0.0;
+    while stable(lo + LIMIT_SCAN_STEP) {
+        lo += LIMIT_SCAN_STEP;
+    }
+    let mut hi = lo + LIMIT_SCAN_STEP;
+    for _ in 0..LIMIT_BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        if stable(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// A model's time step against its stiffest mode, as a scan cell's Δτ is chosen.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct TimeStepCheck {
+    /// Δτ (R/c), the model's `time_step`.
+    pub time_step: f64,
+    /// ω_max of the stiffer body ([`stiffest_mode`]).
+    pub omega_max: OmegaMax,
+    /// ω_max Δτ with the estimate.
+    pub omega_dt: f64,
+    /// The scheme's limit on ω Δτ ([`stability_limit`]).
+    pub limit: f64,
+    /// A Δτ that would do: the largest (paper's Δτ) / 2^k with ω_max Δτ ≤ [`MAX_OMEGA_DT`], as a
+    /// scan would choose.
+    pub suggested: f64,
+}
+
+impl TimeStepCheck {
+    /// Whether ω_max Δτ lies within the scheme's stable range.
+    pub fn stable(&self) -> bool {
+        self.omega_dt < self.limit
+    }
+}
+
+/// ω_max Δτ of `params` on the lattices of `seeds`, against the limit of its scheme.
+pub fn check_time_step(
+    params: &ModelParams,
+    seeds: impl IntoIterator<Item = u64>,
+) -> Result<TimeStepCheck, LatticeError> {
+    let omega = stiffest_mode(params, seeds)?;
+    Ok(TimeStepCheck {
+        time_step: params.time_step,
+        omega_max: omega,
+        omega_dt: omega.estimate * params.time_step,
+        limit: stability_limit(&Scheme::for_params(params)),
+        suggested: halved_time_step(
+            ModelParams::default().time_step,
+            omega.estimate,
+            MAX_OMEGA_DT,
+        ),
+    })
 }
