@@ -335,6 +335,11 @@ fn a_sweep_resumes_from_its_own_directory() {
         &["impact", "--psi", "0", "--config", mixed.to_str().unwrap()],
         "`roughness` lies outside the [params] table",
     );
+
+    // summarize prints the standard errors and the grip share the README promises.
+    let out = restitution(&["summarize", &shown]);
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(table.contains(" SE ") && table.contains("grip"), "{table}");
 }
 
 fn run_toml_text(dir: &std::path::Path) -> Vec<u8> {

@@ -343,41 +343,58 @@ pub fn summary_text(summary: &EnsembleSummary) -> String {
     );
     let _ = writeln!(
         s,
-        "{:>6} {:>4} {:>4} {:>4}  {:>16}  {:>16}  {:>17}  {:>13}  {:>8}",
+        "{:>6} {:>4} {:>4} {:>4}  {:>6} {:>6} {:>6}  {:>6} {:>6} {:>6}  {:>17}  {:>13}  {:>7}  {:>5}",
         "Ψ1",
         "ok",
         "fail",
         "miss",
-        "e (mean ± sd)",
-        "μ (mean ± sd)",
-        "ω (c/R)",
-        "τc (R/c)",
-        "slide R"
+        "e",
+        "sd",
+        "SE",
+        "μ",
+        "sd",
+        "SE",
+        "ω (c/R) ± sd",
+        "τc (R/c) ± sd",
+        "slide R",
+        "grip"
     );
+    // A value or `-` where it is undefined (the mean below n = 1, sd and SE below n = 2).
+    let cell = |v: Option<f64>, w: usize, p: usize| match v {
+        Some(v) => format!("{v:>w$.p$}"),
+        None => format!("{:>w$}", "-"),
+    };
     let pm = |st: &Stat, w: usize, p: usize| match (st.checked_mean(), st.checked_sd()) {
         (None, _) => format!("{:>w$}", "-"),
         (Some(mean), Some(sd)) => format!("{:>w$}", format!("{mean:.p$} ± {sd:.p$}")),
         (Some(mean), None) => format!("{:>w$}", format!("{mean:.p$}")),
     };
+    let three = |st: &Stat| {
+        [st.checked_mean(), st.checked_sd(), st.checked_sem()]
+            .map(|v| cell(v, 6, 3))
+            .join(" ")
+    };
     for r in &summary.rows {
         let _ = writeln!(
             s,
-            "{:>6} {:>4} {:>4} {:>4}  {}  {}  {}  {}  {:>8}",
+            "{:>6} {:>4} {:>4} {:>4}  {}  {}  {}  {}  {}  {}",
             r.psi1,
             r.n_ok,
             r.n_failed,
             r.n_missing,
-            pm(&r.e, 16, 3),
-            pm(&r.mu, 16, 3),
+            three(&r.e),
+            three(&r.mu),
             pm(&r.omega, 17, 4),
             pm(&r.tau_c, 13, 1),
-            if r.slide_length.n > 0 {
-                format!("{:.2}", r.slide_length.mean)
-            } else {
-                "-".into()
-            },
+            cell(r.slide_length.checked_mean(), 7, 2),
+            cell(r.grip_shares().map(|g| g.0), 5, 2),
         );
     }
+    let _ = writeln!(
+        s,
+        "(mean, sample sd and standard error sd/√n of e and μ over the finished impacts; grip: the \
+         share of oblique impacts with slip ratio below {GRIP_RATIO})"
+    );
     let failed: Vec<(f64, &FailedImpact)> = summary
         .rows
         .iter()
