@@ -59,7 +59,7 @@ impl ExtraRun {
         crate::ensemble::spec::SweepRequest {
             psi: self.psi.map(str::to_string),
             preset: Some(self.preset.to_string()),
-            seed: SEED_BASE,
+            seed: Some(SEED_BASE),
             set: self.set.iter().map(|s| s.to_string()).collect(),
             ..Default::default()
         }
@@ -219,7 +219,7 @@ fn variant_dir(name: &str) -> PathBuf {
 fn sweep_preset(name: &str, dir: &Path, opts: &ReproduceOptions) -> Result<(), ReproduceError> {
     let request = crate::ensemble::spec::SweepRequest {
         preset: Some(name.to_string()),
-        seed: SEED_BASE,
+        seed: Some(SEED_BASE),
         ..Default::default()
     };
     sweep_request(&request, dir, opts)
