@@ -4,6 +4,7 @@
 
 use restitution::claims::evidence::{alpha_rows, sweep_of};
 use restitution::claims::ledger::Verdict;
+use restitution::claims::mechanism::eq5_derived;
 use restitution::claims::mechanism::{judge_c17, ledger_claim, sign_finding, C17Rule, SignFinding};
 use restitution::ensemble::records::{ImpactRecord, Observables};
 use restitution::ensemble::spec::RunSpec;
@@ -11,7 +12,6 @@ use restitution::ensemble::summary::summarize_records;
 use restitution::model::params::ModelParams;
 use restitution::model::tilt::{height_at, surface_tilt};
 use restitution::stats::ols_slope as fit_slope;
-use restitution::claims::mechanism::eq5_derived;
 
 /// Slopes of exact lines agree to a few ulps.
 const SLOPE_TOLERANCE: f64 = 1e-12;
@@ -123,7 +123,13 @@ fn c17_follows_the_ledgers_numbers() {
     let recs = records(&s, |_, _| None);
     let old = summarize_records(&s, &recs);
     let rows = alpha_rows(&old.rows, rule.nu_lattice, rule.sign_se);
-    let r = judge_c17(&sweep_of(&s, &recs).unwrap(), &rows, &ledger_claim().unwrap(), &rule).unwrap();
+    let r = judge_c17(
+        &sweep_of(&s, &recs).unwrap(),
+        &rows,
+        &ledger_claim().unwrap(),
+        &rule,
+    )
+    .unwrap();
     assert_eq!(r.verdict, Verdict::Inconclusive);
     assert!(r.reason.contains("no α columns"), "{}", r.reason);
 }

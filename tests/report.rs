@@ -1,4 +1,4 @@
-//! The claims report judges by the ledger's rules: every claim C1–C17 has an entry and exactly
+//! The claims report judges by the ledger's rules: every claim C1–C21 has an entry and exactly
 //! one judge, every judge a ledger entry; missing evidence is inconclusive; synthetic sweeps get
 //! the verdicts the rules imply; the rules' numbers come from the ledger (change one, the verdict
 //! follows; drop one, the judge says which); and `REPRODUCTION.md` and `VALIDATION.md` rule alike
@@ -52,12 +52,16 @@ fn paper_like() -> Vec<AngleStats> {
 }
 
 #[test]
-fn the_ledger_lists_c1_to_c17_each_with_a_rule() {
+fn the_ledger_lists_c1_to_c21_each_with_a_rule() {
     let c = claims();
     let ids: Vec<String> = c.iter().map(|c| c.id.clone()).collect();
-    let expected: Vec<String> = (1..=17).map(|k| format!("C{k}")).collect();
+    let expected: Vec<String> = (1..=21).map(|k| format!("C{k}")).collect();
     assert_eq!(ids, expected);
     for r in judge(&ClaimInputs::default()).unwrap() {
+        // C20 is a property of eq. (11) itself: it needs no run (e = 1 without one).
+        if r.id == "C20" {
+            continue;
+        }
         assert_eq!(
             r.verdict,
             Verdict::Inconclusive,
@@ -70,13 +74,20 @@ fn the_ledger_lists_c1_to_c17_each_with_a_rule() {
 
 #[test]
 fn a_paper_like_sweep_reproduces_the_shape_claims() {
+    // e(0) at the paper's e_α, with the spread of the main run's normal impacts.
+    let mut rows = paper_like();
+    (rows[0].e_mean, rows[0].e_sd) = (0.95, 0.02);
     let inputs = ClaimInputs {
-        main: Some(paired(paper_like())),
+        main: Some(paired(rows)),
         speed: 0.1,
         ..ClaimInputs::default()
     };
     let v = judge(&inputs).unwrap();
-    let verdict = |id: &str| v.iter().find(|r| r.id == id).unwrap().verdict;
+    let verdict = |id: &str| {
+        let r = v.iter().find(|r| r.id == id).unwrap();
+        eprintln!("{id}: {} | {}", r.ours, r.reason);
+        r.verdict
+    };
     assert_eq!(verdict("C3"), Verdict::Reproduced);
     assert_eq!(verdict("C4"), Verdict::Reproduced);
     assert_eq!(verdict("C5"), Verdict::Reproduced);
@@ -171,7 +182,7 @@ fn a_peak_is_placed_by_the_pairing_of_the_disks() {
         scrambled.reason
     );
     assert!(
-        scrambled.ours.contains("P(peak in [5, 7])"),
+        scrambled.ours.contains("P(argmax in [5, 7])"),
         "{}",
         scrambled.ours
     );
@@ -181,8 +192,9 @@ fn a_peak_is_placed_by_the_pairing_of_the_disks() {
 }
 
 /// With v_n fixed, the disks slide off the 8R wall once v_t is large: a sweep whose finished
-/// angles stop short of the paper's range cannot decide C9, and the verdict says why, with the
-/// failures counted; a mean e significantly above 1 at a tested angle still refutes it.
+/// angles stop short of the paper's range cannot decide C9, and the verdict says why (no number
+/// of disks decides it there); a few survivors bouncing high at the sliding angles are a selected
+/// sample and do not refute it; a mean e significantly above 1 at a tested angle does.
 #[test]
 fn a_fixed_normal_sweep_that_slides_off_is_untestable_not_reproduced() {
     let sliding: Vec<AngleStats> = (0..=20)
@@ -197,7 +209,7 @@ fn a_fixed_normal_sweep_that_slides_off_is_untestable_not_reproduced() {
         .collect();
     let c9 = |rows: Vec<AngleStats>| {
         let x = ClaimInputs {
-            fixed_vn: Some(paired(rows)),
+            fixed_vn_slow: Some(paired(rows)),
             ..ClaimInputs::default()
         };
         judge(&x)
@@ -208,13 +220,12 @@ fn a_fixed_normal_sweep_that_slides_off_is_untestable_not_reproduced() {
     };
     let r = c9(sliding.clone());
     assert_eq!(r.verdict, Verdict::Inconclusive, "{}", r.reason);
+    assert!(r.reason.contains("reaches Ψ1 = 10: false"), "{}", r.reason);
+    let d = r.disks_to_decide.as_ref().unwrap();
     assert!(
-        r.reason.contains("untestable") && r.reason.contains("1100 impacts failed"),
-        "{}",
-        r.reason
+        d.disks.is_none() && d.note.contains("stops at Ψ1 = 4.5"),
+        "{d:?}"
     );
-    // A few survivors at the sliding angles (those that left the wall soonest) bouncing high
-    // are a selected sample: they do not refute the claim.
     let survivors: Vec<AngleStats> = sliding
         .iter()
         .map(|&r| {
@@ -225,13 +236,7 @@ fn a_fixed_normal_sweep_that_slides_off_is_untestable_not_reproduced() {
             r
         })
         .collect();
-    let r = c9(survivors);
-    assert_eq!(r.verdict, Verdict::Inconclusive, "{}", r.reason);
-    assert!(
-        r.reason.contains("1078 impacts failed") && r.reason.contains("survivors"),
-        "{}",
-        r.reason
-    );
+    assert_eq!(c9(survivors).verdict, Verdict::Inconclusive);
     let above: Vec<AngleStats> = sliding
         .into_iter()
         .map(|mut r| {
@@ -310,8 +315,9 @@ fn every_ledger_claim_has_exactly_one_judge_and_every_judge_a_claim() {
     assert_eq!(unique, ledger_set, "judges and ledger ids differ");
     // A ledger claim without a judge is an error, not a silent inconclusive.
     let extra = format!(
-        "{CLAIMS_TOML}\n[[claim]]\nid = \"C99\"\nstatement = \"s\"\npaper_value = 1.0\n\
-         location = \"l\"\ncommand = \"c\"\nrule = \"r\"\nreason = \"r\"\n"
+        "{CLAIMS_TOML}\n[[claim]]\nid = \"C99\"\nkind = \"ours\"\nquote = \"q\"\nstatement = \"s\"\n\
+         paper_value = 1.0\nlocation = \"l\"\ncommand = \"c\"\nrule = \"r\"\nreason = \"r\"\n\
+         family = \"f\"\n"
     );
     let err = judge_with(&parse(&extra).unwrap(), &ClaimInputs::default()).unwrap_err();
     assert!(
@@ -350,11 +356,11 @@ fn a_tolerance_changed_in_the_ledger_changes_the_verdict() {
         verdict_of(&judge(&inputs).unwrap(), "C16"),
         Verdict::NotReproduced
     );
-    let wider = ledger_with("C16", "tolerance = 0.05", "tolerance = 0.15");
+    let wider = ledger_with("C16", "margin = 0.05", "margin = 0.15");
     let judged = judge_with(&wider, &inputs).unwrap();
     let c16 = judged.iter().find(|r| r.id == "C16").unwrap();
     assert_eq!(c16.verdict, Verdict::Reproduced, "{}", c16.reason);
-    assert!(c16.reason.contains("tolerance 0.150"), "{}", c16.reason);
+    assert!(c16.reason.contains("0.95 ± 0.15"), "{}", c16.reason);
     // The same for a window: C4's peak at 6 leaves a window moved to [7, 9].
     let moved = ledger_with("C4", "window = [5.0, 7.0]", "window = [7.5, 9.0]");
     assert_eq!(
@@ -383,18 +389,18 @@ fn a_tolerance_changed_in_the_ledger_changes_the_verdict() {
 
 #[test]
 fn a_missing_or_ill_typed_number_is_an_error_naming_claim_and_field() {
-    let dropped = ledger_with("C16", "tolerance = 0.05\n", "");
+    let dropped = ledger_with("C16", "margin = 0.05\n", "");
     let err = judge_with(&dropped, &ClaimInputs::default()).unwrap_err();
     let text = err.to_string();
     assert!(
         matches!(err, LedgerError::Numbers { ref id, .. } if id == "C16"),
         "{text}"
     );
-    assert!(text.contains("tolerance"), "{text}");
+    assert!(text.contains("margin"), "{text}");
     let typo = ledger_with("C4", "window = [5.0, 7.0]", "window = \"5 to 7\"");
     let err = judge_with(&typo, &ClaimInputs::default()).unwrap_err();
     assert!(err.to_string().contains("C4"), "{err}");
-    let unknown = ledger_with("C12", "ratio_max = 0.1", "ratio_maximum = 0.1");
+    let unknown = ledger_with("C12", "ratio_max = 0.1\n", "ratio_maximum = 0.1\n");
     assert!(judge_with(&unknown, &ClaimInputs::default()).is_err());
 }
 
@@ -535,13 +541,17 @@ fn the_variant_claims_follow_their_rules() {
         x
     };
     let hard_wall = |x: &mut ClaimInputs, v| x.hard_wall = Some(v);
-    let fixed_vn = |x: &mut ClaimInputs, v| x.fixed_vn = Some(v);
+    let fixed_vn = |x: &mut ClaimInputs, v| x.fixed_vn_slow = Some(v);
     let slow = |x: &mut ClaimInputs, v| x.slow = Some(v);
     let smooth = |x: &mut ClaimInputs, v| x.smooth = Some(v);
 
+    let c8 = judged(with(hard_wall, hard), "C8");
     assert_eq!(
-        judged(with(hard_wall, hard), "C8").verdict,
-        Verdict::Reproduced
+        c8.verdict,
+        Verdict::Reproduced,
+        "{} | {}",
+        c8.ours,
+        c8.reason
     );
     assert_eq!(
         judged(with(hard_wall, climbing.clone()), "C8").verdict,

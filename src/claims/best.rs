@@ -451,7 +451,11 @@ pub fn markdown(b: &BestColumn) -> String {
                 o.selection_distance,
                 o.confirmation_disks,
                 o.confirmation_seeds,
-                if o.confirmation_complete { "" } else { ", partial" },
+                if o.confirmation_complete {
+                    ""
+                } else {
+                    ", partial"
+                },
                 o.confirmation_distance,
                 o.confirmation_distance - o.selection_distance
             );

@@ -88,8 +88,7 @@ pub fn against_level(
             .filter(|(_, m, se)| m - bounds.c_hi * se > x)
             .map(|a| a.0)
             .collect(),
-        all_below: !with_se.is_empty()
-            && with_se.iter().all(|(_, m, se)| m + bounds.c_lo * se < x),
+        all_below: !with_se.is_empty() && with_se.iter().all(|(_, m, se)| m + bounds.c_lo * se < x),
         bounds,
     })
 }
@@ -105,9 +104,21 @@ pub fn per_angle(
     disks: usize,
     stat: impl Fn(&[Curve], f64) -> Option<f64>,
 ) -> Option<Vec<(f64, Estimate)>> {
+    per_angle_groups(&[tables], angles, plan, disks, stat)
+}
+
+/// [`per_angle`] over groups of tables that do not share their disks, each group resampled on
+/// its own stream ([`crate::stats::paired::Bootstrap::replicate_groups`]).
+pub fn per_angle_groups(
+    groups: &[&[&DiskTable]],
+    angles: &[f64],
+    plan: &EvidencePlan,
+    disks: usize,
+    stat: impl Fn(&[Curve], f64) -> Option<f64>,
+) -> Option<Vec<(f64, Estimate)>> {
     let r = plan
         .bootstrap()
-        .replicate(tables, |cv| angles.iter().map(|&q| stat(cv, q)).collect())?;
+        .replicate_groups(groups, |cv| angles.iter().map(|&q| stat(cv, q)).collect())?;
     let m = angles.len().max(1) as f64;
     let wide = 1.0 - (1.0 - plan.level) / m;
     angles
@@ -167,7 +178,11 @@ mod tests {
         assert!(!a.all_below);
         assert!(a.bounds.c_hi > 1.0 && a.bounds.c_hi < 4.0, "{:?}", a.bounds);
         let t = table(&[(0.0, &lo), (1.0, &lo)]);
-        assert!(against_level(&t, &evidence_plan(), 0.05, 1.0).unwrap().all_below);
+        assert!(
+            against_level(&t, &evidence_plan(), 0.05, 1.0)
+                .unwrap()
+                .all_below
+        );
     }
 
     #[test]

@@ -379,26 +379,29 @@ fn judge_cell(dir: &Path, ids: &[String]) -> Result<(CellResult, Sweep), Sensiti
         .ok()
         .and_then(|t| serde_json::from_str::<crate::ensemble::scan::CellRecord>(&t).ok())
         .map(|r| r.wall_seconds_total);
-    Ok((CellResult {
-        name: dir
-            .file_name()
-            .map_or_else(|| dir.display().to_string(), |n| n.to_string_lossy().into()),
-        dir: dir.display().to_string(),
-        params: picked,
-        disks: spec.disks,
-        points: [spec.params.disk_points, spec.params.wall_points],
-        per_angle,
-        verdicts,
-        ours,
-        peaks,
-        half_grip,
-        independent,
-        distance,
-        wall_seconds,
-        core_seconds,
-        complete,
-        score,
-    }, sweep))
+    Ok((
+        CellResult {
+            name: dir
+                .file_name()
+                .map_or_else(|| dir.display().to_string(), |n| n.to_string_lossy().into()),
+            dir: dir.display().to_string(),
+            params: picked,
+            disks: spec.disks,
+            points: [spec.params.disk_points, spec.params.wall_points],
+            per_angle,
+            verdicts,
+            ours,
+            peaks,
+            half_grip,
+            independent,
+            distance,
+            wall_seconds,
+            core_seconds,
+            complete,
+            score,
+        },
+        sweep,
+    ))
 }
 
 fn reproduced(c: &CellResult, id: &str) -> bool {
@@ -451,9 +454,13 @@ pub fn analyse(scan_dir: &Path) -> Result<Sensitivity, SensitivityError> {
         .unzip();
     let verdict_of = |c: &CellResult| {
         c.verdicts.get("C3").and_then(|v| {
-            [Verdict::Reproduced, Verdict::NotReproduced, Verdict::Inconclusive]
-                .into_iter()
-                .find(|x| x.to_string() == *v)
+            [
+                Verdict::Reproduced,
+                Verdict::NotReproduced,
+                Verdict::Inconclusive,
+            ]
+            .into_iter()
+            .find(|x| x.to_string() == *v)
         })
     };
     let joint = crate::claims::family::c3_joint(

@@ -30,7 +30,9 @@ pub struct JointFamily {
 
 /// The joint bound over `cells` (name, sweep, C3 verdict), grouped by their seeds; groups of one
 /// cell are left out (their own bound is the family's).
-pub fn c3_joint(cells: &[(String, &Sweep, Option<Verdict>)]) -> Result<Vec<JointFamily>, LedgerError> {
+pub fn c3_joint(
+    cells: &[(String, &Sweep, Option<Verdict>)],
+) -> Result<Vec<JointFamily>, LedgerError> {
     let ledger = claims();
     let c3 = find(&ledger, "C3")?;
     let plan = c3.evidence()?;

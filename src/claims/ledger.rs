@@ -166,11 +166,7 @@ impl EvidencePlan {
     }
 
     /// A bootstrapped statistic as an [`Estimate`] at this plan's two levels.
-    pub fn estimate(
-        &self,
-        r: &crate::stats::paired::Replicates,
-        disks: usize,
-    ) -> Option<Estimate> {
+    pub fn estimate(&self, r: &crate::stats::paired::Replicates, disks: usize) -> Option<Estimate> {
         r.estimate_at(self.equivalence_level, self.level, disks)
     }
 

@@ -183,7 +183,10 @@ pub fn judge_c17(
                 .any(|r| (r.psi1 - q).abs() < 1e-9 && r.tilt().n >= rule.min_n)
     };
     let tilt = sweep.tilt.select_angles(keep);
-    let (mu, rear) = (sweep.mu.select_angles(keep), sweep.xc_xa.select_angles(keep));
+    let (mu, rear) = (
+        sweep.mu.select_angles(keep),
+        sweep.xc_xa.select_angles(keep),
+    );
     let fewest = tilt.means().0.iter().map(|a| a.n).min().unwrap_or(0);
     if tilt.angles().is_empty() {
         return Ok(result(
@@ -210,7 +213,8 @@ pub fn judge_c17(
             "eq. (5) is undefined at the measured μ and x_c − x_a".into(),
         ));
     };
-    let (Some(ratio), Some(mean_tilt)) = (plan.estimate(&r[0], fewest), plan.estimate(&r[1], fewest))
+    let (Some(ratio), Some(mean_tilt)) =
+        (plan.estimate(&r[0], fewest), plan.estimate(&r[1], fewest))
     else {
         return Ok(result(
             claim,

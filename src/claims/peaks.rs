@@ -206,9 +206,11 @@ pub fn judged_peak(
     ))
 }
 
-/// The shape of a peak in `window` on a curve of means: the mean before the window
-/// (Ψ1 < w0), inside it and after it (Ψ1 > w1). `None` where a part has no angle.
+/// The shape of a peak in `window` on a curve of means: the mean on the window's flank before it
+/// (w0 − w ≤ Ψ1 < w0, w = w1 − w0 the window's width), inside it and on its flank after it
+/// (w1 < Ψ1 ≤ w1 + w). `None` where a part has no angle.
 fn thirds(c: &Curve, [w0, w1]: [f64; 2]) -> Option<(f64, f64, f64)> {
+    let w = w1 - w0;
     let mean = |keep: &dyn Fn(f64) -> bool| -> Option<f64> {
         let v: Vec<f64> = c
             .points()
@@ -219,9 +221,9 @@ fn thirds(c: &Curve, [w0, w1]: [f64; 2]) -> Option<(f64, f64, f64)> {
         (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
     };
     Some((
-        mean(&|q| q < w0 - SAME_ANGLE)?,
+        mean(&|q| q < w0 - SAME_ANGLE && q >= w0 - w - SAME_ANGLE)?,
         mean(&|q| q >= w0 - SAME_ANGLE && q <= w1 + SAME_ANGLE)?,
-        mean(&|q| q > w1 + SAME_ANGLE)?,
+        mean(&|q| q > w1 + SAME_ANGLE && q <= w1 + w + SAME_ANGLE)?,
     ))
 }
 
@@ -276,9 +278,7 @@ fn peak_in_window(c: &Claim, x: &ClaimInputs, of: PeakOf) -> Result<ClaimResult,
     }
     let [w0, w1] = p.window;
     let Some(sh) = shape(of.table(&sweep), &plan, p.window, p.fall_fraction, pk.disks) else {
-        return Ok(c.missing(&format!(
-            "angles before, inside and after [{w0}, {w1}]"
-        )));
+        return Ok(c.missing(&format!("angles before, inside and after [{w0}, {w1}]")));
     };
     let up = Region::Between {
         lo: f64::MIN_POSITIVE,
@@ -458,11 +458,7 @@ pub fn slow_peak_moves(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledger
         ))
     } else {
         plan.estimate(&r[0], disks).and_then(|e| {
-            e.disks_to_decide(
-                &Region::at_least(need),
-                plan.equivalence_level,
-                plan.level,
-            )
+            e.disks_to_decide(&Region::at_least(need), plan.equivalence_level, plan.level)
         })
     };
     Ok(c.judged(

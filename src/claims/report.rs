@@ -151,7 +151,10 @@ pub fn changes_markdown(previous: &Previous, changes: &[Change], version: &str) 
         previous.version
     );
     if changes.is_empty() {
-        s.push_str(&format!("None: {version} rules as {} did.\n\n", previous.version));
+        s.push_str(&format!(
+            "None: {version} rules as {} did.\n\n",
+            previous.version
+        ));
         return s;
     }
     s.push_str(&format!(
@@ -164,7 +167,8 @@ pub fn changes_markdown(previous: &Previous, changes: &[Change], version: &str) 
         s.push_str(&format!(
             "| {} | {} | {} | {} |\n",
             c.id,
-            c.before.map_or("(new claim)".to_string(), |v| v.to_string()),
+            c.before
+                .map_or("(new claim)".to_string(), |v| v.to_string()),
             c.after,
             c.why.replace('|', "\\|")
         ));
@@ -233,7 +237,8 @@ pub fn deciding_markdown(results: &[ClaimResult]) -> String {
         s.push_str(&format!(
             "| {} | {} | {} |\n",
             r.id,
-            d.disks.map_or("none decides it".to_string(), |n| n.to_string()),
+            d.disks
+                .map_or("none decides it".to_string(), |n| n.to_string()),
             d.note.replace('|', "\\|")
         ));
     }

@@ -378,7 +378,10 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         .map(|(spec, s)| (spec.params.speed, s.clone()))
         .collect();
     if opts.full {
-        if let (Some(s), Ok(spec)) = (variant_rows.get("slow"), RunSpec::load(&variant_dir("slow"))) {
+        if let (Some(s), Ok(spec)) = (
+            variant_rows.get("slow"),
+            RunSpec::load(&variant_dir("slow")),
+        ) {
             speeds.push((spec.params.speed, s.clone()));
         }
         if let (Some(s), Some(spec)) = (main_sweep.as_ref(), main_spec.as_ref()) {

@@ -171,7 +171,8 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
          (`REPRODUCTION.md`, the best-matching cell) or survive the family-wise bound below.\n"
     );
     for j in &r.joint {
-        let _ = writeln!(
+        let _ =
+            writeln!(
             s,
             "**C3 family-wise over the table.** The {} cells that run the same seeds are {} tests \
              of e > 1 (cells × angles); their joint bootstrap-t bound is {:.2} SE. Of the cells \

@@ -248,7 +248,11 @@ pub fn energy_conservation(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Le
             format!(
                 "{r}{}: {e:.1e}, {}",
                 if *r == default { " (default)" } else { "" },
-                if within(*e) { "reproduced" } else { "inconclusive" }
+                if within(*e) {
+                    "reproduced"
+                } else {
+                    "inconclusive"
+                }
             )
         })
         .collect();

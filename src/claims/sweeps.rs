@@ -35,14 +35,6 @@ pub(crate) fn slope_of(c: &Curve, up_to: f64) -> Option<f64> {
     line_fit(&pts).map(|f| f.slope)
 }
 
-/// The angle of a curve's largest mean.
-pub(crate) fn argmax(c: &Curve) -> Option<f64> {
-    c.points()
-        .into_iter()
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|p| p.0)
-}
-
 /// A sweep on its angles with at least `min_impacts` finished impacts.
 pub(crate) fn ok_sweep(s: Option<&Sweep>, min_impacts: usize) -> Option<Sweep> {
     s.map(|s| s.with_min_impacts(min_impacts))
@@ -82,9 +74,8 @@ struct RisesNumbers {
 }
 
 /// C3: some angle's mean e exceeds 1 at the family-wise level `family_alpha` over the angles
-/// ([`crate::claims::bounds::FamilyBounds`]) and e rises up to its largest mean (the 90% interval
-/// of the least-squares slope over [0, argmax], the argmax found again in each resample, lies
-/// above 0). Not reproduced needs evidence against the claim: e below 1 at every angle by the
+/// ([`crate::claims::bounds::FamilyBounds`]) and e rises with Ψ1 (the 90% interval of the
+/// least-squares slope of the angle means over the whole measured range lies above 0). Not reproduced needs evidence against the claim: e below 1 at every angle by the
 /// upper simultaneous bound, or the slope's 95% interval below 0.
 pub fn e_rises_past_one(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: RisesNumbers = c.numbers()?;
@@ -111,14 +102,16 @@ pub fn e_rises_past_one(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledge
     ) else {
         return Ok(c.missing("the main sweep"));
     };
+    // The slope over the whole measured range: a window chosen on the data (up to the largest
+    // mean) would favour a rise on a flat curve (tests/error_rate.rs).
     let slope = plan
         .bootstrap()
-        .replicate_one(&[&sweep.e], |cv| slope_of(&cv[0], argmax(&cv[0])?));
+        .replicate_one(&[&sweep.e], |cv| slope_of(&cv[0], f64::INFINITY));
     let slope_est = slope.as_ref().and_then(|r| plan.estimate(r, fewest));
     let failed = slope.as_ref().map_or(1.0, |r| r.failed_share());
     let (Some(slope_est), true) = (slope_est, failed <= plan.max_failed_share) else {
         return Ok(c.judged(
-            "slope over [0, argmax] undefined".into(),
+            "slope over the range undefined".into(),
             Verdict::Inconclusive,
             format!(
                 "the slope is undefined in {:.1}% of the resamples (at most {:.1}% allowed)",
@@ -134,7 +127,7 @@ pub fn e_rises_past_one(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledge
     let rise = slope_est.against(&up);
     let top_se = top.sem().unwrap_or(f64::NAN);
     let ours = format!(
-        "max e = {:.3} ± {:.3} at Ψ1 = {}; slope on [0, argmax] = {} (whole-disk bootstrap)",
+        "max e = {:.3} ± {:.3} at Ψ1 = {}; slope over the range = {} (whole-disk bootstrap)",
         top.mean,
         top_se,
         top.psi1,
@@ -336,22 +329,24 @@ pub fn asperity_friction(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledg
         return Ok(too_few(c, fewest, &plan));
     }
     let speed = x.speed;
-    let r = plan.bootstrap().replicate_one(&[&sweep.mu, &sweep.e], |cv| {
-        let e = &cv[1];
-        rms_relative(&cv[0], p.min_angles, |q| {
-            (q > 0.0).then(|| {
-                e.at(q).map(|ev| {
-                    theory::asperity_friction(
-                        q,
-                        ev,
-                        theory::ETA0_RHO_R_PAPER,
-                        theory::BETA_PAPER,
-                        speed,
-                    )
-                })
-            })?
-        })
-    });
+    let r = plan
+        .bootstrap()
+        .replicate_one(&[&sweep.mu, &sweep.e], |cv| {
+            let e = &cv[1];
+            rms_relative(&cv[0], p.min_angles, |q| {
+                (q > 0.0).then(|| {
+                    e.at(q).map(|ev| {
+                        theory::asperity_friction(
+                            q,
+                            ev,
+                            theory::ETA0_RHO_R_PAPER,
+                            theory::BETA_PAPER,
+                            speed,
+                        )
+                    })
+                })?
+            })
+        });
     let Some(est) = r.as_ref().and_then(|r| plan.estimate(r, fewest)) else {
         return Ok(c.missing("resamples of the main sweep"));
     };

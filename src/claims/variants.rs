@@ -10,7 +10,7 @@
 //! angle inside a region takes the intersection, one that refutes on some angle outside it uses
 //! a family-wise bound ([`crate::claims::bounds`]).
 
-use crate::claims::bounds::{against_level, per_angle, rms_relative};
+use crate::claims::bounds::{against_level, per_angle, per_angle_groups, rms_relative};
 use crate::claims::evidence::{AngleStats, ClaimInputs, Sweep};
 use crate::claims::ledger::{Claim, ClaimResult, EvidencePlan, LedgerError, Verdict};
 use crate::claims::sweeps::{ok_sweep, outcome_word, too_few};
@@ -95,10 +95,7 @@ pub fn hard_wall_jump(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerE
         }),
         against_level(&sweep.e, &plan, p.family_alpha, 1.0),
     ) else {
-        return Ok(c.missing(&format!(
-            "the hard-wall sweep at Ψ1 ≤ {}",
-            p.level_psi_max
-        )));
+        return Ok(c.missing(&format!("the hard-wall sweep at Ψ1 ≤ {}", p.level_psi_max)));
     };
     let band = Region::around(0.0, p.flat_margin);
     let (flat, decide) = every(&diffs, &band, &plan);
@@ -110,10 +107,7 @@ pub fn hard_wall_jump(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerE
         None if jump.all_below => Outcome::Fails,
         None => Outcome::Open,
     };
-    let widest = diffs
-        .iter()
-        .map(|(_, e)| e.value.abs())
-        .fold(0.0, f64::max);
+    let widest = diffs.iter().map(|(_, e)| e.value.abs()).fold(0.0, f64::max);
     Ok(c.judged(
         format!(
             "e ≈ {level:.3} for Ψ1 ≤ {}; the largest |difference| from it up to {} is {widest:.3}; first above 1 (family-wise) at {}",
@@ -225,7 +219,9 @@ pub fn fixed_normal_speed(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Led
                 ),
             }
         } else {
-            DisksToDecide::never("a tested angle's mean lies above 1: more disks would show it above")
+            DisksToDecide::never(
+                "a tested angle's mean lies above 1: more disks would show it above",
+            )
         }
     };
     Ok(c.judged(
@@ -283,20 +279,31 @@ pub fn small_system(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerErr
         return Ok(c.missing("the eq. (11) fits of the main and the small sweep"));
     };
     let boot = plan.bootstrap();
-    let diff = boot
-        .replicate_groups(&[&[&main.e], &[&small.e]], |cv| {
-            let d: Vec<f64> = cv[0]
-                .points()
-                .into_iter()
-                .filter_map(|(q, m)| Some((cv[1].at(q)? - m).abs()))
-                .collect();
-            (!d.is_empty()).then(|| vec![d.iter().sum::<f64>() / d.len() as f64])
+    let common: Vec<f64> = small
+        .rows
+        .iter()
+        .filter(|s| {
+            main.rows
+                .iter()
+                .any(|m| (m.psi1 - s.psi1).abs() < SAME_ANGLE)
         })
-        .and_then(|mut r| r.pop());
-    let Some(diff) = diff.as_ref().and_then(|r| plan.estimate(r, fewest)) else {
+        .map(|s| s.psi1)
+        .collect();
+    let Some(diffs) = per_angle_groups(
+        &[&[&main.e], &[&small.e]],
+        &common,
+        &plan,
+        fewest,
+        |cv, q| Some(cv[1].at(q)? - cv[0].at(q)?),
+    ) else {
         return Ok(c.missing("common angles of the main and small sweeps"));
     };
-    let e_region = Region::at_most(p.e_margin);
+    let e_region = Region::around(0.0, p.e_margin);
+    let (e_part, e_decide) = every(&diffs, &e_region, &plan);
+    let widest = diffs
+        .iter()
+        .max_by(|a, b| a.1.value.abs().total_cmp(&b.1.value.abs()))
+        .expect("a common angle");
     // (b): (small − main)/main with the delta-method SE of the ratio.
     let rel = |m: (f64, f64), s: (f64, f64)| {
         let se = ((s.1 / m.0).powi(2) + (s.0 * m.1 / (m.0 * m.0)).powi(2)).sqrt();
@@ -323,29 +330,33 @@ pub fn small_system(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerErr
     };
     let fit_region = Region::at_most(p.fit_margin_relative);
     let parts = [
-        (diff, e_region),
         (eta, par_region),
         (beta, par_region),
         (qm, fit_region),
         (qs, fit_region),
     ];
-    let outcomes: Vec<Outcome> = parts.iter().map(|(e, r)| e.against(r)).collect();
+    let mut outcomes: Vec<Outcome> = vec![e_part];
+    outcomes.extend(parts.iter().map(|(e, r)| e.against(r)));
     let decide = parts
         .iter()
         .filter_map(|(e, r)| e.disks_to_decide(r, plan.equivalence_level, plan.level))
+        .chain(e_decide)
         .reduce(DisksToDecide::max);
     let t = |e: &Estimate| plan.text(e, 3);
     Ok(c.judged(
         format!(
-            "mean |Δe| = {}; η0ρR {:.3} ± {:.3} small vs {:.3} ± {:.3} main, relative difference {}; β {:.3} ± {:.3} vs {:.3} ± {:.3}, {}; rms deviation of each refit from its μ / mean μ: main {}, small {}",
-            t(&diff),
+            "e_small − e_main over {} angles: mean {:.3}, largest {} at Ψ1 = {}; η0ρR {:.3} ± {:.3} small vs {:.3} ± {:.3} main, relative difference {}; β {:.3} ± {:.3} vs {:.3} ± {:.3}, {}; rms deviation of each refit from its μ / mean μ: main {}, small {}",
+            diffs.len(),
+            diffs.iter().map(|d| d.1.value).sum::<f64>() / diffs.len() as f64,
+            t(&widest.1),
+            widest.0,
             fs[0].0, fs[0].1, fm[0].0, fm[0].1, t(&eta),
             fs[1].0, fs[1].1, fm[1].0, fm[1].1, t(&beta),
             t(&qm), t(&qs)
         ),
         all_of(&outcomes).into(),
         format!(
-            "(a) mean |Δe| ≤ {}: {}; (b) η0ρR and β within ±{:.0}%: {}, {}; (c) each refit within {:.0}% rms of its μ: {}, {}",
+            "(a) e within ±{} at every common angle (90% intervals; a miss by Bonferroni): {}; (b) η0ρR and β within ±{:.0}%: {}, {}; (c) each refit within {:.0}% rms of its μ: {}, {}",
             p.e_margin,
             outcome_word(outcomes[0]),
             100.0 * p.parameter_margin_relative,
@@ -382,7 +393,13 @@ pub fn smooth_no_spin(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerE
     let common: Vec<f64> = smooth
         .rows
         .iter()
-        .filter(|s| s.psi1 > 0.0 && main.rows.iter().any(|m| (m.psi1 - s.psi1).abs() < SAME_ANGLE))
+        .filter(|s| {
+            s.psi1 > 0.0
+                && main
+                    .rows
+                    .iter()
+                    .any(|m| (m.psi1 - s.psi1).abs() < SAME_ANGLE)
+        })
         .map(|s| s.psi1)
         .collect();
     if common.is_empty() {

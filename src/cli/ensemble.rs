@@ -52,6 +52,10 @@ pub struct SweepArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Print the sweep these options describe and what it would do with --out (start, resume,
+    /// grow, or refuse another sweep there), and run nothing.
+    #[arg(long)]
+    pub dry_run: bool,
 }
 
 impl SweepArgs {
@@ -100,6 +104,15 @@ pub fn run_sweep(args: SweepArgs) -> Result<(), Failure> {
         .request()
         .spec_in(&args.out)
         .map_err(ensemble_failure)?;
+    if args.dry_run {
+        let plan = ensemble::run::plan_in(&args.out, &spec).map_err(ensemble_failure)?;
+        println!(
+            "{}: {plan}\n{}",
+            args.out.display(),
+            serde_json::to_string(&spec).expect("serialisable")
+        );
+        return Ok(());
+    }
     let seeds = spec.seed_base..spec.seed_base + spec.disks.min(OMEGA_SEEDS) as u64;
     super::check_time_step(&spec.params, seeds)?;
     let options = ensemble::run::SweepOptions {

@@ -141,6 +141,69 @@ fn grows(old: &RunSpec, spec: &RunSpec) -> bool {
         .same_identity(spec)
 }
 
+/// What a sweep of `spec` would do with `dir`, read without writing (`sweep --dry-run`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum DirPlan {
+    /// No run there yet: the sweep starts it.
+    New,
+    /// The same sweep: `done` of its `pairs` are recorded.
+    Same { done: usize, pairs: usize },
+    /// The same sweep with fewer disks: it grows from `from` disks per angle.
+    Grows { from: usize },
+}
+
+impl std::fmt::Display for DirPlan {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            DirPlan::New => f.write_str("a new run directory"),
+            DirPlan::Same { done, pairs } if done >= pairs => {
+                write!(f, "the same sweep, complete ({done} of {pairs} pairs)")
+            }
+            DirPlan::Same { done, pairs } => {
+                write!(
+                    f,
+                    "the same sweep, {done} of {pairs} pairs done (it resumes)"
+                )
+            }
+            DirPlan::Grows { from } => {
+                write!(f, "the same sweep with {from} disks per angle (it grows)")
+            }
+        }
+    }
+}
+
+/// [`DirPlan`] of `spec` against `dir`; another sweep there is [`EnsembleError::Mismatch`].
+pub fn plan_in(dir: &Path, spec: &RunSpec) -> Result<DirPlan, EnsembleError> {
+    if !dir.join(SPEC_JSON).exists() {
+        return Ok(DirPlan::New);
+    }
+    let old = RunSpec::load(dir)?;
+    if grows(&old, spec) {
+        return Ok(DirPlan::Grows { from: old.disks });
+    }
+    let diff = old.differences(spec);
+    if !diff.is_empty() {
+        return Err(EnsembleError::Mismatch {
+            differences: describe_differences(
+                &diff,
+                &format!("in {}", dir.join(SPEC_JSON).display()),
+                "on the command line",
+            ),
+            dir: dir.display().to_string(),
+        });
+    }
+    let share = spec.share();
+    let done = read_records(dir, spec)?
+        .records
+        .iter()
+        .filter(|r| share.contains(&r.pair))
+        .count();
+    Ok(DirPlan::Same {
+        done,
+        pairs: share.len(),
+    })
+}
+
 /// Grows the run in `dir` from `old.disks` to `spec.disks` disks per angle: disk k keeps seed
 /// `seed_base + k` at every angle, so every recorded impact stays what it is; only its pair
 /// number (`a · disks + k`) is renumbered for the new count. The records are rewritten in one

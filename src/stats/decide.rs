@@ -20,7 +20,7 @@
 //! clears the region's nearest edge.
 
 use serde::{Deserialize, Serialize};
-use statrs::distribution::{ContinuousCDF, Normal};
+use statrs::distribution::{ContinuousCDF, Normal, StudentsT};
 
 /// A set of values of a statistic that a claim asserts (its ends included).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -139,10 +139,12 @@ pub struct Estimate {
 }
 
 impl Estimate {
-    /// An estimate with normal-theory intervals value ± z·se at the two levels.
+    /// An estimate with the intervals value ± t·se at the two levels, t the two-sided quantile of
+    /// Student's t with `disks` − 1 degrees of freedom (the normal one for fewer than 2 disks):
+    /// the interval of a mean over `disks` disks whose spread is estimated from them.
     pub fn normal(value: f64, se: f64, narrow_level: f64, wide_level: f64, disks: usize) -> Self {
-        let z = |level: f64| two_sided_z(level);
-        let (a, b) = (z(narrow_level) * se, z(wide_level) * se);
+        let t = |level: f64| two_sided_t(level, disks);
+        let (a, b) = (t(narrow_level) * se, t(wide_level) * se);
         Estimate {
             value,
             narrow: (value - a, value + a),
@@ -210,6 +212,15 @@ impl Estimate {
 /// The z of a two-sided normal interval at `level`.
 pub fn two_sided_z(level: f64) -> f64 {
     Normal::standard().inverse_cdf(0.5 + level / 2.0)
+}
+
+/// The quantile of a two-sided Student-t interval at `level` for a mean over `disks` disks
+/// (`disks` − 1 degrees of freedom); the normal one for fewer than 2.
+pub fn two_sided_t(level: f64, disks: usize) -> f64 {
+    match StudentsT::new(0.0, 1.0, disks.saturating_sub(1) as f64) {
+        Ok(t) if disks >= 2 => t.inverse_cdf(0.5 + level / 2.0),
+        _ => two_sided_z(level),
+    }
 }
 
 /// Disks that would decide an open verdict, or why none can.

@@ -377,18 +377,16 @@ impl Replicates {
         .interval()
     }
 
-    /// The statistic as an [`Estimate`] with percentile intervals at `narrow` and `wide` levels
-    /// and its bootstrap SE, resting on `disks` disks; `None` without two resampled values.
+    /// The statistic as an [`Estimate`] resting on `disks` disks, at `narrow` and `wide` levels:
+    /// the bootstrap SE, rescaled by √(n/(n − 1)) (a resample of n disks has the spread of a
+    /// sample of n with divisor n, not n − 1), with Student-t intervals of n − 1 degrees of
+    /// freedom ([`Estimate::normal`]). At 20 disks the percentile interval of a mean undercovers
+    /// by about this much (tests/error_rate.rs); the percentile interval stays the description of
+    /// statistics with a few discrete values (a peak's position). `None` without two values.
     pub fn estimate_at(&self, narrow: f64, wide: f64, disks: usize) -> Option<Estimate> {
-        Some(Estimate {
-            value: self.estimate,
-            narrow: self.interval_at(narrow)?,
-            wide: self.interval_at(wide)?,
-            se: self.se()?,
-            disks,
-            narrow_level: narrow,
-            wide_level: wide,
-        })
+        let n = disks.max(2) as f64;
+        let se = self.se()? * (n / (n - 1.0)).sqrt();
+        Some(Estimate::normal(self.estimate, se, narrow, wide, disks))
     }
 
     /// The share of the resamples on which the statistic was undefined.
