@@ -51,6 +51,9 @@ enum Command {
     /// Run the validation suite (elastic constants, energy conservation and integrator order, the
     /// audit of the units reading) and write paper/VALIDATION.md and paper/validation.json.
     Validate(cli::validate::ValidateArgs),
+    /// Judge one run directory of your own: every claim it can decide, with its recorded
+    /// parameters; --against ROLE=DIR adds the sweeps the comparing claims need. Runs nothing.
+    Judge(cli::judge::JudgeArgs),
     /// Run (or reuse) every stage and write the claims report: --quick (minutes, paper/quick/)
     /// or --full (paper-size sweeps in paper/results/, report in paper/).
     Reproduce(cli::reproduce::ReproduceArgs),
@@ -98,6 +101,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Command::Sensitivity(args) => cli::scan::run_sensitivity(args),
         Command::Validate(args) => cli::validate::run_validate(args),
         Command::Reproduce(args) => cli::reproduce::run(args),
+        Command::Judge(args) => cli::judge::run(args),
         Command::ExportLammps(args) => cli::bench::run_export_lammps(args),
         Command::Bench(args) => cli::bench::run_bench(args),
     }

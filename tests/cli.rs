@@ -515,3 +515,60 @@ fn referee_only_needs_a_full_report() {
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(out.stdout.is_empty());
 }
+
+/// Issue 33: `restitution judge DIR` judges a run of one's own, made with `--set` changes, with
+/// that run's recorded parameters; the claims it cannot decide alone name what they need; a
+/// second sweep joins by its role; a bad role is one sentence and exit 2.
+#[test]
+fn judge_judges_ones_own_run_with_its_own_parameters() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("mine");
+    let made = tiny_sweep(&dir, &["--set", "roughness=0.02"]);
+    assert!(
+        made.status.success(),
+        "{}",
+        String::from_utf8_lossy(&made.stderr)
+    );
+    let dir_s = dir.to_str().unwrap();
+    let out = restitution(&["judge", dir_s]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("roughness = 0.02"), "{text}");
+    assert!(text.contains("disk_points = 60"), "{text}");
+    assert!(text.contains("--set roughness=0.02"), "{text}");
+    assert!(text.contains("| C3 | finding |"), "{text}");
+    // Two disks are too few for the whole-disk bootstrap: C3 is open and says so.
+    assert!(text.contains("too few disks"), "{text}");
+    assert!(text.contains("C8: a hard-wall sweep"), "{text}");
+    // The same run as the smooth variant makes C12 and C18 judged, and the JSON has them.
+    let json = restitution(&[
+        "judge",
+        dir_s,
+        "--against",
+        &format!("smooth={dir_s}"),
+        "--json",
+    ]);
+    assert!(
+        json.status.success(),
+        "{}",
+        String::from_utf8_lossy(&json.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    let judged: Vec<&str> = v["judged"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["id"].as_str().unwrap())
+        .collect();
+    assert!(
+        judged.contains(&"C12") && judged.contains(&"C18"),
+        "{judged:?}"
+    );
+    assert_eq!(v["spec"]["params"]["roughness"], 0.02);
+    assert_refused(&["judge", dir_s, "--against", "wobbly=x"], "ROLE=DIR");
+    assert_refused(&["judge", "/nonexistent/run"], "holds no run.json");
+}

@@ -24,6 +24,7 @@ pub mod judge;
 pub mod ledger;
 pub mod mechanism;
 pub mod mechanism_report;
+pub mod own_run;
 pub mod paired_report;
 pub mod peaks;
 pub mod range_report;

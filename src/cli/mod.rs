@@ -7,6 +7,7 @@ pub mod bench;
 pub mod ensemble;
 pub mod fit;
 pub mod impact;
+pub mod judge;
 pub mod plot;
 pub mod reproduce;
 pub mod scan;
