@@ -268,10 +268,9 @@ impl Claim {
             Verdict::Inconclusive,
             format!("{what} has not been run; see `{}`", self.command),
         )
-        .deciding(Some(DisksToDecide::never(format!(
-            "not measured: `{}` makes the evidence",
-            self.command
-        ))))
+        .deciding(Some(DisksToDecide::never(
+            "not measured yet: the claim's command makes the evidence",
+        )))
     }
 
     /// An error naming this claim: its numbers cannot be applied as written.

@@ -20,6 +20,7 @@ pub mod bounds;
 pub mod cells;
 pub mod evidence;
 pub mod family;
+pub mod findings;
 pub mod judge;
 pub mod ledger;
 pub mod mechanism;

@@ -144,6 +144,9 @@ pub struct ReproduceOptions {
     pub quiet: bool,
     /// Where the validation run reports its steps ([`crate::validation::quiet`] for none).
     pub progress: crate::validation::Progress,
+    /// The README whose claims table and summary lines a full report rewrites (its marked
+    /// blocks), if any.
+    pub readme: Option<PathBuf>,
 }
 
 /// One sweep's part of the report.
@@ -499,6 +502,41 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
             .as_bytes(),
     )?;
     write_atomic(&opts.out.join("REPRODUCTION.md"), markdown(&rep).as_bytes())?;
+    if opts.full {
+        use crate::claims::findings;
+        write_atomic(
+            &opts.out.join("FINDINGS.md"),
+            findings::markdown(&rep).as_bytes(),
+        )?;
+        if let Some(path) = &opts.readme {
+            let text = std::fs::read_to_string(path).map_err(|source| ReproduceError::Read {
+                path: path.display().to_string(),
+                source,
+            })?;
+            let blocks = [
+                (
+                    "<!-- BEGIN CLAIMS -->",
+                    "<!-- END CLAIMS -->",
+                    findings::readme_claims(&rep),
+                ),
+                (
+                    "<!-- BEGIN SUMMARY -->",
+                    "<!-- END SUMMARY -->",
+                    findings::readme_summary(&rep),
+                ),
+            ];
+            let mut text = text;
+            for (a, b, block) in blocks {
+                text = findings::replace_block(&text, a, b, &block).ok_or_else(|| {
+                    ReproduceError::Missing {
+                        what: format!("the markers {a} … {b} in {}", path.display()),
+                        command: "add them around the README's block".into(),
+                    }
+                })?;
+            }
+            write_atomic(path, text.as_bytes())?;
+        }
+    }
     Ok(rep)
 }
 

@@ -40,10 +40,14 @@ pub fn run(args: ReproduceArgs) -> Result<(), Failure> {
     let opts = ReproduceOptions {
         full,
         reuse,
-        out: out.unwrap_or_else(|| PathBuf::from(if full { "paper" } else { "paper/quick" })),
+        out: out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from(if full { "paper" } else { "paper/quick" })),
         threads,
         quiet,
         progress: super::validate::progress(!quiet),
+        // The repository's README, when the report is the repository's own (full, into paper/).
+        readme: (full && out.is_none()).then(|| PathBuf::from("README.md")),
     };
     let rep = reproduce::reproduce(&opts).map_err(|e| Failure::Run(e.to_string()))?;
     print!(
