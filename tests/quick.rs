@@ -111,7 +111,7 @@ fn quick_preset_summary_and_figures() {
         insta::assert_json_snapshot!("quick_fit_and_verdicts", fitted);
     });
 
-    let files = restitution::plot::figures(&run, None, None).unwrap();
+    let files = restitution::plot::figures(&run, None, None, None).unwrap();
     assert_eq!(files.len(), 4);
     for f in files {
         let len = std::fs::metadata(&f).unwrap().len();

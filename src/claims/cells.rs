@@ -6,7 +6,7 @@
 //! the evidence ([`crate::claims::evidence::read_sweep`]), judges every claim a single sweep can
 //! decide ([`SWEEP_CLAIMS`]) through one adapter ([`judge_sweep`]), locates the peaks of e and μ
 //! as C4's and C5's rules do (the whole-disk interval of the peak, [`crate::claims::peaks`];
-//! `peaks` of each cell), and measures the cell's distance from the paper on τc(0) (eq. 10's
+//! `peaks` of each cell), and measures the cell's distance from the paper on τc(0) (the formula before eq. (10),
 //! π √ln(4c/v_n) R/c, C15), e(0) (e_α = 0.95, C16), the peak of μ (position against C5's Ψ1 = 3,
 //! value against the paper's eq. (11) curve) and the peak of e (position against C4's Ψ1 = 6,
 //! value against eqs. (4)–(9) fed with eq. (11)'s μ). [`crate::claims::sensitivity`] writes the

@@ -61,32 +61,44 @@ pub fn figure(m: &Mechanism, about: &str) -> AlphaFigure {
             .collect()
     };
     let nu = m.nu_lattice;
+    // What C17 judges: the surface's displacement where the run measured it (AlphaRow::tilt).
+    let measured = m.rows.iter().any(|r| r.tan_alpha_deform_fit.n > 0);
+    let (chord, fit): (fn(&AlphaRow) -> &Stat, fn(&AlphaRow) -> &Stat) = if measured {
+        (|r| &r.tan_alpha_deform_chord, |r| &r.tan_alpha_deform_fit)
+    } else {
+        (|r| &r.tan_alpha_chord, |r| &r.tan_alpha_fit)
+    };
     AlphaFigure {
-        title: format!("tan α at maximum compression ({about})"),
-        chord: pts(|r| &r.tan_alpha_chord),
-        fit: pts(|r| &r.tan_alpha_fit),
+        title: format!(
+            "tan α of the wall's {} at maximum compression ({about})",
+            if measured { "displacement" } else { "surface" }
+        ),
+        chord: pts(chord),
+        fit: pts(fit),
         curves: vec![
+            // Eq. (5) in the ledger's sign convention (tan α ≥ 0) solid, as printed dashed;
+            // eq5_* hold the printed sign.
             AlphaCurve {
-                label: format!("eq. (5) as printed, lattice ν = {nu:.3}"),
-                points: curve(|r| r.eq5_lattice, 1.0),
+                label: format!("eq. (5), tan α ≥ 0 (C6, C17), lattice ν = {nu:.3}"),
+                points: curve(|r| r.eq5_lattice, -1.0),
                 colour: 0,
                 dashed: false,
             },
             AlphaCurve {
-                label: format!("eq. (5) as printed, paper ν = {NU_PAPER}"),
-                points: curve(|r| r.eq5_paper, 1.0),
+                label: format!("eq. (5), tan α ≥ 0, paper ν = {NU_PAPER}"),
+                points: curve(|r| r.eq5_paper, -1.0),
                 colour: 1,
                 dashed: false,
             },
             AlphaCurve {
-                label: format!("opposite sign, lattice ν = {nu:.3}"),
-                points: curve(|r| r.eq5_lattice, -1.0),
+                label: format!("eq. (5) as printed, lattice ν = {nu:.3}"),
+                points: curve(|r| r.eq5_lattice, 1.0),
                 colour: 0,
                 dashed: true,
             },
             AlphaCurve {
-                label: format!("opposite sign, paper ν = {NU_PAPER}"),
-                points: curve(|r| r.eq5_paper, -1.0),
+                label: format!("eq. (5) as printed, paper ν = {NU_PAPER}"),
+                points: curve(|r| r.eq5_paper, 1.0),
                 colour: 1,
                 dashed: true,
             },

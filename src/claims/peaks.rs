@@ -1,17 +1,24 @@
 //! The rules of the peak claims, C4 (e peaks near Ψ1 = 6), C5 (μ peaks near Ψ1 = 3) and C10 (at
 //! 0.01c the peak of e moves to larger Ψ1), judged with the disk as the unit of evidence.
 //!
-//! The peak's position is a statistic of the curve of per-angle means: the angle of the largest
-//! mean (`argmax`) or the vertex of a local parabola (`quadratic`; the ledger's
-//! `[evidence].peak_estimator` names the one that rules, the other is reported beside it). Its
-//! 95% interval comes from the whole-disk bootstrap ([`crate::stats::paired`]): every disk keeps
-//! all its angles in a resample, so a disk that bounces high everywhere moves the whole curve,
-//! not its peak. C4/C5: reproduced if the interval lies inside the claim's window and the largest
-//! mean is not at an end of the measured range; not reproduced if the interval lies outside the
-//! window; inconclusive otherwise. The bootstrap probability that the peak lies in the window is
-//! always printed, and a maximum at the first or the last angle is called censored: the curve may
-//! peak beyond the range. C10 resamples the seeds of both sweeps together (they are the same
-//! disks) and judges the paired shift of the peak.
+//! **C4 and C5 are judged by the peak's shape** (issue 29): a peak is a rise followed by a fall.
+//! With the angle means averaged on the window's flank before it (as wide as the window), inside
+//! it, and on its flank after it, rise = inside − before and fall = inside − after, and the
+//! contrast T = fall − `fall_fraction` · rise ([`shape`]). Reproduced if the 90% intervals of rise
+//! and T lie above 0; not reproduced if the 95% interval of T lies below 0 ("not a peak": a
+//! plateau or a rise beyond the window) or that of the rise does; inconclusive otherwise. Each
+//! interval is the whole-disk bootstrap's ([`crate::stats::paired`]): every disk keeps all its
+//! angles in a resample, so a disk that bounces high everywhere moves the whole curve, not its
+//! shape.
+//!
+//! **The position is description**: the angle of the largest mean (`argmax`) or the vertex of a
+//! local parabola (`quadratic`; the ledger's `[evidence].peak_estimator` names the one printed
+//! first), with its percentile interval and the share of resamples in the window; a maximum at
+//! the first or the last angle is called censored (the curve may peak beyond the range). The
+//! argmax of a plateau wanders between angles, which is why it does not decide.
+//!
+//! **C10** resamples the seeds of both sweeps together (they are the same disks) and judges the
+//! paired shift of the argmax; a main peak censored at the last angle leaves it undecidable.
 
 use crate::claims::evidence::{ClaimInputs, Sweep};
 use crate::claims::ledger::{Claim, ClaimResult, EvidencePlan, LedgerError, Verdict};
@@ -182,6 +189,18 @@ impl PeakNumbers {
         }
         Ok(p)
     }
+}
+
+/// The windows of C4 and C5 in the compiled-in ledger, for the figures' shading.
+pub fn paper_windows() -> Result<crate::plot::figures::PeakWindows, LedgerError> {
+    let ledger = crate::claims::ledger::claims();
+    let w = |id: &str| -> Result<[f64; 2], LedgerError> {
+        window(crate::claims::ledger::find(&ledger, id)?)
+    };
+    Ok(crate::plot::figures::PeakWindows {
+        e: w("C4")?,
+        mu: w("C5")?,
+    })
 }
 
 /// The window of C4 or C5 (entry `c`).

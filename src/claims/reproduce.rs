@@ -333,6 +333,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
                 &main_dir,
                 Some(&opts.out.join("curves.csv")),
                 Some(&opts.out),
+                Some(crate::claims::peaks::paper_windows()?),
             )?;
             fit = Some(r);
         }

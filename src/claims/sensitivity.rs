@@ -232,7 +232,7 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
         s,
         "\n## Distance from the paper\n\nEach entry: this cell's value and its relative distance \
          from the paper's (🟩 within {:.0}%, 🟨 within {:.0}%, 🟥 beyond). The paper's values: \
-         τc(0) = π √ln(4c/v_n) R/c (eq. 10; {speed_note:.2} at {v0}c, C15); e(0) = {e_alpha} (C16); \
+         τc(0) = π √ln(4c/v_n) R/c (the formula before eq. (10); {speed_note:.2} at {v0}c, C15); e(0) = {e_alpha} (C16); \
          the peak of μ at Ψ1 = {mu_peak} (C5) with the value of the paper's eq. (11) curve \
          (η0ρR = {eta}, β = {beta}, e = 1); the peak of e at Ψ1 = {e_peak} (C4) with the value of \
          eqs. (4)–(9) (e_α = {e_alpha}) fed with that μ. A peak here is the one the verdicts judge: the \

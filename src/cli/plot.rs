@@ -57,8 +57,14 @@ pub fn run_trace_figure(args: TraceFigureArgs) -> Result<(), Failure> {
 
 /// The `plot` command: Figs. 2 and 4 of a run directory.
 pub fn run(args: PlotArgs) -> Result<(), Failure> {
-    let files = plot::figures(&args.dir, args.theory.as_deref(), args.out.as_deref())
-        .map_err(plot_failure)?;
+    let windows = restitution::claims::peaks::paper_windows().ok();
+    let files = plot::figures(
+        &args.dir,
+        args.theory.as_deref(),
+        args.out.as_deref(),
+        windows,
+    )
+    .map_err(plot_failure)?;
     for file in files {
         println!("{}", file.display());
     }

@@ -1,8 +1,9 @@
 //! The figure of claim C17: the measured tan α at maximum compression against Ψ1 = tan γ (chord
-//! and least-squares fit of the wall surface over the contact, mean ± one standard error of the
-//! mean over disks) with the curves of eq. (5), tan α = ±(2θ − 1)/(2 − 2θ) · |x_c − x_a|/R, for
-//! the lattice's and the paper's ν (solid: the printed sign; dashed: the opposite one), and the
-//! line tan α = 0. Written as SVG and PNG ([`crate::plot`]'s size and bundled font).
+//! and least-squares fit of what C17 judges, mean ± one standard error of the mean over disks)
+//! with the curves of eq. (5), tan α = ±(2θ − 1)/(2 − 2θ) · |x_c − x_a|/R, for the lattice's and
+//! the paper's ν (solid: the ledger's sign, tan α ≥ 0; dashed: the sign as printed; the legend
+//! draws them so), and the line tan α = 0. The y range leaves room above the curves for the
+//! legend. Written as SVG and PNG ([`crate::plot`]'s size and bundled font).
 
 use super::{draw_err, register_fonts, FAMILY, FIGURE_SIZE};
 use crate::plot::PlotError;
@@ -46,7 +47,9 @@ fn ranges(fig: &AlphaFigure) -> ((f64, f64), (f64, f64)) {
         .filter(|y| y.is_finite());
     let (y0, y1) = ys.fold((0.0f64, 0.0f64), |(a, b), y| (a.min(y), b.max(y)));
     let pad = ((y1 - y0) * 0.08).max(0.01);
-    ((x0 - 0.4, x1 + 0.4), (y0 - pad, y1 + pad))
+    // Room above the data for the legend (six lines), so that it hides no curve.
+    let legend = (y1 - y0) * 0.75;
+    ((x0 - 0.4, x1 + 0.4), (y0 - pad, y1 + pad + legend))
 }
 
 fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &AlphaFigure) -> Result<(), String> {
@@ -71,10 +74,17 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &AlphaFigure) -> 
         } else {
             chart.draw_series(LineSeries::new(c.points.iter().copied(), style))
         };
+        let dashed = c.dashed;
         series
             .map_err(e)?
             .label(c.label.clone())
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], col.stroke_width(2)));
+            .legend(move |(x, y)| {
+                // Two strokes with a gap for a dashed curve, meeting for a solid one.
+                let (a, b) = if dashed { (7, 13) } else { (10, 10) };
+                EmptyElement::at((x, y))
+                    + PathElement::new([(0, 0), (a, 0)], col.stroke_width(2))
+                    + PathElement::new([(b, 0), (20, 0)], col.stroke_width(2))
+            });
     }
     // Measured points, the chord shifted a little left and the fit right so bars do not overlap.
     let shift = (x1 - x0) * 0.006;
@@ -116,7 +126,7 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &AlphaFigure) -> 
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::LowerLeft)
+        .position(SeriesLabelPosition::UpperLeft)
         .label_font((FAMILY, 14))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK.mix(0.3))

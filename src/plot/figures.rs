@@ -80,6 +80,16 @@ struct Figure<'a> {
     /// The theory with the paper's parameters (dashed), if given.
     paper: Vec<(f64, f64)>,
     paper_label: &'a str,
+    /// The window in Ψ1 where the paper puts the curve's peak, shaded, if given.
+    window: Option<[f64; 2]>,
+}
+
+/// Where the paper puts the peaks of e (Fig. 2) and μ (Fig. 4): the windows of the ledger's C4
+/// and C5, shaded on the figures.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PeakWindows {
+    pub e: [f64; 2],
+    pub mu: [f64; 2],
 }
 
 fn figure_ranges(fig: &Figure) -> ((f64, f64), (f64, f64)) {
@@ -113,6 +123,19 @@ fn draw_figure<DB: DrawingBackend>(
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let ((x0, x1), (y0, y1)) = figure_ranges(fig);
     let mut chart = psi_chart(&root, &fig.title, fig.y_label, 64, x0..x1, y0..y1)?;
+    if let Some([w0, w1]) = fig.window {
+        let grey = RGBColor(120, 120, 120);
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(w0, y0), (w1, y1)],
+                grey.mix(0.12).filled(),
+            )))
+            .map_err(e)?
+            .label(format!("the paper's peak, Ψ1 in [{w0}, {w1}]"))
+            .legend(move |(x, y)| {
+                Rectangle::new([(x, y - 5), (x + 20, y + 5)], grey.mix(0.25).filled())
+            });
+    }
     if fig.unit_line {
         chart
             .draw_series(DashedLineSeries::new(
@@ -224,6 +247,7 @@ pub fn figures(
     dir: &Path,
     theory: Option<&Path>,
     out: Option<&Path>,
+    windows: Option<PeakWindows>,
 ) -> Result<Vec<PathBuf>, PlotError> {
     let theory = theory.map(read_theory).transpose()?.unwrap_or_default();
     let s = summary::load(dir)?;
@@ -262,9 +286,14 @@ pub fn figures(
             .map(|t| (t.psi1, f(t)))
             .collect()
     };
-    let paper_e_label = format!("theory, paper's e_α = {}", theory::E_ALPHA_PAPER);
+    // The dashed curves are the paper's formulas with the paper's constants, fed with this
+    // run's measured μ (Fig. 2) or e (Fig. 4) at each angle, as the paper fed its own.
+    let paper_e_label = format!(
+        "eqs. (4)–(9), paper's e_α = {}, ν, |x_c − x_a|, with our μ",
+        theory::E_ALPHA_PAPER
+    );
     let paper_mu_label = format!(
-        "theory, paper's η0ρR = {}, β = {}",
+        "eq. (11), paper's η0ρR = {}, β = {}, with our e",
         theory::ETA0_RHO_R_PAPER,
         theory::BETA_PAPER
     );
@@ -274,9 +303,10 @@ pub fn figures(
         points: mean_sd(&s.rows, |r| r.e),
         unit_line: true,
         theory: curve(|t| t.e),
-        theory_label: "theory, eqs. (4)–(9), fitted e_α",
+        theory_label: "eqs. (4)–(9) refitted (e_α), with our μ",
         paper: curve(|t| t.e_paper),
         paper_label: &paper_e_label,
+        window: windows.map(|w| w.e),
     };
     let fig4 = Figure {
         title: format!("Fig. 4: μ against Ψ1 ({about})"),
@@ -284,9 +314,10 @@ pub fn figures(
         points: mean_sd(&s.rows, |r| r.mu),
         unit_line: false,
         theory: curve(|t| t.mu),
-        theory_label: "theory, eq. (11), fitted η0ρR, β",
+        theory_label: "eq. (11) refitted (η0ρR, β), with our e",
         paper: curve(|t| t.mu_paper),
         paper_label: &paper_mu_label,
+        window: windows.map(|w| w.mu),
     };
     let mut files = write_figure(&fig2, &out.join(FIG2))?;
     files.extend(write_figure(&fig4, &out.join(FIG4))?);

@@ -165,7 +165,20 @@ pub(crate) fn psi_chart<'a, DB: DrawingBackend>(
         .y_desc(y_label)
         .label_style((FAMILY, 16))
         .axis_desc_style((FAMILY, 18))
+        .y_label_formatter(&|v| tick(*v))
         .draw()
         .map_err(e)?;
     Ok(chart)
+}
+
+/// A y tick as plotters writes it, with a zero that rounds from below written "0" (never "-0.0").
+pub(crate) fn tick(v: f64) -> String {
+    let t = format!("{v}");
+    let short = if t.len() > 8 { format!("{v:.3}") } else { t };
+    let trimmed = short.trim_start_matches('-');
+    if trimmed.chars().all(|c| c == '0' || c == '.') {
+        "0".into()
+    } else {
+        short
+    }
 }

@@ -78,6 +78,7 @@ fn panel<DB: DrawingBackend>(
         .y_desc(y_label)
         .label_style((FAMILY, 15))
         .axis_desc_style((FAMILY, 16))
+        .y_label_formatter(&|v| super::tick(*v))
         .draw()
         .map_err(e)?;
     chart
