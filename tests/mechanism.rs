@@ -57,6 +57,8 @@ fn records(spec: &RunSpec, tilt: impl Fn(f64, usize) -> Option<f64>) -> Vec<Impa
                     e: 0.85 + 0.02 * pair.psi1 + 0.01 * pair.disk as f64,
                     mu: 0.3 + 0.001 * pair.disk as f64,
                     xc_minus_xa: t.map(|_| 0.3),
+                    x_a: -0.3,
+                    x_c: 0.0,
                     tan_alpha_chord: t,
                     tan_alpha_fit: t,
                     fit_points: t.map(|_| 8),

@@ -165,9 +165,12 @@ impl EvidencePlan {
         )
     }
 
-    /// A bootstrapped statistic as an [`Estimate`] at this plan's two levels.
+    /// A bootstrapped statistic as an [`Estimate`] at this plan's two levels; `None` where it
+    /// was undefined in more than `max_failed_share` of the resamples (its intervals would rest
+    /// on the resamples that happen to define it), so that the rule says it cannot decide.
     pub fn estimate(&self, r: &crate::stats::paired::Replicates, disks: usize) -> Option<Estimate> {
-        r.estimate_at(self.equivalence_level, self.level, disks)
+        (r.failed_share() <= self.max_failed_share)
+            .then(|| r.estimate_at(self.equivalence_level, self.level, disks))?
     }
 
     /// A statistic with a normal-theory standard error as an [`Estimate`] at this plan's levels.

@@ -203,9 +203,15 @@ impl Estimate {
             return None;
         }
         let inside = region.holds_at(self.value);
-        let z = two_sided_z(if inside { narrow_level } else { wide_level });
+        let level = if inside { narrow_level } else { wide_level };
         let gap = region.margin_from(self.value);
-        Some(DisksToDecide::project(self.disks, self.se, z, gap))
+        // The t quantile depends on the disks it projects to: a few fixed-point steps settle it.
+        let mut d = DisksToDecide::project(self.disks, self.se, two_sided_z(level), gap);
+        for _ in 0..4 {
+            let Some(n) = d.disks else { break };
+            d = DisksToDecide::project(self.disks, self.se, two_sided_t(level, n), gap);
+        }
+        Some(d)
     }
 }
 
@@ -321,13 +327,15 @@ mod tests {
     #[test]
     fn the_projection_shrinks_the_interval_as_one_over_root_n() {
         let r = Region::around(0.0, 1.0);
-        // Estimate 0.5 with SE 0.5 at 100 disks: the narrow interval [−0.32, 1.32] is open; it
-        // closes when 1.645·se(n) < 0.5, i.e. n > 100·(1.645·0.5/0.5)² = 270.6.
+        // Estimate 0.5 with SE 0.5 at 100 disks: the narrow interval is open; it closes when
+        // t·se(n) < 0.5, i.e. n > 100·(t·0.5/0.5)² ≈ 272 with t ≈ 1.651 at 270 degrees of freedom.
         let est = Estimate::normal(0.5, 0.5, 0.90, 0.95, 100);
         let d = est.disks_to_decide(&r, 0.90, 0.95).unwrap();
-        assert_eq!(d.disks, Some(271));
-        let at_n = Estimate::normal(0.5, 0.5 * (100.0f64 / 271.0).sqrt(), 0.90, 0.95, 271);
-        assert_eq!(at_n.against(&r), Outcome::Holds);
+        let n = d.disks.unwrap();
+        assert!((271..=274).contains(&n), "{n}");
+        let at = |n: usize| Estimate::normal(0.5, 0.5 * (100.0 / n as f64).sqrt(), 0.90, 0.95, n);
+        assert_eq!(at(n).against(&r), Outcome::Holds);
+        assert_eq!(at(n - 2).against(&r), Outcome::Open);
         // A decided estimate needs none; one on the edge can never be decided.
         assert!(Estimate::normal(0.0, 0.1, 0.9, 0.95, 100)
             .disks_to_decide(&r, 0.9, 0.95)
