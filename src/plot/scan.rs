@@ -1,6 +1,8 @@
-//! Small multiples of a sensitivity scan: one panel per cell, the cell's per-angle mean ± SE of
-//! e (or μ) against Ψ1 = tan γ, and the paper's theory curve (eqs. (4)–(9) with e_α = 0.95, or
-//! eq. (11) with η0ρR = 0.18, β = 0.21) overlaid, all panels on one y range so they compare.
+//! Small multiples of a sensitivity scan: one panel per cell, the cell's per-angle mean ± one
+//! standard error (SE, not the sd of Figs. 2 and 4: the panels compare cells' means) of e (or μ)
+//! against Ψ1 = tan γ, and the paper's theory curve (eqs. (4)–(9) with e_α = 0.95, or eq. (11)
+//! with η0ρR = 0.18, β = 0.21) overlaid, all panels on one y range so they compare, under a legend
+//! line that says so. The heat map of distances has a colour bar.
 
 use crate::plot::{draw_then_write, register_fonts, PlotError, FAMILY};
 use plotters::coord::Shift;
@@ -8,8 +10,9 @@ use plotters::prelude::*;
 use plotters::style::text_anchor;
 use std::path::Path;
 
-/// Pixels of one panel.
+/// Pixels of one panel, and of the legend line above the panels.
 pub const PANEL_SIZE: (u32, u32) = (300, 220);
+const LEGEND_HEIGHT: u32 = 28;
 
 /// One cell's panel.
 #[derive(Clone, Debug)]
@@ -30,8 +33,39 @@ fn draw_panels<DB: DrawingBackend>(
 ) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
+    let (legend, grid) = root.split_vertically(LEGEND_HEIGHT);
+    let font = (FAMILY, 13).into_font();
+    let mut x = 8;
+    let mid = LEGEND_HEIGHT as i32 / 2;
+    legend
+        .draw(&Circle::new((x + 4, mid), 3, RED.filled()))
+        .map_err(e)?;
+    legend
+        .draw(&PathElement::new([(x + 4, mid - 6), (x + 4, mid + 6)], RED))
+        .map_err(e)?;
+    x += 14;
+    let key = |t: &str| Text::new(t.to_string(), (0, 0), font.clone());
+    let text = format!(
+        "the cell's mean ± 1 SE over its disks (not the sd of Figs. 2 and 4)   {}",
+        if unit_line { "dashed: e = 1" } else { "" }
+    );
+    legend
+        .draw(&(EmptyElement::at((x, mid - 7)) + key(&text)))
+        .map_err(e)?;
+    let x2 = x + 470;
+    legend
+        .draw(&PathElement::new(
+            [(x2, mid), (x2 + 20, mid)],
+            RGBColor(0, 140, 60).stroke_width(2),
+        ))
+        .map_err(e)?;
+    legend
+        .draw(
+            &(EmptyElement::at((x2 + 26, mid - 7)) + key("the paper's theory with its parameters")),
+        )
+        .map_err(e)?;
     let rows = panels.len().div_ceil(cols);
-    let areas = root.split_evenly((rows, cols));
+    let areas = grid.split_evenly((rows, cols));
     let ys = panels.iter().flat_map(|p| {
         p.points
             .iter()
@@ -51,7 +85,7 @@ fn draw_panels<DB: DrawingBackend>(
         let mut chart = ChartBuilder::on(area)
             .caption(&p.title, (FAMILY, 13))
             .margin(6)
-            .x_label_area_size(22)
+            .x_label_area_size(30)
             .y_label_area_size(36)
             .build_cartesian_2d(-0.3..x1 + 0.3, y0..y1)
             .map_err(e)?;
@@ -61,6 +95,7 @@ fn draw_panels<DB: DrawingBackend>(
             .x_labels(6)
             .y_labels(5)
             .y_desc(y_label)
+            .x_desc("Ψ1")
             .label_style((FAMILY, 11))
             .axis_desc_style((FAMILY, 11))
             .draw()
@@ -113,7 +148,10 @@ pub fn small_multiples(
     register_fonts();
     let cols = (panels.len() as f64).sqrt().ceil() as usize;
     let rows = panels.len().div_ceil(cols);
-    let size = (PANEL_SIZE.0 * cols as u32, PANEL_SIZE.1 * rows as u32);
+    let size = (
+        (PANEL_SIZE.0 * cols as u32).max(860),
+        PANEL_SIZE.1 * rows as u32 + LEGEND_HEIGHT,
+    );
     draw_then_write(
         SVGBackend::new(path, size).into_drawing_area(),
         path,
@@ -203,6 +241,40 @@ fn draw_heat<DB: DrawingBackend>(
                 .map_err(e)?;
         }
     }
+    // The colour bar: |distance| from 0 to the cap, in steps.
+    let bar_y = (rows.len() as i32 + 1) * h + 10;
+    const STEPS: i32 = 20;
+    let step_w = (w * columns.len() as i32 / 2) / STEPS;
+    root.draw(&Text::new(
+        "|ours/paper − 1|:".to_string(),
+        (6, bar_y + 8),
+        TextStyle::from(font.clone()).pos(text_anchor::Pos::new(
+            text_anchor::HPos::Left,
+            text_anchor::VPos::Center,
+        )),
+    ))
+    .map_err(e)?;
+    for k in 0..STEPS {
+        let d = cap * (k as f64 + 0.5) / STEPS as f64;
+        let x = x0 + k * step_w;
+        root.draw(&Rectangle::new(
+            [(x, bar_y), (x + step_w, bar_y + 16)],
+            heat_colour(d, cap).filled(),
+        ))
+        .map_err(e)?;
+    }
+    for (k, label) in [
+        (0, "0%".to_string()),
+        (STEPS / 2, format!("{:.0}%", 50.0 * cap)),
+        (STEPS, format!("≥ {:.0}%", 100.0 * cap)),
+    ] {
+        root.draw(&Text::new(
+            label,
+            (x0 + k * step_w, bar_y + 28),
+            centred.clone(),
+        ))
+        .map_err(e)?;
+    }
     Ok(())
 }
 
@@ -221,7 +293,7 @@ pub fn heat_map(
     register_fonts();
     let size = (
         HEAT_LABEL_WIDTH + HEAT_CELL.0 * columns.len() as u32 + 8,
-        HEAT_CELL.1 * (rows.len() as u32 + 1) + 8,
+        HEAT_CELL.1 * (rows.len() as u32 + 1) + 8 + 46,
     );
     draw_then_write(
         SVGBackend::new(path, size).into_drawing_area(),
