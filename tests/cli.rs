@@ -572,3 +572,26 @@ fn judge_judges_ones_own_run_with_its_own_parameters() {
     assert_refused(&["judge", dir_s, "--against", "wobbly=x"], "ROLE=DIR");
     assert_refused(&["judge", "/nonexistent/run"], "holds no run.json");
 }
+
+/// Issue 33: `reproduce --full --reuse` runs nothing new: without `paper/validation.json` it says
+/// what is missing and which command makes it, instead of starting the full validation.
+#[test]
+fn reproduce_reuse_runs_nothing_and_names_what_is_missing() {
+    let root = tempfile::tempdir().unwrap();
+    let started = std::time::Instant::now();
+    let out = Command::new(env!("CARGO_BIN_EXE_restitution"))
+        .args(["reproduce", "--full", "--reuse", "--quiet", "--out", "report"])
+        .current_dir(root.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{err}");
+    assert!(
+        err.contains("paper/validation.json") && err.contains("restitution validate --full"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    // Nothing was run: no run directory was made, and it took no time to say so.
+    assert!(!root.path().join("paper/results").exists());
+    assert!(started.elapsed().as_secs() < 30);
+}
