@@ -14,7 +14,12 @@
 //! disk is stiff at every angle), the rest AR(1) noise with correlation 0.8 from one angle to the
 //! next, a spread that grows fivefold from Ψ1 = 0 to 10 (the real sd of e grows from 0.016 to
 //! 0.24), and failed impacts at a rate that grows to 20% at Ψ1 = 10. Each design is run at
-//! n = 20, 50 and 100 disks.
+//! n = 20, 50 and 100 disks. At 20 disks no impact fails: a failure there leaves an angle with
+//! fewer than the ledger's `min_disks` = 20 disks, where every rule rightly abstains, and the
+//! rows would measure the gate, not the rule (the committed 20-disk scan cells have no failures
+//! but in the gradient cells). The `decided` column is the share of replications with a verdict
+//! either way: beside a wrong rate near 0 it says whether the rule has the power to decide at
+//! all.
 //!
 //! **The bound.** With N replications the observed rate of a rule whose true rate is 5% lies within
 //! 5% + 3·√(0.05·0.95/N) but for a chance of 0.13% per row, so that is the largest rate the test
@@ -138,7 +143,8 @@ impl Design {
                                 + (1.0 - OFFSET_SHARE).sqrt() * noise[i])
                 };
                 let u: f64 = z();
-                let failed = statrs_cdf(u) < self.fail * q / 10.0;
+                let fail = if disks < 50 { 0.0 } else { self.fail };
+                let failed = statrs_cdf(u) < fail * q / 10.0;
                 let mu = v(1);
                 impacts.push(DiskImpact {
                     psi1: q,
@@ -277,6 +283,33 @@ fn cases() -> Vec<Case> {
             }
         })),
     );
+    add(
+        "C4",
+        "flat at 1.0",
+        (true, false),
+        main_only(Design::base(|_| 1.0)),
+    );
+    // C5: μ peaks in [2, 4], as C4.
+    let mu_shaped = |mu: fn(f64) -> f64| {
+        let mut d = Design::base(|q| 0.85 + 0.02 * q);
+        d.mu.mean = mu;
+        main_only(d)
+    };
+    add("C5", "flat μ", (true, false), mu_shaped(mu_level));
+    add(
+        "C5",
+        "interior peak, fall = 0.7 × rise",
+        (false, true),
+        mu_shaped(|q| {
+            if q < 2.0 {
+                0.25
+            } else if q <= 4.0 {
+                0.30
+            } else {
+                0.265
+            }
+        }),
+    );
     // C10: the peak of e moves by at least one grid step from main to slow (paired disks).
     let pair = |m: Design, s: Design| -> Box<dyn Fn(usize, u64) -> ClaimInputs + Sync> {
         Box::new(move |n, seed| ClaimInputs {
@@ -413,7 +446,7 @@ fn alpha_rows_of(s: &Sweep) -> Vec<restitution::claims::evidence::AlphaRow> {
 /// The study's table, one line per case and size, and the worst rate of each kind.
 fn study() -> (String, Vec<String>) {
     let mut table = String::from(
-        "| rule | truth | disks | replications | reproduced | not reproduced | wrong |\n|---|---|---|---|---|---|---|\n",
+        "| rule | truth | disks | replications | reproduced | not reproduced | decided | wrong |\n|---|---|---|---|---|---|---|---|\n",
     );
     let mut failures = Vec::new();
     for c in cases() {
@@ -438,8 +471,10 @@ fn study() -> (String, Vec<String>) {
             };
             let _ = writeln!(
                 table,
-                "| {} | {} | {n} | {reps} | {r:.3} | {nr:.3} | {wrong:.3} ({which}) |",
-                c.rule, c.design
+                "| {} | {} | {n} | {reps} | {r:.3} | {nr:.3} | {:.3} | {wrong:.3} ({which}) |",
+                c.rule,
+                c.design,
+                r + nr
             );
             if wrong > bound(reps) {
                 failures.push(format!(

@@ -58,7 +58,8 @@ fn every_claim_has_a_kind_and_the_kinds_are_the_papers() {
     assert_eq!(kind("C15"), ClaimKind::Input);
     assert_eq!(kind("C16"), ClaimKind::Implied);
     assert_eq!(kind("C17"), ClaimKind::Ours);
-    for id in ["C3", "C4", "C5", "C18", "C19", "C20", "C21"] {
+    assert_eq!(kind("C20"), ClaimKind::Theory);
+    for id in ["C3", "C4", "C5", "C18", "C19", "C21"] {
         assert_eq!(kind(id), ClaimKind::Finding, "{id}");
     }
     // A claim about a size states its margin's reason.
@@ -85,11 +86,40 @@ fn sweep_commands(command: &str) -> Vec<Vec<String>> {
         .collect()
 }
 
+/// The report's line for a run directory in its "Runs behind the verdicts" table, if listed.
+fn report_line<'a>(report: &'a str, dir: &str) -> Option<&'a str> {
+    let key = format!("| `{dir}` |");
+    report.lines().find(|l| l.starts_with(&key))
+}
+
+/// Every ledger sweep is the sweep its committed directory holds, of the current results version
+/// and 100 disks per angle. A directory it does not yet complete (a sweep still running, one to
+/// grow, one not made) is listed as incomplete in `paper/REPRODUCTION.md` with what
+/// `sweep --dry-run` says of it, and every verdict resting on it is marked provisional in
+/// `paper/reproduction.json`.
 #[test]
 fn every_ledger_sweep_describes_its_committed_directory_exactly() {
+    let report = std::fs::read_to_string("paper/REPRODUCTION.md").unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string("paper/reproduction.json").unwrap()).unwrap();
+    let pending = |id: &str| -> Vec<String> {
+        json["claims"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["id"] == id)
+            .and_then(|c| c["pending"].as_array())
+            .map_or(Vec::new(), |p| {
+                p.iter().map(|x| x.as_str().unwrap().to_string()).collect()
+            })
+    };
     let mut checked = 0;
     for c in claims() {
-        for args in sweep_commands(&c.command) {
+        for (dir, _) in restitution::claims::runs::sweep_outs(&c.command) {
+            let args = sweep_commands(&c.command)
+                .into_iter()
+                .find(|a| a.windows(2).any(|w| w[0] == "--out" && w[1] == dir))
+                .unwrap();
             let out = Command::new(env!("CARGO_BIN_EXE_restitution"))
                 .arg("sweep")
                 .args(&args)
@@ -99,44 +129,63 @@ fn every_ledger_sweep_describes_its_committed_directory_exactly() {
             let text = String::from_utf8_lossy(&out.stdout);
             let first = text.lines().next().unwrap_or_default();
             assert!(
-                out.status.success() && first.contains("the same sweep, complete"),
-                "{}: `restitution sweep {}` does not describe its directory: {first} {}",
+                out.status.success() && first.starts_with(&format!("{dir}: ")),
+                "{}: `restitution sweep {}` is not the sweep of its directory: {first} {}",
                 c.id,
                 args.join(" "),
                 String::from_utf8_lossy(&out.stderr)
             );
             let spec: serde_json::Value =
                 serde_json::from_str(text.lines().nth(1).unwrap()).unwrap();
-            assert_eq!(
-                spec["version"],
-                RESULTS_VERSION,
-                "{}: {}",
-                c.id,
-                args.join(" ")
-            );
+            assert_eq!(spec["version"], RESULTS_VERSION, "{}: {dir}", c.id);
+            assert_eq!(spec["disks"], 100, "{}: {dir}", c.id);
+            let state = first.trim_start_matches(&format!("{dir}: "));
+            let line = report_line(&report, &dir)
+                .unwrap_or_else(|| panic!("{dir} is not in REPRODUCTION.md's runs table"));
+            if state.starts_with("the same sweep, complete") {
+                assert!(!line.contains("**incomplete**"), "{line}");
+                assert!(
+                    pending(&c.id)
+                        .iter()
+                        .all(|p| !p.starts_with(&format!("{dir}:"))),
+                    "{}: marked provisional on the complete {dir}",
+                    c.id
+                );
+            } else {
+                assert!(
+                    line.contains(&format!("**incomplete**: {state}")),
+                    "{}: REPRODUCTION.md does not say what --dry-run says of {dir} ({state}): {line}",
+                    c.id
+                );
+                assert!(
+                    pending(&c.id).contains(&format!("{dir}: {state}")),
+                    "{}: its verdict rests on the incomplete {dir} and is not marked provisional",
+                    c.id
+                );
+            }
             checked += 1;
         }
     }
     assert!(checked >= 10, "only {checked} ledger sweeps");
 }
 
+/// Every committed run behind a verdict was made by the current results version (an older model's
+/// run is moved aside and made again, not compared with the current one's).
 #[test]
 fn every_run_behind_a_verdict_is_of_the_current_results_version() {
-    for dir in [
-        "main",
-        "hard-wall",
-        "fixed-vn",
-        "slow",
-        "small",
-        "smooth",
-        "fixed-vn-slow",
-    ] {
-        let path = Path::new("paper/results").join(dir);
-        let spec = restitution::ensemble::spec::RunSpec::load(&path).unwrap();
-        assert_eq!(spec.version, RESULTS_VERSION, "{}", path.display());
-        assert_eq!(spec.disks, 100, "{}", path.display());
-        assert_eq!(spec.seed_base, 1, "{}", path.display());
+    let mut seen = 0;
+    for c in claims() {
+        for (dir, _) in restitution::claims::runs::sweep_outs(&c.command) {
+            let path = Path::new(&dir);
+            if !path.join("run.json").exists() {
+                continue;
+            }
+            let spec = restitution::ensemble::spec::RunSpec::load(path).unwrap();
+            assert_eq!(spec.version, RESULTS_VERSION, "{}", path.display());
+            seen += 1;
+        }
     }
+    assert!(seen >= 8, "only {seen} committed runs");
 }
 
 /// The reason of C4 and C5's `fall_fraction` says the paper's own eq. (11) curve falls onto the
@@ -158,7 +207,7 @@ fn the_papers_mu_curve_falls_by_the_share_the_ledger_quotes() {
     )
     .unwrap();
     let plan = restitution::claims::ledger::evidence_plan();
-    let s = shape(&table, &plan, [2.0, 4.0], 0.1, 2).unwrap();
+    let s = shape(&table, &plan, [2.0, 4.0], 0.1, 0.01, 2).unwrap();
     let share = s.fall.value / s.rise.value;
     println!(
         "eq. (11), β = 0.21, η0ρR = 0.18: rise {:.4}, fall {:.4}, fall/rise {share:.2}",

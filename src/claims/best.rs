@@ -139,7 +139,16 @@ impl BestColumn {
                     _ => ", selection disks, not yet confirmed".to_string(),
                 }
             ),
-            verdicts: self.verdicts.clone(),
+            // A verdict of the picked cell counts only on its complete confirmation: on the disks
+            // it was picked on it is optimistic, and a partial confirmation can still change.
+            verdicts: if self.judged_on == "confirmation" && self.complete {
+                self.verdicts.clone()
+            } else {
+                self.verdicts
+                    .keys()
+                    .map(|k| (k.clone(), "pending".to_string()))
+                    .collect()
+            },
             ours: self.ours.clone(),
         }
     }

@@ -62,6 +62,8 @@ pub fn family_bounds(table: &DiskTable, plan: &EvidencePlan, alpha: f64) -> Opti
 pub struct AgainstLevel {
     /// The angles whose mean exceeds `x` by the lower simultaneous bound.
     pub above: Vec<f64>,
+    /// The angles whose mean lies below `x` by the upper simultaneous bound.
+    pub below: Vec<f64>,
     /// Every angle's mean lies below `x` by the upper simultaneous bound.
     pub all_below: bool,
     pub bounds: FamilyBounds,
@@ -86,6 +88,11 @@ pub fn against_level(
         above: with_se
             .iter()
             .filter(|(_, m, se)| m - bounds.c_hi * se > x)
+            .map(|a| a.0)
+            .collect(),
+        below: with_se
+            .iter()
+            .filter(|(_, m, se)| m + bounds.c_lo * se < x)
             .map(|a| a.0)
             .collect(),
         all_below: !with_se.is_empty() && with_se.iter().all(|(_, m, se)| m + bounds.c_lo * se < x),
@@ -129,25 +136,36 @@ pub fn per_angle_groups(
 }
 
 /// The rms of (mean − model(Ψ1, curve)) over the points of `c` where the model is defined,
-/// relative to the mean of the means there; `None` with fewer than `min_points`.
+/// relative to the mean of the means there, with the sampling noise of the means taken out;
+/// `None` with fewer than `min_points`.
+///
+/// A mean of n disks scatters about its expectation with variance SE² = sd²/n, so the plain mean
+/// square of the deviations estimates (true deviation)² + mean SE²: noise alone would make a
+/// perfect model miss, and more so with fewer disks (a rule that fails more easily on noisier
+/// data; the referee's finding 5 of issue 29). The square subtracted is (1 − fitted/m) · mean SE²
+/// over the m points, `fitted` the model's parameters fitted to the same means (a least-squares
+/// fit of p parameters absorbs p of the m noise terms); the difference is floored at zero.
 pub fn rms_relative(
     c: &Curve,
     min_points: usize,
+    fitted: usize,
     model: impl Fn(f64) -> Option<f64>,
 ) -> Option<f64> {
-    let pts: Vec<(f64, f64)> = c
-        .points()
-        .into_iter()
-        .filter_map(|(q, m)| Some((m, model(q)?)))
-        .filter(|(_, f)| f.is_finite())
-        .collect();
+    let pts: Vec<(f64, f64, f64)> =
+        c.0.iter()
+            .filter(|a| a.mean.is_finite())
+            .filter_map(|a| Some((a.mean, model(a.psi1)?, a.sem().unwrap_or(0.0))))
+            .filter(|(_, f, _)| f.is_finite())
+            .collect();
     if pts.len() < min_points {
         return None;
     }
     let n = pts.len() as f64;
     let level = pts.iter().map(|p| p.0).sum::<f64>() / n;
-    let ms = pts.iter().map(|(m, f)| (m - f).powi(2)).sum::<f64>() / n;
-    (level > 0.0).then(|| ms.sqrt() / level)
+    let ms = pts.iter().map(|(m, f, _)| (m - f).powi(2)).sum::<f64>() / n;
+    let noise = pts.iter().map(|p| p.2 * p.2).sum::<f64>() / n;
+    let kept = (1.0 - fitted as f64 / n).max(0.0);
+    (level > 0.0).then(|| (ms - kept * noise).max(0.0).sqrt() / level)
 }
 
 #[cfg(test)]
@@ -187,22 +205,61 @@ mod tests {
 
     #[test]
     fn the_rms_deviation_is_relative_to_the_level() {
-        let c = Curve(vec![
-            crate::stats::paired::AngleMean {
-                psi1: 1.0,
-                n: 3,
-                mean: 2.0,
-                sd: 0.1,
-            },
-            crate::stats::paired::AngleMean {
-                psi1: 2.0,
-                n: 3,
-                mean: 2.0,
-                sd: 0.1,
-            },
-        ]);
-        let r = rms_relative(&c, 2, |_| Some(1.8)).unwrap();
+        let at = |psi1, sd| crate::stats::paired::AngleMean {
+            psi1,
+            n: 3,
+            mean: 2.0,
+            sd,
+        };
+        let exact = Curve(vec![at(1.0, 0.0), at(2.0, 0.0)]);
+        let r = rms_relative(&exact, 2, 0, |_| Some(1.8)).unwrap();
         assert!((r - 0.1).abs() < 1e-12);
-        assert!(rms_relative(&c, 3, |_| Some(1.8)).is_none());
+        assert!(rms_relative(&exact, 3, 0, |_| Some(1.8)).is_none());
+        // With noise, its share of the mean square is taken out: 0.04 − 0.1²/3.
+        let noisy = Curve(vec![at(1.0, 0.1), at(2.0, 0.1)]);
+        let r = rms_relative(&noisy, 2, 0, |_| Some(1.8)).unwrap();
+        assert!((r - (0.04f64 - 0.01 / 3.0).sqrt() / 2.0).abs() < 1e-12);
+    }
+
+    /// A model that is the truth: the means of n disks scatter about it by sd/√n, and the
+    /// corrected mean square is zero on average, where the plain one is the noise's mean square.
+    #[test]
+    fn a_true_model_on_noisy_means_deviates_by_nothing_on_average() {
+        use rand::SeedableRng;
+        use rand_distr::{Distribution, Normal};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let normal = Normal::new(1.0, 0.05).unwrap();
+        let (n, sd, trials) = (20usize, 0.05, 2000);
+        let (mut corrected, mut plain) = (0.0, 0.0);
+        for _ in 0..trials {
+            let c = Curve(
+                (0..10)
+                    .map(|a| {
+                        let x: Vec<f64> = (0..n).map(|_| normal.sample(&mut rng)).collect();
+                        let mean = x.iter().sum::<f64>() / n as f64;
+                        let var =
+                            x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+                        crate::stats::paired::AngleMean {
+                            psi1: a as f64,
+                            n,
+                            mean,
+                            sd: var.sqrt(),
+                        }
+                    })
+                    .collect(),
+            );
+            let level = c.points().iter().map(|p| p.1).sum::<f64>() / 10.0;
+            let ms = c.points().iter().map(|p| (p.1 - 1.0).powi(2)).sum::<f64>() / 10.0;
+            plain += ms / trials as f64;
+            let r = rms_relative(&c, 10, 0, |_| Some(1.0)).unwrap() * level;
+            corrected += r * r / trials as f64;
+        }
+        let noise = sd * sd / n as f64;
+        assert!(
+            (plain / noise - 1.0).abs() < 0.1,
+            "plain {plain} vs {noise}"
+        );
+        // The floor at zero keeps a small positive remainder, far below the noise.
+        assert!(corrected < 0.45 * noise, "corrected {corrected} vs {noise}");
     }
 }

@@ -234,6 +234,9 @@ pub struct ClaimInputs {
     pub smooth: Option<Sweep>,
     /// The fixed-v_n sweep at v_n = 0.01c, where the 8R wall holds every impact (C9).
     pub fixed_vn_slow: Option<Sweep>,
+    /// The main preset at normal incidence on fresh disks (seeds 101–200): C13's reading, chosen
+    /// after the main run's value was seen, judged again where it was not (issue 29).
+    pub rear_confirm: Option<Sweep>,
     /// Sweeps at normal incidence and their impact speeds |v(0)| = v_n (c), increasing: the
     /// Hertz claim C21 (with the Ψ1 = 0 column of `slow` and `main`).
     pub speeds: Vec<(f64, Sweep)>,

@@ -48,18 +48,22 @@ pub enum ClaimKind {
     Method,
     /// What the paper's equations imply without its saying so.
     Implied,
+    /// What the paper says of its own equations (a property of a formula, checked on the formula,
+    /// not on the simulation).
+    Theory,
     /// A test this project adds (the theory's mechanism measured).
     Ours,
 }
 
 impl ClaimKind {
     /// Every kind, in the order the report counts them.
-    pub const ALL: [ClaimKind; 6] = [
+    pub const ALL: [ClaimKind; 7] = [
         ClaimKind::Finding,
         ClaimKind::Cited,
         ClaimKind::Input,
         ClaimKind::Method,
         ClaimKind::Implied,
+        ClaimKind::Theory,
         ClaimKind::Ours,
     ];
 
@@ -71,6 +75,7 @@ impl ClaimKind {
             Self::Input => "formulas the theory takes in",
             Self::Method => "properties of the model and method",
             Self::Implied => "what the paper's equations imply",
+            Self::Theory => "what the paper says of its own equations, checked on the formulas",
             Self::Ours => "tests this project adds",
         }
     }
@@ -84,6 +89,7 @@ impl std::fmt::Display for ClaimKind {
             Self::Input => "input",
             Self::Method => "method",
             Self::Implied => "implied",
+            Self::Theory => "theory",
             Self::Ours => "ours",
         })
     }
@@ -256,6 +262,7 @@ impl Claim {
             verdict,
             reason,
             disks_to_decide: None,
+            pending: Vec::new(),
         }
     }
 
@@ -382,6 +389,10 @@ pub struct ClaimResult {
     /// effect, an SE falling as 1/√n), or why none can.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub disks_to_decide: Option<DisksToDecide>,
+    /// The runs behind this verdict that are not complete, each with its state
+    /// ([`crate::claims::runs`]): while any is listed, the verdict is provisional.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub pending: Vec<String>,
 }
 
 impl ClaimResult {

@@ -178,6 +178,7 @@ pub fn locate(table: &DiskTable, plan: &EvidencePlan, window: [f64; 2]) -> Optio
 struct PeakNumbers {
     window: [f64; 2],
     fall_fraction: f64,
+    min_rise_relative: f64,
     min_impacts: usize,
 }
 
@@ -246,11 +247,17 @@ fn thirds(c: &Curve, [w0, w1]: [f64; 2]) -> Option<(f64, f64, f64)> {
     ))
 }
 
-/// A peak judged by its shape: the rise into the window, the fall beyond it, and the contrast
-/// T = fall − `fall_fraction` · rise, each with its whole-disk intervals.
+/// A peak judged by its shape: the rise into the window, the fall beyond it, the contrast
+/// T = fall − `fall_fraction` · rise and the lift L = rise − `min_rise_relative` · (mean inside
+/// the window), each with its whole-disk intervals.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PeakShape {
     pub rise: Estimate,
+    /// The rise less the least rise a peak must have, a share of the curve's height in the
+    /// window: on a flat curve it is below 0, so a flat curve is told from a peak (not only a
+    /// plateau after a rise).
+    pub lift: Estimate,
+    pub min_rise_relative: f64,
     pub fall: Estimate,
     pub contrast: Estimate,
     pub fall_fraction: f64,
@@ -264,15 +271,23 @@ pub fn shape(
     plan: &EvidencePlan,
     window: [f64; 2],
     fall_fraction: f64,
+    min_rise_relative: f64,
     disks: usize,
 ) -> Option<PeakShape> {
     let r = plan.bootstrap().replicate(&[table], |c| {
         let (before, inside, after) = thirds(&c[0], window)?;
         let (rise, fall) = (inside - before, inside - after);
-        Some(vec![rise, fall, fall - fall_fraction * rise])
+        Some(vec![
+            rise,
+            fall,
+            fall - fall_fraction * rise,
+            rise - min_rise_relative * inside.abs(),
+        ])
     })?;
     Some(PeakShape {
         rise: plan.estimate(&r[0], disks)?,
+        lift: plan.estimate(&r[3], disks)?,
+        min_rise_relative,
         fall: plan.estimate(&r[1], disks)?,
         contrast: plan.estimate(&r[2], disks)?,
         fall_fraction,
@@ -296,17 +311,26 @@ fn peak_in_window(c: &Claim, x: &ClaimInputs, of: PeakOf) -> Result<ClaimResult,
         return Ok(crate::claims::sweeps::too_few(c, pk.disks, &plan));
     }
     let [w0, w1] = p.window;
-    let Some(sh) = shape(of.table(&sweep), &plan, p.window, p.fall_fraction, pk.disks) else {
+    let Some(sh) = shape(
+        of.table(&sweep),
+        &plan,
+        p.window,
+        p.fall_fraction,
+        p.min_rise_relative,
+        pk.disks,
+    ) else {
         return Ok(c.missing(&format!("angles before, inside and after [{w0}, {w1}]")));
     };
     let up = Region::Between {
         lo: f64::MIN_POSITIVE,
         hi: f64::INFINITY,
     };
-    let (rise, contrast) = (sh.rise.against(&up), sh.contrast.against(&up));
+    let (rise, contrast) = (sh.lift.against(&up), sh.contrast.against(&up));
     let ours = format!(
-        "rise into [{w0}, {w1}] {}; fall beyond it {}; fall − {} × rise = {}; the argmax of the mean {}: {}; P(argmax in [{w0}, {w1}]) = {:.2}",
+        "rise into [{w0}, {w1}] {} (less {} of the height inside: {}); fall beyond it {}; fall − {} × rise = {}; the argmax of the mean {}: {}; P(argmax in [{w0}, {w1}]) = {:.2}",
         plan.text(&sh.rise, 3),
+        sh.min_rise_relative,
+        plan.text(&sh.lift, 3),
         plan.text(&sh.fall, 3),
         sh.fall_fraction,
         plan.text(&sh.contrast, 3),
@@ -326,8 +350,9 @@ fn peak_in_window(c: &Claim, x: &ClaimInputs, of: PeakOf) -> Result<ClaimResult,
         (
             Verdict::Reproduced,
             format!(
-                "{} rises into [{w0}, {w1}] and falls beyond it by more than {} of the rise (90% intervals above 0)",
+                "{} rises into [{w0}, {w1}] by more than {} of its height there and falls beyond it by more than {} of the rise (90% intervals above 0)",
                 of.name(),
+                sh.min_rise_relative,
                 sh.fall_fraction
             ),
         )
@@ -344,8 +369,9 @@ fn peak_in_window(c: &Claim, x: &ClaimInputs, of: PeakOf) -> Result<ClaimResult,
         (
             Verdict::NotReproduced,
             format!(
-                "not a peak: {} does not rise into [{w0}, {w1}] (95% interval below 0)",
-                of.name()
+                "not a peak: {} rises into [{w0}, {w1}] by less than {} of its height there (95% interval below 0): flat or falling",
+                of.name(),
+                sh.min_rise_relative
             ),
         )
     } else {
@@ -358,7 +384,7 @@ fn peak_in_window(c: &Claim, x: &ClaimInputs, of: PeakOf) -> Result<ClaimResult,
             ),
         )
     };
-    let decide = [&sh.rise, &sh.contrast]
+    let decide = [&sh.lift, &sh.contrast]
         .iter()
         .filter_map(|e| e.disks_to_decide(&up, plan.equivalence_level, plan.level))
         .reduce(DisksToDecide::max);

@@ -42,10 +42,18 @@ pub fn markdown_table(results: &[ClaimResult], second: Option<&SecondColumn>) ->
             cell(&r.paper),
             cell(&r.ours),
             r.verdict,
-            cell(&match &r.disks_to_decide {
-                Some(d) => format!("{}; {}", r.reason, d.text()),
-                None => r.reason.clone(),
-            })
+            cell(&format!(
+                "{}{}",
+                if r.pending.is_empty() {
+                    String::new()
+                } else {
+                    format!("**provisional** (rests on {}); ", r.pending.join("; "))
+                },
+                match &r.disks_to_decide {
+                    Some(d) => format!("{}; {}", r.reason, d.text()),
+                    None => r.reason.clone(),
+                }
+            ))
         ));
         if let Some(b) = second {
             match (b.verdicts.get(&r.id), b.ours.get(&r.id)) {

@@ -51,15 +51,17 @@ pub struct ExtraRun {
     pub psi: Option<&'static str>,
     /// `--set` changes.
     pub set: &'static [&'static str],
+    /// The seed of disk 0.
+    pub seed: u64,
 }
 
 impl ExtraRun {
-    /// The sweep as `restitution sweep` would be asked for it (seed base [`SEED_BASE`]).
+    /// The sweep as `restitution sweep` would be asked for it.
     pub fn request(&self) -> crate::ensemble::spec::SweepRequest {
         crate::ensemble::spec::SweepRequest {
             psi: self.psi.map(str::to_string),
             preset: Some(self.preset.to_string()),
-            seed: Some(SEED_BASE),
+            seed: Some(self.seed),
             set: self.set.iter().map(|s| s.to_string()).collect(),
             ..Default::default()
         }
@@ -72,6 +74,16 @@ pub const FIXED_VN_SLOW: ExtraRun = ExtraRun {
     preset: "fixed-vn",
     psi: None,
     set: &["speed=0.01"],
+    seed: SEED_BASE,
+};
+
+/// C13 on fresh disks: the main preset at normal incidence, seeds 101–200.
+pub const REAR_CONFIRM: ExtraRun = ExtraRun {
+    dir: "c13-confirm",
+    preset: "main",
+    psi: Some("0"),
+    set: &[],
+    seed: 101,
 };
 
 /// C21: normal incidence at the impact speeds besides `slow`'s 0.01c and `main`'s 0.1c.
@@ -81,24 +93,28 @@ pub const HERTZ_RUNS: [ExtraRun; 4] = [
         preset: "main",
         psi: Some("0"),
         set: &["speed=0.005"],
+        seed: SEED_BASE,
     },
     ExtraRun {
         dir: "hertz/v0.02",
         preset: "main",
         psi: Some("0"),
         set: &["speed=0.02"],
+        seed: SEED_BASE,
     },
     ExtraRun {
         dir: "hertz/v0.05",
         preset: "main",
         psi: Some("0"),
         set: &["speed=0.05"],
+        seed: SEED_BASE,
     },
     ExtraRun {
         dir: "hertz/v0.2",
         preset: "main",
         psi: Some("0"),
         set: &["speed=0.2"],
+        seed: SEED_BASE,
     },
 ];
 
@@ -173,6 +189,8 @@ pub struct Reproduction {
     pub mode: String,
     pub seed_base: u64,
     pub claims: Vec<ClaimResult>,
+    /// The runs behind the verdicts and how far each is (full mode).
+    pub runs: Vec<crate::claims::runs::RunState>,
     pub sweeps: Vec<SweepPart>,
     pub fit: Option<refit::Refit>,
     pub validation: Option<ValidationSummary>,
@@ -217,6 +235,24 @@ pub struct ValidationSummary {
 /// Run directory of a preset's paper-size sweep: `paper/results/<name>`.
 fn variant_dir(name: &str) -> PathBuf {
     PathBuf::from(format!("paper/results/{name}"))
+}
+
+/// The sweep the full reproduction makes in a run directory (`paper/results/<dir>`): a preset's,
+/// or one of the [`ExtraRun`]s.
+fn ledger_request(dir: &str) -> Option<crate::ensemble::spec::SweepRequest> {
+    let name = dir.strip_prefix("paper/results/")?;
+    if name == "main" || VARIANTS.contains(&name) {
+        return Some(crate::ensemble::spec::SweepRequest {
+            preset: Some(name.to_string()),
+            seed: Some(SEED_BASE),
+            ..Default::default()
+        });
+    }
+    [&FIXED_VN_SLOW, &REAR_CONFIRM]
+        .into_iter()
+        .chain(HERTZ_RUNS.iter())
+        .find(|r| r.dir == name)
+        .map(ExtraRun::request)
 }
 
 fn sweep_preset(name: &str, dir: &Path, opts: &ReproduceOptions) -> Result<(), ReproduceError> {
@@ -302,7 +338,10 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
     // The runs behind C9 and C21 (presets with changes).
     let mut extra: BTreeMap<&str, (RunSpec, Sweep)> = BTreeMap::new();
     if opts.full {
-        for run in std::iter::once(&FIXED_VN_SLOW).chain(HERTZ_RUNS.iter()) {
+        for run in [&FIXED_VN_SLOW, &REAR_CONFIRM]
+            .into_iter()
+            .chain(HERTZ_RUNS.iter())
+        {
             let dir = variant_dir(run.dir);
             if run_now {
                 sweep_request(&run.request(), &dir, opts)?;
@@ -402,6 +441,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         small: variant_rows.remove("small"),
         smooth: variant_rows.remove("smooth"),
         fixed_vn_slow: extra.remove(FIXED_VN_SLOW.dir).map(|x| x.1),
+        rear_confirm: extra.remove(REAR_CONFIRM.dir).map(|x| x.1),
         speeds,
         mu_fit_main: fit.as_ref().map(pair),
         mu_fit_small: small_fit.as_ref().map(pair),
@@ -415,7 +455,13 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         alpha: mechanism.as_ref().map(|m| m.rows.clone()),
         ..inputs
     };
-    let claims = judge(&inputs)?;
+    let mut claims = judge(&inputs)?;
+    let runs = if opts.full {
+        crate::claims::runs::states(&crate::claims::ledger::claims(), ledger_request)
+    } else {
+        Vec::new()
+    };
+    crate::claims::runs::mark_pending(&mut claims, &runs);
     let paired = paired_report::compare(&inputs, &claims, fit.as_ref(), small_fit.as_ref())?;
     let mut transitions = Vec::new();
     let small_angle = PathBuf::from(SMALL_ANGLE_DIR);
@@ -478,6 +524,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         mode: if opts.full { "full" } else { "quick" }.into(),
         seed_base: SEED_BASE,
         claims,
+        runs,
         sweeps,
         fit,
         validation: Some(summary),
@@ -609,6 +656,9 @@ pub fn markdown(r: &Reproduction) -> String {
         "## Claims\n\n{}",
         report::markdown_table(&r.claims, r.best.as_ref().map(|b| b.column()).as_ref())
     );
+    if !r.runs.is_empty() {
+        s.push_str(&crate::claims::runs::markdown(&r.runs));
+    }
     s.push_str(&report::kinds_markdown(&r.claims));
     s.push_str(&report::deciding_markdown(&r.claims));
     if let Some(p) = &r.previous {

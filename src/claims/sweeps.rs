@@ -333,7 +333,7 @@ pub fn asperity_friction(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledg
         .bootstrap()
         .replicate_one(&[&sweep.mu, &sweep.e], |cv| {
             let e = &cv[1];
-            rms_relative(&cv[0], p.min_angles, |q| {
+            rms_relative(&cv[0], p.min_angles, 0, |q| {
                 (q > 0.0).then(|| {
                     e.at(q).map(|ev| {
                         theory::asperity_friction(
@@ -382,8 +382,10 @@ struct RearNumbers {
 }
 
 /// C13: x_c − x_a at maximum compression at the largest compression (normal incidence, `psi1`)
-/// within `margin` of the paper's 0.55R by its whole-disk intervals; the mean over the oblique
-/// angles beside it.
+/// within `margin` of the paper's 0.55R by its whole-disk intervals, judged on the fresh disks of
+/// [`ClaimInputs::rear_confirm`]: the reading at normal incidence was chosen after the main run's
+/// value was seen, so the main run selects and the fresh disks decide. The main run's value and
+/// the mean over its oblique angles (the other reading) are printed beside it.
 pub fn rear_extent(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: RearNumbers = c.numbers()?;
     let (target, _) = c.paper_number()?;
@@ -392,20 +394,20 @@ pub fn rear_extent(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerErro
         return Ok(c.missing("the main sweep"));
     };
     let boot = plan.bootstrap();
-    let at = boot.replicate_one(&[&sweep.xc_xa], |cv| cv[0].at(p.psi1));
-    let n = sweep
-        .xc_xa
-        .means()
-        .0
-        .iter()
-        .find(|a| (a.psi1 - p.psi1).abs() < SAME_ANGLE)
-        .map_or(0, |a| a.n);
-    let Some(est) = at.as_ref().and_then(|r| plan.estimate(r, n)) else {
+    let at_angle = |s: &Sweep| -> Option<(Estimate, usize)> {
+        let n = s
+            .xc_xa
+            .means()
+            .0
+            .iter()
+            .find(|a| (a.psi1 - p.psi1).abs() < SAME_ANGLE)
+            .map_or(0, |a| a.n);
+        let r = boot.replicate_one(&[&s.xc_xa], |cv| cv[0].at(p.psi1))?;
+        Some((plan.estimate(&r, n)?, n))
+    };
+    let Some((selected, n_main)) = at_angle(&sweep) else {
         return Ok(c.missing(&format!("maximum-compression data at Ψ1 = {}", p.psi1)));
     };
-    if n < plan.min_disks {
-        return Ok(too_few(c, n, &plan));
-    }
     let oblique = sweep.xc_xa.select_angles(|q| q > 0.0);
     let mean_oblique = boot
         .replicate_one(&[&oblique], |cv| {
@@ -413,20 +415,46 @@ pub fn rear_extent(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerErro
             (!v.is_empty()).then(|| v.iter().map(|q| q.1).sum::<f64>() / v.len() as f64)
         })
         .and_then(|r| Some((r.estimate, r.interval()?)));
+    let beside = format!(
+        "main run (seeds {}–{}, where the reading was chosen) {} R; its mean over the oblique angles {}",
+        crate::claims::reproduce::SEED_BASE,
+        crate::claims::reproduce::SEED_BASE + n_main as u64 - 1,
+        plan.text(&selected, 3),
+        mean_oblique.map_or("–".into(), |(m, (lo, hi))| format!(
+            "{m:.3} R (95% [{lo:.3}, {hi:.3}])"
+        ))
+    );
+    let confirm = x
+        .rear_confirm
+        .as_ref()
+        .and_then(|s| ok_sweep(Some(s), p.min_impacts))
+        .and_then(|s| at_angle(&s));
+    let Some((est, n)) = confirm else {
+        return Ok(c.judged(
+            beside,
+            Verdict::Inconclusive,
+            format!(
+                "the reading at the largest compression was chosen after the main run's value was seen; it is judged on fresh disks (`{}`), not run",
+                crate::claims::reproduce::REAR_CONFIRM.dir
+            ),
+        ));
+    };
+    if n < plan.min_disks {
+        return Ok(too_few(c, n, &plan));
+    }
     let region = Region::around(target, p.margin);
     let (o, decide) = plan.decide(&est, &region);
     Ok(c.judged(
         format!(
-            "x_c − x_a at Ψ1 = {} (the largest compression) = {} R; over the oblique angles {}",
+            "x_c − x_a at Ψ1 = {} (the largest compression), fresh disks (seeds {}–{}) = {} R; {beside}",
             p.psi1,
+            crate::claims::reproduce::REAR_CONFIRM.seed,
+            crate::claims::reproduce::REAR_CONFIRM.seed + n as u64 - 1,
             plan.text(&est, 3),
-            mean_oblique.map_or("–".into(), |(m, (lo, hi))| format!(
-                "{m:.3} R (95% [{lo:.3}, {hi:.3}])"
-            ))
         ),
         o.into(),
         format!(
-            "at the largest compression, within {target} ± {} R (90% interval to reproduce, 95% to refute)",
+            "at the largest compression, on fresh disks, within {target} ± {} R (90% interval to reproduce, 95% to refute)",
             p.margin
         ),
     )
@@ -454,6 +482,9 @@ pub fn contact_time(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerErr
     }) else {
         return Ok(c.missing("the main sweep at Ψ1 = 0"));
     };
+    if r.n < plan.min_disks {
+        return Ok(too_few(c, r.n, &plan));
+    }
     let tau = x
         .main
         .as_ref()

@@ -101,11 +101,33 @@ pub fn hard_wall_jump(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerE
     let (flat, decide) = every(&diffs, &band, &plan);
     let first = jump.above.iter().copied().reduce(f64::min);
     let [w0, w1] = p.jump_window;
-    let jumped = match first {
-        Some(q) if q >= w0 - SAME_ANGLE && q <= w1 + SAME_ANGLE => Outcome::Holds,
-        Some(_) => Outcome::Fails,
-        None if jump.all_below => Outcome::Fails,
-        None => Outcome::Open,
+    // The jump, as the angle of the first excess would not show it: that angle is where the
+    // test first has the power, and noisier data move it later (issue 29, referee finding 4).
+    // It holds where e lies below 1 at every angle before the window and above 1 at one inside
+    // it (both family-wise); it fails where e exceeds 1 before the window, or lies below 1 at
+    // every angle of the window.
+    let all_angles: Vec<f64> = sweep.rows.iter().map(|r| r.psi1).collect();
+    let has = |set: &[f64], q: f64| set.iter().any(|a| (a - q).abs() < SAME_ANGLE);
+    let before: Vec<f64> = all_angles
+        .iter()
+        .copied()
+        .filter(|&q| q < w0 - SAME_ANGLE)
+        .collect();
+    let inside: Vec<f64> = all_angles
+        .iter()
+        .copied()
+        .filter(|&q| q >= w0 - SAME_ANGLE && q <= w1 + SAME_ANGLE)
+        .collect();
+    let jumped = if before.iter().any(|&q| has(&jump.above, q))
+        || (!inside.is_empty() && inside.iter().all(|&q| has(&jump.below, q)))
+    {
+        Outcome::Fails
+    } else if before.iter().all(|&q| has(&jump.below, q))
+        && inside.iter().any(|&q| has(&jump.above, q))
+    {
+        Outcome::Holds
+    } else {
+        Outcome::Open
     };
     let widest = diffs.iter().map(|(_, e)| e.value.abs()).fold(0.0, f64::max);
     Ok(c.judged(
@@ -117,7 +139,7 @@ pub fn hard_wall_jump(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerE
         ),
         all_of(&[flat, jumped]).into(),
         format!(
-            "flat (every angle up to {} within ±{} of the level, 90% intervals; a miss by Bonferroni): {} (outside at {}); first excess over 1 in [{w0}, {w1}]: {}",
+            "flat (every angle up to {} within ±{} of the level, 90% intervals; a miss by Bonferroni): {} (outside at {}); e below 1 before Ψ1 = {w0} and above 1 in [{w0}, {w1}] (family-wise): {}",
             p.flat_psi_max,
             p.flat_margin,
             outcome_word(flat),
@@ -316,7 +338,7 @@ pub fn small_system(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerErr
     let quality = |s: &Sweep, f: [(f64, f64); 2]| -> Option<Estimate> {
         let r = boot.replicate_one(&[&s.mu, &s.e], |cv| {
             let e = &cv[1];
-            rms_relative(&cv[0], MIN_FIT_ANGLES, |q| {
+            rms_relative(&cv[0], MIN_FIT_ANGLES, 2, |q| {
                 (q > 0.0).then(|| {
                     e.at(q)
                         .map(|ev| theory::asperity_friction(q, ev, f[0].0, f[1].0, speed))
