@@ -240,17 +240,28 @@ fn read(root: &Path, doc: &Path) -> String {
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", doc.display()))
 }
 
+/// The run directories `paper/REPRODUCTION.md`'s runs table lists as not yet made: the documents
+/// name them as the runs their commands make, so they need not exist.
+fn runs_to_be_made(root: &Path) -> Vec<PathBuf> {
+    read(root, Path::new("paper/REPRODUCTION.md"))
+        .lines()
+        .filter(|l| l.contains("| **incomplete**: a new run directory |"))
+        .filter_map(|l| l.strip_prefix("| `")?.split('`').next().map(PathBuf::from))
+        .collect()
+}
+
 #[test]
 fn every_path_a_document_names_exists() {
     let root = root();
     let mut found = 0;
     let mut missing = Vec::new();
+    let to_be_made = runs_to_be_made(&root);
     for doc in documents(&root) {
         let text = read(&root, &doc);
         let dir = doc.parent().unwrap_or(Path::new(""));
         for n in paths_in(dir, &text) {
             found += 1;
-            if !root.join(&n.path).exists() {
+            if !root.join(&n.path).exists() && !to_be_made.contains(&n.path) {
                 missing.push(format!(
                     "{}:{}: `{}` does not exist ({})",
                     doc.display(),

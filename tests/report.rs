@@ -78,11 +78,20 @@ fn a_paper_like_sweep_reproduces_the_shape_claims() {
     let mut rows = paper_like();
     (rows[0].e_mean, rows[0].e_sd) = (0.95, 0.02);
     let inputs = ClaimInputs {
-        main: Some(paired(rows)),
+        main: Some(paired(rows.clone())),
+        rear_confirm: Some(paired(rows)),
         speed: 0.1,
         ..ClaimInputs::default()
     };
     let v = judge(&inputs).unwrap();
+    // C13's reading was chosen on the main run: without fresh disks it stays open.
+    let unconfirmed = judge(&ClaimInputs {
+        rear_confirm: None,
+        ..inputs.clone()
+    })
+    .unwrap();
+    let c13 = unconfirmed.iter().find(|r| r.id == "C13").unwrap();
+    assert_eq!(c13.verdict, Verdict::Inconclusive, "{}", c13.reason);
     let verdict = |id: &str| {
         let r = v.iter().find(|r| r.id == id).unwrap();
         eprintln!("{id}: {} | {}", r.ours, r.reason);
@@ -464,8 +473,15 @@ fn reports_agree(dir: &str, main: &str) {
     );
     for report in ["REPRODUCTION.md", "VALIDATION.md"] {
         let text = std::fs::read_to_string(Path::new(dir).join(report)).unwrap();
-        // REPRODUCTION.md may carry the best scan cell's two columns after the default's.
-        let rows = rows_of(&text, &VALIDATION_CLAIMS);
+        // The claims table only (later sections list claims too), whose rows in REPRODUCTION.md
+        // may carry the best scan cell's two columns after the default's.
+        let table: String = text
+            .lines()
+            .skip_while(|l| !l.starts_with("| claim |"))
+            .take_while(|l| l.starts_with('|'))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        let rows = rows_of(&table, &VALIDATION_CLAIMS);
         assert_eq!(rows.len(), expected.len(), "{dir}/{report}");
         for (row, want) in rows.iter().zip(&expected) {
             assert!(
