@@ -26,13 +26,29 @@ pub fn summary_lines(r: &Reproduction) -> Vec<String> {
             .filter(|c| c.kind == k && v.is_none_or(|v| c.verdict == v))
             .count()
     };
+    let provisional: Vec<&str> = r
+        .claims
+        .iter()
+        .filter(|c| !c.pending.is_empty())
+        .map(|c| c.id.as_str())
+        .collect();
     out.push(format!(
         "Of the paper's own findings, {} of {} are reproduced, {} are not and {} are open; the \
-         cited results, inputs and implied values are counted apart (REPRODUCTION.md).",
+         cited results, inputs, implied values and statements about the equations are counted \
+         apart (REPRODUCTION.md).{}",
         count(ClaimKind::Finding, Some(Verdict::Reproduced)),
         count(ClaimKind::Finding, None),
         count(ClaimKind::Finding, Some(Verdict::NotReproduced)),
         count(ClaimKind::Finding, Some(Verdict::Inconclusive)),
+        if provisional.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " Provisional, resting on runs not yet complete: {} (REPRODUCTION.md, \"Runs behind \
+                 the verdicts\").",
+                provisional.join(", ")
+            )
+        }
     ));
     if let Some(main) = r.sweeps.iter().find(|s| s.preset == "main") {
         let rows = &main.rows;
@@ -182,15 +198,24 @@ pub fn markdown(r: &Reproduction) -> String {
         for c in of_kind {
             let _ = writeln!(
                 s,
-                "- **{} ({})**: {}. Measured: {}. Why: {}.{}",
+                "- **{} ({}{})**: {}. Measured: {}. Why: {}.{}{}",
                 c.id,
                 c.verdict,
+                if c.pending.is_empty() { "" } else { ", provisional" },
                 c.statement,
                 c.ours,
                 c.reason,
                 c.disks_to_decide
                     .as_ref()
-                    .map_or(String::new(), |d| format!(" Open: {}.", d.text()))
+                    .map_or(String::new(), |d| format!(" Open: {}.", d.text())),
+                if c.pending.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        " Provisional: it rests on runs not yet complete ({}).",
+                        c.pending.join("; ")
+                    )
+                }
             );
         }
     }
