@@ -9,6 +9,7 @@
 //! Beside them: [`validation`] checks the model against the paper (elastic constants, energy
 //! conservation, integrator order, the units reading); [`plot`] draws Figs. 2 and 4 and the
 //! collision picture; [`files`] writes output files atomically; [`stats`] holds the one mean/sd rule.
+//! [`cpu`] names the processor a speed figure was measured on.
 //! [`record`] runs one impact with its recordings: the extended-XYZ trajectory and the GIF movie,
 //! fed by an [`model::observe::Observer`] that watches the run without changing it.
 //! [`bench`] times the spring network alone and holds its LAMMPS counterpart ([`bench::lammps`]:
@@ -18,6 +19,7 @@
 
 pub mod bench;
 pub mod claims;
+pub mod cpu;
 pub mod ensemble;
 pub mod files;
 pub mod format;
