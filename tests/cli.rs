@@ -145,6 +145,30 @@ fn bench_prints_json_with_the_promised_keys() {
     }
     assert_eq!(v["integrator"], "forest-ruth");
     assert_eq!(v["points"], 4800);
+    // The processor, as PERFORMANCE.md names it (values where /proc and /sys tell them).
+    for key in [
+        "vendor",
+        "family",
+        "model",
+        "model_name",
+        "l2_kib",
+        "kernel",
+        "simd_bits",
+    ] {
+        assert!(v["cpu"].get(key).is_some(), "missing cpu.{key}");
+    }
+    // auto (the default) runs the count its calibration found fastest.
+    let timings = v["calibration"]["timings"]
+        .as_array()
+        .expect("auto calibrates");
+    let fastest = timings
+        .iter()
+        .min_by(|a, b| {
+            let t = |x: &serde_json::Value| x["us_per_network_step"].as_f64().unwrap();
+            t(a).total_cmp(&t(b))
+        })
+        .unwrap();
+    assert_eq!(v["lanes"], fastest["lanes"]);
     assert_refused(
         &["bench", "--steps", "5", "--integrator", "euler"],
         "integrator",

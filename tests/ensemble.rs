@@ -450,3 +450,84 @@ fn workers_take_disks_in_order_so_a_partial_run_holds_the_first_disks() {
         assert!(disk < k + threads, "record {k} is disk {disk}: {order:?}");
     }
 }
+
+/// `--lanes auto` (lanes 0) on a sweep big enough to measure: it calibrates 1, 2, 4 and 8
+/// lanes, runs the fastest, and records the choice in run.json (and run.toml) outside the
+/// identity: the table is the one-at-a-time table byte for byte, a run.json that says other
+/// lanes resumes, and the run.toml with its `[lanes]` table is still a valid --config.
+#[test]
+fn auto_lanes_are_measured_recorded_and_outside_the_identity() {
+    use restitution::ensemble::lanes::{ChosenBy, CALIBRATE_MIN_PAIRS};
+    let angles: Vec<f64> = (0..8).map(|k| 0.25 * k as f64).collect();
+    let spec = RunSpec::new(common::tiny(), angles, 2, SEED_BASE, None, None).unwrap();
+    assert!(spec.pairs() >= CALIBRATE_MIN_PAIRS);
+    let root = tempdir();
+    let (auto_dir, one_dir) = (root.join("auto"), root.join("one"));
+    let report = sweep(&spec, &auto_dir, &quiet(2)).unwrap();
+    let one = SweepOptions {
+        lanes: 1,
+        ..quiet(2)
+    };
+    sweep(&spec, &one_dir, &one).unwrap();
+    assert_eq!(results(&auto_dir), results(&one_dir));
+
+    let stored = RunSpec::load(&auto_dir).unwrap();
+    let lanes = stored.lanes.clone().expect("run.json records the lanes");
+    assert_eq!(lanes.chosen_by, ChosenBy::Measured);
+    let tried: Vec<usize> = lanes.timings.iter().map(|t| t.lanes).collect();
+    assert_eq!(tried, [1, 2, 4, 8]);
+    assert!(lanes
+        .timings
+        .iter()
+        .all(|t| t.us_per_network_step > 0.0 && t.us_per_network_step.is_finite()));
+    let fastest = lanes
+        .timings
+        .iter()
+        .min_by(|a, b| a.us_per_network_step.total_cmp(&b.us_per_network_step))
+        .unwrap();
+    assert_eq!((lanes.lanes, report.lanes), (fastest.lanes, fastest.lanes));
+    assert_eq!(lanes.threads, Some(2));
+    assert!(
+        stored.same_identity(&spec),
+        "the lanes are not the identity"
+    );
+    let given = RunSpec::load(&one_dir).unwrap().lanes.unwrap();
+    assert_eq!((given.lanes, given.chosen_by), (1, ChosenBy::Given));
+
+    // A run directory that says 8 lanes resumes at 2 (here: complete, so it runs nothing and
+    // keeps its record).
+    let mut eight = stored.clone();
+    eight.lanes = Some(restitution::ensemble::lanes::LaneChoice {
+        lanes: 8,
+        chosen_by: ChosenBy::Given,
+        ..lanes.clone()
+    });
+    std::fs::write(
+        auto_dir.join(SPEC_JSON),
+        serde_json::to_string_pretty(&eight).unwrap(),
+    )
+    .unwrap();
+    let two = SweepOptions {
+        lanes: 2,
+        ..quiet(1)
+    };
+    assert_eq!(sweep(&spec, &auto_dir, &two).unwrap().ran, 0);
+    assert_eq!(RunSpec::load(&auto_dir).unwrap().lanes.unwrap().lanes, 8);
+
+    let params = restitution::ensemble::spec::read_config(&one_dir.join(SPEC_TOML)).unwrap();
+    assert_eq!(params, spec.params);
+}
+
+/// A sweep too small to be worth a calibration takes the default lanes, capped by the angles a
+/// disk has, and says so.
+#[test]
+fn auto_lanes_of_a_tiny_sweep_are_the_default_not_measured() {
+    use restitution::ensemble::lanes::ChosenBy;
+    let dir = tempdir().join("tiny-auto");
+    let small = RunSpec::new(common::tiny(), vec![0.0, 1.0], 2, SEED_BASE, None, None).unwrap();
+    let report = sweep(&small, &dir, &quiet(2)).unwrap();
+    let lanes = RunSpec::load(&dir).unwrap().lanes.unwrap();
+    assert_eq!((lanes.lanes, lanes.chosen_by), (2, ChosenBy::Default));
+    assert!(lanes.timings.is_empty());
+    assert_eq!(report.lanes, 2);
+}

@@ -120,16 +120,25 @@ fn assert_documented(what: &str, documented: &BTreeSet<String>, written: &BTreeS
     );
 }
 
-/// A spec with every optional field present: a preset, a shard and an override.
+/// A spec with every optional field present: a preset, a shard, an override and the lanes.
 fn full_spec() -> restitution::ensemble::spec::RunSpec {
-    SweepRequest {
+    use restitution::ensemble::lanes::{ChosenBy, LaneChoice};
+    let mut spec = SweepRequest {
         preset: Some("quick".into()),
         shard: Some("0/2".into()),
         set: vec!["roughness=0.02".into()],
         ..SweepRequest::default()
     }
     .spec()
-    .unwrap()
+    .unwrap();
+    spec.lanes = Some(LaneChoice {
+        lanes: 4,
+        chosen_by: ChosenBy::Given,
+        timings: Vec::new(),
+        threads: None,
+        cpu: restitution::cpu::CpuId::here(),
+    });
+    spec
 }
 
 #[test]

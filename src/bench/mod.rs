@@ -9,11 +9,18 @@
 //!
 //! With `lanes` L > 1 the network runs as a [`Batch`] of L copies, one per SIMD lane, as a sweep
 //! runs the angles of one disk; the rates count network steps summed over the lanes, so they
-//! compare per core with one LAMMPS process stepping one network.
+//! compare per core with one LAMMPS process stepping one network. With `lanes` 0 (`auto`) the
+//! count is the one a sweep's `auto` would take for this network and integrator: a calibration
+//! ([`calibrate`]) of every count first, then the timing at the fastest.
+//!
+//! The report names the processor ([`CpuId`]: vendor, family, model, L2, the kernel's SIMD
+//! width), as every speed figure of PERFORMANCE.md does.
 
 pub mod lammps;
 
-use crate::model::batch::{auto_lanes, Batch};
+use crate::cpu::CpuId;
+use crate::model::batch::calibrate::{calibrate, Calibration};
+use crate::model::batch::{Batch, LANE_CHOICES};
 use crate::model::forces::kernel_name;
 use crate::model::impact::ImpactError;
 use crate::model::integrator::{Scheme, Stepper};
@@ -32,7 +39,7 @@ pub struct BenchOptions {
     pub integrator: IntegratorKind,
     pub params: ModelParams,
     /// Networks stepped together, one per SIMD lane: 1 (the single-impact path), 2, 4 or 8, or 0
-    /// for [`auto_lanes`].
+    /// for the count a calibration finds fastest (`auto`).
     pub lanes: usize,
 }
 
@@ -55,6 +62,11 @@ pub struct BenchReport {
     pub kernel: &'static str,
     /// Networks stepped together, one per SIMD lane (1: the single-impact path).
     pub lanes: usize,
+    /// With `auto`: the calibration that chose `lanes`, per network step at each count.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<Calibration>,
+    /// The processor: vendor, family and model numbers, L2 a core, the kernel's SIMD width.
+    pub cpu: CpuId,
     pub seed: u64,
     pub psi1: f64,
     pub time_step: f64,
@@ -66,10 +78,14 @@ pub fn run(opts: &BenchOptions) -> Result<BenchReport, ImpactError> {
     let sys = network(&opts.params, opts.psi1, opts.seed)?;
     let scheme = Scheme::with_substeps(opts.integrator, opts.params.respa_substeps);
     let dt = scheme.step_length(opts.params.time_step);
-    let lanes = if opts.lanes == 0 {
-        auto_lanes()
-    } else {
-        opts.lanes
+    let calibration = (opts.lanes == 0).then(|| {
+        let mut start = sys.clone();
+        scheme.prologue(&mut start);
+        calibrate(&start, &scheme, dt, &LANE_CHOICES)
+    });
+    let lanes = match &calibration {
+        Some(c) => c.fastest().unwrap_or(1),
+        None => opts.lanes,
     };
     let (seconds, evaluation_seconds) = match lanes {
         1 => time_single(sys.clone(), &scheme, dt, opts.steps),
@@ -98,6 +114,8 @@ pub fn run(opts: &BenchOptions) -> Result<BenchReport, ImpactError> {
         evaluation_seconds,
         kernel: kernel_name(),
         lanes,
+        calibration,
+        cpu: CpuId::here(),
         seed: opts.seed,
         psi1: opts.psi1,
         time_step: dt,

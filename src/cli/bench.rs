@@ -38,9 +38,9 @@ pub struct BenchArgs {
     pub integrator: IntegratorKind,
     #[command(flatten)]
     pub model: ModelArgs,
-    /// Networks stepped together, one per SIMD lane, as a sweep runs a disk's angles: auto (8
-    /// on AVX-512, else 4), or 1 (the single-impact path), 2, 4 or 8. Rates count network steps
-    /// summed over the lanes.
+    /// Networks stepped together, one per SIMD lane, as a sweep runs a disk's angles: auto (the
+    /// count a calibration of this network finds fastest, as a sweep's auto), or 1 (the
+    /// single-impact path), 2, 4 or 8. Rates count network steps summed over the lanes.
     #[arg(long, default_value = "auto", value_parser = parse_lanes)]
     pub lanes: usize,
     /// Print one JSON object instead of a summary.
@@ -94,6 +94,14 @@ pub fn run_bench(args: BenchArgs) -> Result<(), Failure> {
             r.kernel,
             r.lanes
         );
+        if let Some(c) = &r.calibration {
+            println!(
+                "auto chose {} lanes (per network step: {})",
+                r.lanes,
+                c.describe()
+            );
+        }
+        println!("CPU: {}", r.cpu);
     }
     Ok(())
 }

@@ -30,8 +30,9 @@ pub struct SweepArgs {
     /// Worker threads (default: all cores). Does not change the results.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Impacts of one disk integrated together, one per SIMD lane: auto (8 on AVX-512, else
-    /// 4), or 1 (one at a time), 2, 4 or 8. Does not change the results.
+    /// Impacts of one disk integrated together, one per SIMD lane: auto (the count this CPU
+    /// runs fastest, measured at the start: about a second), or 1 (one at a time), 2, 4 or 8.
+    /// Does not change the results.
     #[arg(long, default_value = "auto", value_parser = super::bench::parse_lanes)]
     pub lanes: usize,
     /// Seed base: disk k uses realisation seed BASE + k at every angle (default 1).
@@ -120,6 +121,9 @@ pub fn run_sweep(args: SweepArgs) -> Result<(), Failure> {
         quiet: args.quiet,
         lanes: args.lanes,
         on_start: Some(|start| {
+            if start.to_run > 0 {
+                eprintln!("{}", start.lanes);
+            }
             if start.grown_from.is_some() {
                 eprintln!("growing {start}");
             } else if start.already_done > 0 || start.torn_line_dropped {

@@ -53,7 +53,11 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, EnsembleErro
         path: "(no input directories)".into(),
     })?;
     let out_canon = out.canonicalize().ok();
-    let base = RunSpec::load(first)?.whole();
+    // A merge runs nothing: it records no lanes.
+    let base = RunSpec {
+        lanes: None,
+        ..RunSpec::load(first)?.whole()
+    };
     let mut sources: Vec<(PathBuf, RunSpec)> = Vec::new();
     for dir in inputs {
         if out_canon.is_some() && dir.canonicalize().ok() == out_canon {

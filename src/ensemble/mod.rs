@@ -40,10 +40,12 @@
 //!
 //! # Files
 //! [`spec`] (the spec, the angle grid, shards), [`run`] (the pool, the progress bar, the sweep),
+//! [`lanes`] (how many impacts of a disk run together, `--lanes auto` measured),
 //! [`records`] (`impacts.jsonl` and `results.csv`), [`merge`], [`summary`] (per-angle
 //! statistics, `summary.csv`), [`presets`] (the paper's sweeps), [`lock`] (one writer per run
 //! directory) and [`scan`] (a grid of sweeps over model parameters).
 
+pub mod lanes;
 pub mod lock;
 pub mod merge;
 pub mod presets;

@@ -1,6 +1,7 @@
 //! Running a sweep ([`sweep`]): every pair of the share that `impacts.jsonl` lacks, on a rayon
 //! pool ([`pool`]), one writer thread appending the records, a progress bar; then `results.csv`.
 
+use crate::ensemble::lanes::{choose_lanes, LaneChoice};
 use crate::ensemble::lock::{RunLock, LOCK_FILE};
 use crate::ensemble::records::{read_records, results_table, run_disk, ImpactRecord};
 use crate::ensemble::spec::Pair;
@@ -27,9 +28,9 @@ pub struct SweepOptions {
     /// No progress bar (it is also hidden when standard error is not a terminal).
     pub quiet: bool,
     /// Impacts of one disk integrated together, one per SIMD lane
-    /// ([`crate::model::batch::run_angles`]): 0 for the processor's width
-    /// ([`crate::model::batch::auto_lanes`]), 1 for one impact at a time. The results are the
-    /// same bits either way.
+    /// ([`crate::model::batch::run_angles`]): 0 for the count this processor runs fastest, measured
+    /// ([`crate::ensemble::lanes`]), 1 for one impact at a time. The results are the same bits
+    /// either way.
     pub lanes: usize,
     /// Called once the directory is opened and its records read, before any impact runs: what
     /// is done and what will run (the command line prints it on a resume).
@@ -50,6 +51,8 @@ pub struct SweepStart {
     pub torn_line_dropped: bool,
     /// The disks per angle of the run before this sweep grew it, if it did.
     pub grown_from: Option<usize>,
+    /// The lanes this run takes, and how they were chosen.
+    pub lanes: LaneChoice,
 }
 
 impl fmt::Display for SweepStart {
@@ -99,6 +102,8 @@ pub struct SweepReport {
     pub failed: BTreeMap<String, usize>,
     pub torn_line_dropped: bool,
     pub threads: usize,
+    /// Impacts of a disk run together ([`SweepStart::lanes`]).
+    pub lanes: usize,
     pub seconds: f64,
 }
 
@@ -106,12 +111,13 @@ impl fmt::Display for SweepReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "{}: {} pairs ({} already done, {} run now on {} threads in {:.1} s); {} ok",
+            "{}: {} pairs ({} already done, {} run now on {} threads, lanes {}, in {:.1} s); {} ok",
             self.dir.display(),
             self.share,
             self.already_done,
             self.ran,
             self.threads,
+            self.lanes,
             self.seconds,
             self.ok
         )?;
@@ -357,6 +363,23 @@ fn run_sweep(
         let pair = spec.pair(p);
         (pair.disk, pair.psi_index)
     });
+    // One disk's pending angles a work item: they share a lattice and run as one batch.
+    let mut disks: Vec<Vec<Pair>> = Vec::new();
+    for &p in &pending {
+        let pair = spec.pair(p);
+        match disks.last_mut() {
+            Some(d) if d[0].disk == pair.disk => d.push(pair),
+            _ => disks.push(vec![pair]),
+        }
+    }
+    let angles: Vec<_> = disks
+        .iter()
+        .map(|d| (d[0].seed, d.iter().map(|p| p.psi1).collect()))
+        .collect();
+    let lanes = choose_lanes(&spec.params, &angles, options.lanes, &pool);
+    if !pending.is_empty() {
+        record_lanes(dir, &lanes)?;
+    }
 
     let mut file = OpenOptions::new()
         .create(true)
@@ -382,6 +405,7 @@ fn run_sweep(
             to_run: pending.len(),
             torn_line_dropped: existing.torn_last_line,
             grown_from,
+            lanes: lanes.clone(),
         });
     }
     let bar = match external {
@@ -415,21 +439,12 @@ fn run_sweep(
             }
             Ok(())
         });
-        // One disk's pending angles a work item: they share a lattice and run as one batch.
-        let mut disks: Vec<Vec<Pair>> = Vec::new();
-        for &p in &pending {
-            let pair = spec.pair(p);
-            match disks.last_mut() {
-                Some(d) if d[0].disk == pair.disk => d.push(pair),
-                _ => disks.push(vec![pair]),
-            }
-        }
         pool.install(|| {
             disks.iter().par_bridge().for_each_with(tx, |tx, pairs| {
                 if abort.load(Ordering::Relaxed) {
                     return;
                 }
-                run_disk(spec, pairs, options.lanes, |record| {
+                run_disk(spec, pairs, lanes.lanes, |record| {
                     if tx.send(record).is_err() {
                         abort.store(true, Ordering::Relaxed);
                     }
@@ -460,8 +475,20 @@ fn run_sweep(
         failed,
         torn_line_dropped: existing.torn_last_line,
         threads: pool.current_num_threads(),
+        lanes: lanes.lanes,
         seconds: started.elapsed().as_secs_f64(),
     })
+}
+
+/// Writes `lanes` into the `run.json` (and `run.toml`) that `dir` holds: recorded, not part of
+/// the identity, so the stored spec is otherwise kept as it is.
+fn record_lanes(dir: &Path, lanes: &LaneChoice) -> Result<(), EnsembleError> {
+    let stored = RunSpec::load(dir)?;
+    RunSpec {
+        lanes: Some(lanes.clone()),
+        ..stored
+    }
+    .save(dir)
 }
 
 fn progress_bar(pending: usize, done: usize, quiet: bool) -> ProgressBar {

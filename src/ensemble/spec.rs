@@ -2,6 +2,7 @@
 //! (dimensionless, increasing; [`parse_angles`]), the disks per angle, the seed base and the
 //! shard ([`Shard`]); stored as `run.json` and `run.toml` and compared on resume.
 
+use crate::ensemble::lanes::LaneChoice;
 use crate::ensemble::presets;
 use crate::ensemble::{io, EnsembleError, SPEC_JSON, SPEC_TOML};
 use crate::files::write_atomic;
@@ -149,12 +150,17 @@ pub struct RunSpec {
     /// made with `roughness=0.02`, and so does a `--config` of its `run.toml`.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub overrides: Vec<String>,
+    /// The lanes the last sweep into the directory ran and how they were chosen (`--lanes`,
+    /// [`crate::ensemble::lanes`]). Recorded, not part of the identity: lanes never change the
+    /// bits. Absent before 0.4.0 and in a merge.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lanes: Option<LaneChoice>,
     pub params: ModelParams,
 }
 
 /// The top-level keys of `run.toml` beside its `[params]` table: the sweep's own settings, the
 /// fields of [`RunSpec`] but `params`.
-pub const RUN_FILE_KEYS: [&str; 9] = [
+pub const RUN_FILE_KEYS: [&str; 10] = [
     "program",
     "version",
     "program_version",
@@ -164,6 +170,7 @@ pub const RUN_FILE_KEYS: [&str; 9] = [
     "seed_base",
     "shard",
     "overrides",
+    "lanes",
 ];
 
 /// The seed base of a sweep that names none: disk k has seed 1 + k.
@@ -235,6 +242,7 @@ impl RunSpec {
             seed_base,
             shard,
             overrides: Vec::new(),
+            lanes: None,
             params,
         };
         spec.check()?;
@@ -309,11 +317,12 @@ impl RunSpec {
     }
 
     /// The spec as an identity: what decides the results, without the program version that
-    /// wrote it and the `--set` texts that gave its parameters.
+    /// wrote it, the `--set` texts that gave its parameters and the lanes it ran.
     pub fn identity(&self) -> RunSpec {
         RunSpec {
             program_version: String::new(),
             overrides: Vec::new(),
+            lanes: None,
             ..self.clone()
         }
     }

@@ -19,9 +19,10 @@
 //! thread blocks) could take the same layout.
 //!
 //! The files: this one (the batch, its lanes and the watch's view of a lane), [`passes`] (the
-//! force passes and the moves of a step, lane by lane) and [`run`] (a disk's angles through a
-//! batch).
+//! force passes and the moves of a step, lane by lane), [`run`] (a disk's angles through a
+//! batch) and [`calibrate`] (the lane count this processor runs fastest, measured).
 
+pub mod calibrate;
 mod passes;
 pub mod run;
 
@@ -37,14 +38,11 @@ use std::ops::Range;
 /// Points per block of [`Batch::drift_slow_points`] (4 arrays of 64 × L doubles: 8 KiB at L = 4).
 const DRIFT_BLOCK: usize = 64;
 
-/// Lanes a batch takes on this processor when none is asked for: 8 where the spring kernel runs
-/// AVX-512 (eight doubles a register), else 4 (AVX2's four, and the portable build's).
-pub fn auto_lanes() -> usize {
-    match crate::model::forces::kernel_name() {
-        "avx512" => 8,
-        _ => 4,
-    }
-}
+/// Lanes a batch takes when none is asked for and none is measured ([`calibrate`] measures
+/// them): 4, the fastest or as fast as any other count on every CPU measured so far (Zen 3 with
+/// AVX2; Zen 4 and an Ice Lake server with AVX-512, where 8 lanes are slower than 4;
+/// PERFORMANCE.md).
+pub const DEFAULT_LANES: usize = 4;
 
 /// The lane counts a batch is compiled for (1 runs the single-impact path).
 pub const LANE_CHOICES: [usize; 4] = [1, 2, 4, 8];

@@ -1,7 +1,7 @@
 //! A disk's angles through a [`Batch`]: lanes loaded as impacts end, each lane watched by the
 //! single-impact path's [`Tracker`], the last lanes finished alone.
 
-use super::{auto_lanes, Batch, LANE_CHOICES};
+use super::{Batch, DEFAULT_LANES, LANE_CHOICES};
 use crate::model::impact::{place, run_impact, RunEnd, RunOptions, Tracker};
 use crate::model::integrator::Scheme;
 use crate::model::lattice::Lattice;
@@ -11,7 +11,7 @@ use crate::model::system::System;
 use std::time::Instant;
 
 /// Runs the impacts of disk `seed` at the angles `psis`, `lanes` at a time (one of
-/// [`LANE_CHOICES`]; 0 for [`auto_lanes`]), the steepest first, and hands each end to `done`
+/// [`LANE_CHOICES`]; 0 for [`DEFAULT_LANES`]), the steepest first, and hands each end to `done`
 /// with the angle's index and the seconds since it was placed, as it comes. The outcomes are, bit for bit, those of
 /// [`run_impact`] at each angle; only their order and their timings differ. With one lane, or
 /// when the model or the lattice is invalid, each angle runs alone through [`run_impact`] (which
@@ -23,7 +23,7 @@ pub fn run_angles(
     lanes: usize,
     mut done: impl FnMut(usize, RunEnd, f64),
 ) {
-    let lanes = if lanes == 0 { auto_lanes() } else { lanes };
+    let lanes = if lanes == 0 { DEFAULT_LANES } else { lanes };
     let lattice = match params.validate().map(|_| Lattice::build(params, seed)) {
         Ok(Ok(lattice)) if lanes > 1 => lattice,
         _ => return run_one_by_one(params, seed, psis, &mut done),
