@@ -5,11 +5,13 @@
 # (`lmp -in in.verlet`, velocity Verlet, one process, one thread) and `restitution bench`
 # (velocity Verlet, springs only, one thread) $RUNS times each, alternating, $STEPS steps a run.
 # `restitution bench` runs twice a round: one network (`--lanes 1`, the single-impact path) and
-# a batch of networks, one per SIMD lane (`--lanes $LANES`, auto by default: 8 on AVX-512, else
-# 4), as a sweep runs a disk's angles; its rates count network steps summed over the lanes, per
-# core, against LAMMPS's one network per core. Prints the medians of steps per second and of
-# the time per force evaluation (LAMMPS: its Bond section over the steps), the ratios, the CPU
-# model and the kernel that ran. The engines share the machine with whatever else runs;
+# a batch of networks, one per SIMD lane (`--lanes $LANES`, auto by default: the count a
+# calibration of this network finds fastest, as a sweep's auto), as a sweep runs a disk's angles;
+# its rates count network steps summed over the lanes, per core, against LAMMPS's one network per
+# core. Prints the medians of steps per second and of the time per force evaluation (LAMMPS: its
+# Bond section over the steps), the ratios, and the CPU as PERFORMANCE.md names it: vendor,
+# family and model numbers, model name, L2 a core, the kernel and its SIMD width, and the lanes
+# (with auto, each run's choice). The engines share the machine with whatever else runs;
 # alternating keeps drifts in that load from favouring one side.
 #
 # Usage: benches/lammps.sh            (STEPS=20000 SEED=1 RUNS=3 LANES=auto by default)
@@ -25,7 +27,6 @@ if [ -z "$LMP" ]; then
   exit 0
 fi
 export OMP_NUM_THREADS=1
-cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')
 cargo build --release --quiet
 BIN=target/release/restitution
 dir=$(mktemp -d)
@@ -33,9 +34,11 @@ trap 'rm -rf "$dir"' EXIT
 "$BIN" export-lammps --seed "$SEED" --out "$dir" >/dev/null
 
 median() { sort -g | awk '{v[NR] = $1} END {print v[int((NR + 1) / 2)]}'; }
-field() { grep -o "\"$1\":[-0-9.eE+]*" | cut -d: -f2; }
+# The first number (or string) of key $1 in a JSON object: the top level's comes first.
+field() { grep -o "\"$1\":[-0-9.eE+]*" | head -1 | cut -d: -f2; }
+text() { grep -o "\"$1\":\"[^\"]*\"" | head -1 | cut -d'"' -f4; }
 
-: >"$dir/lmp_sps"; : >"$dir/lmp_eval"; : >"$dir/our_sps"; : >"$dir/our_eval"; : >"$dir/lane_sps"; : >"$dir/lane_eval"
+: >"$dir/lmp_sps"; : >"$dir/lmp_eval"; : >"$dir/our_sps"; : >"$dir/our_eval"; : >"$dir/lane_sps"; : >"$dir/lane_eval"; : >"$dir/lanes"
 for k in $(seq 1 "$RUNS"); do
   (cd "$dir" && "$LMP" -in in.verlet -var nsteps "$STEPS" -log "log.$k" -screen none)
   loop=$(awk '/^Loop time of/ {print $4}' "$dir/log.$k")
@@ -48,21 +51,23 @@ for k in $(seq 1 "$RUNS"); do
   lanes_json=$("$BIN" bench --steps "$STEPS" --seed "$SEED" --integrator verlet --lanes "$LANES" --json)
   echo "$lanes_json" | field steps_per_second >>"$dir/lane_sps"
   echo "$lanes_json" | field evaluations_per_second | awk '{print 1e6 / $1}' >>"$dir/lane_eval"
+  echo "$lanes_json" | field lanes >>"$dir/lanes"
   awk -v a="$(tail -1 "$dir/lmp_sps")" -v b="$(tail -1 "$dir/lmp_eval")" \
     -v c="$(tail -1 "$dir/our_sps")" -v d="$(tail -1 "$dir/our_eval")" \
     -v e="$(tail -1 "$dir/lane_sps")" -v f="$(tail -1 "$dir/lane_eval")" -v k="$k" \
-    'BEGIN {printf "run %d: LAMMPS %.0f steps/s (Bond %.1f µs a step), restitution one network %.0f steps/s (%.1f µs an evaluation), lanes %.0f network steps/s (%.1f µs a network evaluation)\n", k, a, b, c, d, e, f}'
+    -v l="$(tail -1 "$dir/lanes")" \
+    'BEGIN {printf "run %d: LAMMPS %.0f steps/s (Bond %.1f µs a step), restitution one network %.0f steps/s (%.1f µs an evaluation), %d lanes %.0f network steps/s (%.1f µs a network evaluation)\n", k, a, b, c, d, l, e, f}'
 done
 
 lane_sps=$(median <"$dir/lane_sps")
 lane_eval=$(median <"$dir/lane_eval")
-kernel=$(echo "$lanes_json" | grep -o '"kernel":"[a-z0-9]*"' | cut -d'"' -f4)
-lanes=$(echo "$lanes_json" | field lanes)
+kernel=$(echo "$lanes_json" | text kernel)
+lanes=$(sort -n "$dir/lanes" | uniq -c | sort -rn | head -1 | awk '{print $2}')
 lmp_sps=$(median <"$dir/lmp_sps")
 our_sps=$(median <"$dir/our_sps")
 lmp_eval=$(median <"$dir/lmp_eval")
 our_eval=$(median <"$dir/our_eval")
-echo "CPU: $cpu; kernel: $kernel; lanes: $lanes"
+echo "CPU: $(echo "$json" | text vendor) family $(echo "$json" | field family) model $(echo "$json" | field model) ($(echo "$json" | text model_name)), L2 $(echo "$json" | field l2_kib) KiB a core; kernel: $kernel ($(echo "$json" | field simd_bits)-bit SIMD); lanes: $lanes ($LANES; each run's: $(tr '\n' ' ' <"$dir/lanes"| sed 's/ $//'))"
 echo "LAMMPS: $LMP, $(grep -m1 -o 'LAMMPS ([^)]*)' "$dir/log.1" || echo 'version unknown')"
 echo "network: seed $SEED, $(echo "$json" | field points) points, $(echo "$json" | field springs) springs, $STEPS velocity-Verlet steps, $RUNS runs each, alternating"
 awk -v a="$our_sps" -v b="$lmp_sps" 'BEGIN {printf "Verlet step, one network:      restitution %.0f steps/s (%.1f µs), LAMMPS %.0f steps/s (%.1f µs): ratio %.2f\n", a, 1e6 / a, b, 1e6 / b, a / b}'
