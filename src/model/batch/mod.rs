@@ -112,6 +112,8 @@ pub struct Batch<const L: usize> {
     /// Force passes (full or fast) so far, the same for every lane.
     passes: u64,
     lanes: Vec<LaneSlot>,
+    /// L, read at run time by the simple loops over points ([`Batch::loop_lanes`]).
+    lane_count: usize,
 }
 
 impl<const L: usize> Batch<L> {
@@ -157,7 +159,23 @@ impl<const L: usize> Batch<L> {
             split_forces: false,
             passes: 0,
             lanes,
+            lane_count: L,
         })
+    }
+
+    /// The trip count of the lane loop inside a simple loop over points (a kick): L, but at
+    /// L = 8 read from memory. With the constant 8 the compiler unrolls the lane loop and then
+    /// vectorises the loop over points instead, one lane a register element, with gathers and
+    /// scatters under AVX-512 and shuffles under AVX2: a kick then cost 5 times, a drift 12 times
+    /// as much per network as at 4 lanes. A count it cannot see keeps the lane loop whole, and
+    /// that loop becomes one vector operation (masked where L is not the register's width).
+    #[inline(always)]
+    fn loop_lanes(&self) -> usize {
+        if L == 8 {
+            self.lane_count.min(L)
+        } else {
+            L
+        }
     }
 
     /// Number of points.

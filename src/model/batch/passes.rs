@@ -119,6 +119,7 @@ impl<const L: usize> Batch<L> {
     /// [`System::kick_drift_first`], lane by lane.
     #[inline(always)]
     fn kick_drift_first(&mut self, count: usize, h_k: f64, h_d: f64) {
+        let lanes = self.loop_lanes();
         let (x, y, vx, vy, fx, fy, w) = (
             &mut self.x[..count],
             &mut self.y[..count],
@@ -129,7 +130,7 @@ impl<const L: usize> Batch<L> {
             &self.inv_mass[..count],
         );
         for k in 0..count {
-            for l in 0..L {
+            for l in 0..lanes {
                 vx[k][l] += h_k * fx[k][l] * w[k];
                 x[k][l] += h_d * vx[k][l];
                 vy[k][l] += h_k * fy[k][l] * w[k];
@@ -166,23 +167,14 @@ impl<const L: usize> Stepper for Batch<L> {
     }
     #[inline(always)]
     fn kick(&mut self, h: f64) {
-        kick_by(
-            &mut self.vx,
-            &mut self.vy,
-            &self.fx,
-            &self.fy,
-            &self.inv_mass,
-            h,
-        );
+        let lanes = self.loop_lanes();
+        let (fx, fy) = (&self.fx, &self.fy);
+        kick_by(&mut self.vx, &mut self.vy, fx, fy, &self.inv_mass, h, lanes);
     }
     #[inline(always)]
     fn drift(&mut self, h: f64) {
-        for k in 0..self.x.len() {
-            for l in 0..L {
-                self.x[k][l] += h * self.vx[k][l];
-                self.y[k][l] += h * self.vy[k][l];
-            }
-        }
+        drift_by(self.x.as_flattened_mut(), self.vx.as_flattened(), h);
+        drift_by(self.y.as_flattened_mut(), self.vy.as_flattened(), h);
         self.forces_current = false;
     }
     #[inline(always)]
@@ -199,11 +191,12 @@ impl<const L: usize> Stepper for Batch<L> {
         };
         self.kick_drift_first(nd, h_k, h_d);
         if nd < n {
+            let lanes = self.loop_lanes();
             let (x, y, vx, vy) = (&mut self.x, &mut self.y, &mut self.vx, &mut self.vy);
             let (fx, fy, w) = (&self.fx, &self.fy, &self.inv_mass);
             for &p in &self.surface_points {
                 let k = p as usize;
-                for l in 0..L {
+                for l in 0..lanes {
                     vx[k][l] += h_k * fx[k][l] * w[k];
                     x[k][l] += h_d * vx[k][l];
                     vy[k][l] += h_k * fy[k][l] * w[k];
@@ -227,33 +220,27 @@ impl<const L: usize> Stepper for Batch<L> {
                 .zip(vx.chunks(DRIFT_BLOCK).zip(vy.chunks(DRIFT_BLOCK)));
             for ((x, y), (vx, vy)) in blocks {
                 for _ in 0..substeps {
-                    for (p, v) in x.iter_mut().zip(vx) {
-                        for l in 0..L {
-                            p[l] += h * v[l];
-                        }
-                    }
-                    for (p, v) in y.iter_mut().zip(vy) {
-                        for l in 0..L {
-                            p[l] += h * v[l];
-                        }
-                    }
+                    drift_by(x.as_flattened_mut(), vx.as_flattened(), h);
+                    drift_by(y.as_flattened_mut(), vy.as_flattened(), h);
                 }
             }
         }
     }
     #[inline(always)]
     fn slow_kick(&mut self, h: f64) {
+        let lanes = self.loop_lanes();
         let (fx, fy) = (&self.slow_fx, &self.slow_fy);
-        kick_by(&mut self.vx, &mut self.vy, fx, fy, &self.inv_mass, h);
+        kick_by(&mut self.vx, &mut self.vy, fx, fy, &self.inv_mass, h, lanes);
     }
     #[inline(always)]
     fn slow_forces_and_kick(&mut self, h: f64) {
         let n = self.len();
         let r = self.wall.point_range();
+        let lanes = self.loop_lanes();
         let (sx, sy) = (&mut self.slow_fx[..n], &mut self.slow_fy[..n]);
         let (vx, vy, w) = (&mut self.vx[..n], &mut self.vy[..n], &self.inv_mass[..n]);
         for p in (0..r.start).chain(r.end.max(r.start)..n) {
-            for l in 0..L {
+            for l in 0..lanes {
                 sx[p][l] = 0.0;
                 sy[p][l] = 0.0;
                 vx[p][l] += h * sx[p][l] * w[p];
@@ -273,7 +260,8 @@ impl<const L: usize> Stepper for Batch<L> {
     }
 }
 
-/// v += h F/m on every point, in every lane, with the forces (fx, fy).
+/// v += h F/m on every point, in every lane, with the forces (fx, fy); `lanes` is L, as
+/// [`Batch::loop_lanes`] gives it.
 #[inline(always)]
 fn kick_by<const L: usize>(
     vx: &mut [[f64; L]],
@@ -282,14 +270,25 @@ fn kick_by<const L: usize>(
     fy: &[[f64; L]],
     w: &[f64],
     h: f64,
+    lanes: usize,
 ) {
     assert!(vx.len() == w.len() && vy.len() == w.len() && fx.len() == w.len());
     assert!(fy.len() == w.len());
     for k in 0..w.len() {
-        for l in 0..L {
+        for l in 0..lanes {
             vx[k][l] += h * fx[k][l] * w[k];
             vy[k][l] += h * fy[k][l] * w[k];
         }
+    }
+}
+
+/// r += h v, value by value (the lanes of the points, one after the other: each value's
+/// operation is its own, so their order changes no bit).
+#[inline(always)]
+fn drift_by(r: &mut [f64], v: &[f64], h: f64) {
+    assert_eq!(r.len(), v.len());
+    for (r, v) in r.iter_mut().zip(v) {
+        *r += h * v;
     }
 }
 
