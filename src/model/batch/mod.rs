@@ -28,7 +28,7 @@ pub mod run;
 
 pub use run::run_angles;
 
-use crate::model::forces::{kernel, ContactStats, Kernel, Lane, LaneMut, LaneSprings};
+use crate::model::forces::{kernel, Column, ContactStats, Kernel, Lane, LaneMut, LaneSprings};
 use crate::model::impact::ImpactState;
 #[allow(unused_imports)] // the doc links name them
 use crate::model::integrator::{Scheme, Stepper};
@@ -88,16 +88,16 @@ struct LaneSlot {
 /// L impacts of one lattice, one per lane, stepped together.
 #[derive(Clone)]
 pub struct Batch<const L: usize> {
-    pub x: Vec<[f64; L]>,
-    pub y: Vec<[f64; L]>,
-    pub vx: Vec<[f64; L]>,
-    pub vy: Vec<[f64; L]>,
-    pub fx: Vec<[f64; L]>,
-    pub fy: Vec<[f64; L]>,
-    slow_fx: Vec<[f64; L]>,
-    slow_fy: Vec<[f64; L]>,
-    contact_fx: Vec<[f64; L]>,
-    contact_fy: Vec<[f64; L]>,
+    pub x: Column<[f64; L]>,
+    pub y: Column<[f64; L]>,
+    pub vx: Column<[f64; L]>,
+    pub vy: Column<[f64; L]>,
+    pub fx: Column<[f64; L]>,
+    pub fy: Column<[f64; L]>,
+    slow_fx: Column<[f64; L]>,
+    slow_fy: Column<[f64; L]>,
+    contact_fx: Column<[f64; L]>,
+    contact_fy: Column<[f64; L]>,
     /// 1/m, the same in every lane.
     inv_mass: Vec<f64>,
     n_disk: usize,
@@ -125,8 +125,8 @@ impl<const L: usize> Batch<L> {
         }
         let (a, b) = spring_ranges(sys);
         let n = sys.len();
-        let column = |v: &[f64]| v.iter().map(|&e| [e; L]).collect::<Vec<_>>();
-        let zero = vec![[0.0; L]; n];
+        let column = |v: &[f64]| Column::from_values(v.iter().map(|&e| [e; L]));
+        let zero = Column::<[f64; L]>::zeros(n);
         let lanes = (0..L)
             .map(|_| LaneSlot {
                 sys: sys.clone(),

@@ -22,6 +22,7 @@
 //! reads. The lattices are numbered in strips, so W is about a strip's width and the forces are
 //! read back from the first-level cache.
 
+use super::column::Column;
 use super::springs::{SpringSet, INCOMING};
 
 /// What the fused pass hands each point to: the positions it reads, and the visit of point p
@@ -65,9 +66,9 @@ pub struct LaneSprings<const L: usize> {
     /// q·K + k, where [`SpringSet`] has k·N + q: the same values, stored so that a point's
     /// slots and, in a lattice numbered in strips, its neighbours' are close), then a zero, then
     /// the overflow sums. One slot's x and y in every lane fill one cache line at L = 4.
-    g: Vec<[[f64; L]; 2]>,
+    g: Column<[[f64; L]; 2]>,
     /// Sum of each point's own slots (x, y).
-    own: Vec<[[f64; L]; 2]>,
+    own: Column<[[f64; L]; 2]>,
 }
 
 impl<const L: usize> LaneSprings<L> {
@@ -121,8 +122,8 @@ impl<const L: usize> LaneSprings<L> {
             overflow_slots: set.overflow_slots.iter().map(|&a| remap(a)).collect(),
             n_points: set.n_points,
             lag: lag.unwrap_or(0),
-            g: vec![[[0.0; L]; 2]; g_len],
-            own: vec![[[0.0; L]; 2]; n],
+            g: Column::zeros(g_len),
+            own: Column::zeros(n),
         }
     }
 

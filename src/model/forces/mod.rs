@@ -23,8 +23,10 @@
 //!
 //! The files: [`sqrt`] (the inverse square root), [`orient`] (spring orientation), [`springs`]
 //! (the spring set and its passes), [`lanes`] (the same passes over a batch of impacts, one per
-//! SIMD lane), [`kernel`] (which copy of the kernel runs) and [`contact`].
+//! SIMD lane), [`column`] (the lanes' columns, from a cache-line boundary), [`kernel`] (which
+//! copy of the kernel runs) and [`contact`].
 
+pub mod column;
 pub mod contact;
 pub mod kernel;
 pub mod lanes;
@@ -32,6 +34,7 @@ pub mod orient;
 pub mod springs;
 pub mod sqrt;
 
+pub use column::Column;
 pub use contact::{Contact, ContactStats, Coords, CoordsMut, Lane, LaneMut};
 pub(crate) use kernel::{kernel, Kernel};
 pub use kernel::{kernel_name, use_kernel};
