@@ -604,7 +604,14 @@ fn reproduce_reuse_runs_nothing_and_names_what_is_missing() {
     let root = tempfile::tempdir().unwrap();
     let started = std::time::Instant::now();
     let out = Command::new(env!("CARGO_BIN_EXE_restitution"))
-        .args(["reproduce", "--full", "--reuse", "--quiet", "--out", "report"])
+        .args([
+            "reproduce",
+            "--full",
+            "--reuse",
+            "--quiet",
+            "--out",
+            "report",
+        ])
         .current_dir(root.path())
         .output()
         .unwrap();
