@@ -19,15 +19,16 @@
 //! thread blocks) could take the same layout.
 //!
 //! The files: this one (the batch, its lanes and the watch's view of a lane), [`passes`] (the
-//! force passes and the moves of a step, lane by lane) and [`run`] (a disk's angles through a
-//! batch).
+//! force passes and the moves of a step, lane by lane), [`run`] (a disk's angles through a
+//! batch) and [`calibrate`] (the lane count this processor runs fastest, measured).
 
+pub mod calibrate;
 mod passes;
 pub mod run;
 
 pub use run::run_angles;
 
-use crate::model::forces::{kernel, ContactStats, Kernel, Lane, LaneMut, LaneSprings};
+use crate::model::forces::{kernel, Column, ContactStats, Kernel, Lane, LaneMut, LaneSprings};
 use crate::model::impact::ImpactState;
 #[allow(unused_imports)] // the doc links name them
 use crate::model::integrator::{Scheme, Stepper};
@@ -37,14 +38,11 @@ use std::ops::Range;
 /// Points per block of [`Batch::drift_slow_points`] (4 arrays of 64 × L doubles: 8 KiB at L = 4).
 const DRIFT_BLOCK: usize = 64;
 
-/// Lanes a batch takes on this processor when none is asked for: 8 where the spring kernel runs
-/// AVX-512 (eight doubles a register), else 4 (AVX2's four, and the portable build's).
-pub fn auto_lanes() -> usize {
-    match crate::model::forces::kernel_name() {
-        "avx512" => 8,
-        _ => 4,
-    }
-}
+/// Lanes a batch takes when none is asked for and none is measured ([`calibrate`] measures
+/// them): 4, the fastest or as fast as any other count on every CPU measured so far (Zen 3 with
+/// AVX2; Zen 4 and an Ice Lake server with AVX-512, where 8 lanes are slower than 4;
+/// PERFORMANCE.md).
+pub const DEFAULT_LANES: usize = 4;
 
 /// The lane counts a batch is compiled for (1 runs the single-impact path).
 pub const LANE_CHOICES: [usize; 4] = [1, 2, 4, 8];
@@ -90,16 +88,16 @@ struct LaneSlot {
 /// L impacts of one lattice, one per lane, stepped together.
 #[derive(Clone)]
 pub struct Batch<const L: usize> {
-    pub x: Vec<[f64; L]>,
-    pub y: Vec<[f64; L]>,
-    pub vx: Vec<[f64; L]>,
-    pub vy: Vec<[f64; L]>,
-    pub fx: Vec<[f64; L]>,
-    pub fy: Vec<[f64; L]>,
-    slow_fx: Vec<[f64; L]>,
-    slow_fy: Vec<[f64; L]>,
-    contact_fx: Vec<[f64; L]>,
-    contact_fy: Vec<[f64; L]>,
+    pub x: Column<[f64; L]>,
+    pub y: Column<[f64; L]>,
+    pub vx: Column<[f64; L]>,
+    pub vy: Column<[f64; L]>,
+    pub fx: Column<[f64; L]>,
+    pub fy: Column<[f64; L]>,
+    slow_fx: Column<[f64; L]>,
+    slow_fy: Column<[f64; L]>,
+    contact_fx: Column<[f64; L]>,
+    contact_fy: Column<[f64; L]>,
     /// 1/m, the same in every lane.
     inv_mass: Vec<f64>,
     n_disk: usize,
@@ -114,6 +112,8 @@ pub struct Batch<const L: usize> {
     /// Force passes (full or fast) so far, the same for every lane.
     passes: u64,
     lanes: Vec<LaneSlot>,
+    /// L, read at run time by the simple loops over points ([`Batch::loop_lanes`]).
+    lane_count: usize,
 }
 
 impl<const L: usize> Batch<L> {
@@ -125,8 +125,8 @@ impl<const L: usize> Batch<L> {
         }
         let (a, b) = spring_ranges(sys);
         let n = sys.len();
-        let column = |v: &[f64]| v.iter().map(|&e| [e; L]).collect::<Vec<_>>();
-        let zero = vec![[0.0; L]; n];
+        let column = |v: &[f64]| Column::from_values(v.iter().map(|&e| [e; L]));
+        let zero = Column::<[f64; L]>::zeros(n);
         let lanes = (0..L)
             .map(|_| LaneSlot {
                 sys: sys.clone(),
@@ -159,7 +159,23 @@ impl<const L: usize> Batch<L> {
             split_forces: false,
             passes: 0,
             lanes,
+            lane_count: L,
         })
+    }
+
+    /// The trip count of the lane loop inside a simple loop over points (a kick): L, but at
+    /// L = 8 read from memory. With the constant 8 the compiler unrolls the lane loop and then
+    /// vectorises the loop over points instead, one lane a register element, with gathers and
+    /// scatters under AVX-512 and shuffles under AVX2: a kick then cost 5 times, a drift 12 times
+    /// as much per network as at 4 lanes. A count it cannot see keeps the lane loop whole, and
+    /// that loop becomes one vector operation (masked where L is not the register's width).
+    #[inline(always)]
+    fn loop_lanes(&self) -> usize {
+        if L == 8 {
+            self.lane_count.min(L)
+        } else {
+            L
+        }
     }
 
     /// Number of points.
