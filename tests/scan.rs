@@ -153,7 +153,7 @@ fn a_tiny_scan_runs_resumes_and_is_judged_cell_by_cell() {
         "## Verdicts, claims × cells",
         "## Distance from the paper",
         "s300-r0.03-segment-sum",
-        "Best-matching cell",
+        "Nearest cell",
         sensitivity::FIG_E,
         sensitivity::FIG_HEAT,
     ] {

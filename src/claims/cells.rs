@@ -221,15 +221,13 @@ pub fn most_disks_of_each<'a>(cells: impl IntoIterator<Item = &'a CellResult>) -
     by_name.into_values().cloned().collect()
 }
 
-/// The best-matching complete cell: the most claims of [`TOGETHER`] reproduced, ties broken by
-/// the smallest mean distance from the paper. Partial cells (a scan still running) take no part.
+/// The nearest complete cell of a scan folder: the smallest mean distance from the paper, the
+/// rule that picks the cell to confirm ([`crate::claims::best::SELECTION_RULE`]). Not the count
+/// of verdicts reproduced: a cell ranked by its verdicts on these disks and then reported by the
+/// same verdicts would be judged on the disks that picked it (issue 29). Partial cells (a scan
+/// still running) take no part.
 pub fn best_cell(cells: &[CellResult]) -> Option<&CellResult> {
-    cells.iter().filter(|c| c.complete).min_by(|a, b| {
-        b.score
-            .together_reproduced
-            .cmp(&a.score.together_reproduced)
-            .then(a.score.mean_distance.total_cmp(&b.score.mean_distance))
-    })
+    crate::claims::best::selected(cells)
 }
 
 /// What `sensitivity.json` holds.
@@ -244,7 +242,7 @@ pub struct Sensitivity {
     pub together: Vec<String>,
     /// For each pair of [`TOGETHER`], the complete cells where both are reproduced.
     pub co_holding: BTreeMap<String, BTreeMap<String, usize>>,
-    /// The best-matching complete cell ([`best_cell`]), if any cell is complete.
+    /// The nearest complete cell ([`best_cell`]), if any cell is complete.
     pub best: Option<String>,
     /// The answer in words.
     pub answer: String,
@@ -652,7 +650,7 @@ mod tests {
     }
 
     #[test]
-    fn the_best_cell_holds_most_claims_then_lies_nearest_and_is_complete() {
+    fn the_best_cell_lies_nearest_whatever_its_verdicts_and_is_complete() {
         let cells = [
             cell("near", &["C3"], 6.1, true),
             cell("more-claims", &["C3", "C15"], 9.0, true),
@@ -663,8 +661,8 @@ mod tests {
         let s = cells[2].score;
         assert_eq!(s.together_reproduced, 2);
         assert!((s.mean_distance - (1.0 / 6.0 + 4.0) / 6.0).abs() < 1e-12);
-        assert_eq!(best_cell(&cells).unwrap().name, "more-claims-nearer");
-        assert_eq!(best_cell(&cells[..1]).unwrap().name, "near");
+        assert_eq!(best_cell(&cells).unwrap().name, "near");
+        assert_eq!(best_cell(&cells[1..]).unwrap().name, "more-claims-nearer");
         assert!(best_cell(&cells[3..]).is_none());
     }
 

@@ -201,7 +201,11 @@ pub fn markdown(r: &Reproduction) -> String {
                 "- **{} ({}{})**: {}. Measured: {}. Why: {}.{}{}",
                 c.id,
                 c.verdict,
-                if c.pending.is_empty() { "" } else { ", provisional" },
+                if c.pending.is_empty() {
+                    ""
+                } else {
+                    ", provisional"
+                },
                 c.statement,
                 c.ours,
                 c.reason,

@@ -31,6 +31,7 @@ pub mod peaks;
 pub mod range_report;
 pub mod report;
 pub mod reproduce;
+pub mod reproduction_md;
 pub mod runs;
 pub mod sensitivity;
 pub mod suite;

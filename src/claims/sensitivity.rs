@@ -64,7 +64,7 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
             s,
             "**{partial} of the {} cells are partial** (their scan has not finished; `restitution \
              scan` resumes them): their verdicts and distances rest on the impacts so far, and they \
-             take no part in the choice of the best-matching cell.\n",
+             take no part in the choice of the nearest cell.\n",
             r.cells.len()
         );
     }
@@ -89,19 +89,20 @@ pub fn markdown(r: &Sensitivity, figures: bool) -> String {
         Some(b) => {
             let _ = writeln!(
                 s,
-                "**Best-matching cell: `{}`** ({} of the {} claims above reproduced, mean distance \
-                 from the paper {:.2}; of {complete} complete cells). The rule: the most of {} \
-                 reproduced, ties broken by the smallest mean of the six distances below (each \
-                 |ours/paper − 1|, capped at {DISTANCE_CAP}).\n",
+                "**Nearest cell: `{}`** (mean distance from the paper {:.2}; {} of the {} claims \
+                 above reproduced on these disks; of {complete} complete cells). The rule: the \
+                 smallest mean of the distances below (each |ours/paper − 1|, capped at \
+                 {DISTANCE_CAP}), the rule that picks the cell confirmed on fresh disks \
+                 (`paper/REPRODUCTION.md`); the verdicts here are on the disks that picked it, so \
+                 they are exploration, not confirmation.\n",
                 b.name,
+                b.score.mean_distance,
                 b.score.together_reproduced,
                 TOGETHER.len(),
-                b.score.mean_distance,
-                TOGETHER.join(", ")
             );
         }
         None => {
-            let _ = writeln!(s, "No cell is complete yet: no best-matching cell.\n");
+            let _ = writeln!(s, "No cell is complete yet: no nearest cell.\n");
         }
     }
     let _ = writeln!(
