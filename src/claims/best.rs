@@ -40,16 +40,7 @@ pub const SCAN_DIRS: [&str; 3] = [
 /// angle of the paper's grid (`paper/scan-confirm.toml`).
 pub const CONFIRM_DIR: &str = "paper/results/scan-confirm";
 
-/// The rule that picks the cell to confirm, in words (the report prints it).
-pub const SELECTION_RULE: &str = "among the complete exploration cells (scan, refinement, deciding cells; each cell's copy with the most disks), the one with the smallest mean distance from the paper's τc(0), e(0) and the peaks of e and μ (position and value; each |ours/paper − 1| capped at 1)";
-
-/// The cell [`SELECTION_RULE`] picks from `cells` (complete ones only).
-pub fn selected(cells: &[CellResult]) -> Option<&CellResult> {
-    cells
-        .iter()
-        .filter(|c| c.complete)
-        .min_by(|a, b| a.score.mean_distance.total_cmp(&b.score.mean_distance))
-}
+pub use crate::claims::cells::{selected, SELECTION_RULE};
 
 /// A cell's distance from the paper on its selection disks and on its confirmation disks.
 #[derive(Clone, Debug, Serialize)]

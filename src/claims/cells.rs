@@ -222,12 +222,23 @@ pub fn most_disks_of_each<'a>(cells: impl IntoIterator<Item = &'a CellResult>) -
 }
 
 /// The nearest complete cell of a scan folder: the smallest mean distance from the paper, the
-/// rule that picks the cell to confirm ([`crate::claims::best::SELECTION_RULE`]). Not the count
+/// rule that picks the cell to confirm ([`SELECTION_RULE`]). Not the count
 /// of verdicts reproduced: a cell ranked by its verdicts on these disks and then reported by the
 /// same verdicts would be judged on the disks that picked it (issue 29). Partial cells (a scan
 /// still running) take no part.
 pub fn best_cell(cells: &[CellResult]) -> Option<&CellResult> {
-    crate::claims::best::selected(cells)
+    selected(cells)
+}
+
+/// The rule that picks the cell to confirm, in words (the report prints it).
+pub const SELECTION_RULE: &str = "among the complete exploration cells (scan, refinement, deciding cells; each cell's copy with the most disks), the one with the smallest mean distance from the paper's τc(0), e(0) and the peaks of e and μ (position and value; each |ours/paper − 1| capped at 1)";
+
+/// The cell [`SELECTION_RULE`] picks from `cells` (complete ones only).
+pub fn selected(cells: &[CellResult]) -> Option<&CellResult> {
+    cells
+        .iter()
+        .filter(|c| c.complete)
+        .min_by(|a, b| a.score.mean_distance.total_cmp(&b.score.mean_distance))
 }
 
 /// What `sensitivity.json` holds.
@@ -247,7 +258,7 @@ pub struct Sensitivity {
     /// The answer in words.
     pub answer: String,
     /// For each of the paper's E, τc(0), e(0) and μ's peak, the complete cell nearest to it and
-    /// the others there ([`crate::claims::best::tensions`]); empty without a validation report.
+    /// the others there (`best::tensions`); empty without a validation report.
     pub tensions: Vec<String>,
     /// The cells whose C4 or C5 verdict the paired rule changed: "`cell`: C4 inconclusive →
     /// not reproduced" (independence rule → paired rule).

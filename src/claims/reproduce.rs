@@ -34,88 +34,9 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// Seed of disk 0 in every sweep of the report (disk k uses seed + k).
-pub const SEED_BASE: u64 = 1;
-
-/// Presets of the paper's variants, in the order of the report.
-pub const VARIANTS: [&str; 5] = ["hard-wall", "fixed-vn", "slow", "small", "smooth"];
-
-/// A run behind a verdict that is a preset with changes: its directory under `paper/results/`
-/// and the sweep it is (the ledger's command for it says the same; tests/ledger.rs).
-#[derive(Clone, Copy, Debug)]
-pub struct ExtraRun {
-    pub dir: &'static str,
-    pub preset: &'static str,
-    /// The angle grid, where it is not the preset's.
-    pub psi: Option<&'static str>,
-    /// `--set` changes.
-    pub set: &'static [&'static str],
-    /// The seed of disk 0.
-    pub seed: u64,
-}
-
-impl ExtraRun {
-    /// The sweep as `restitution sweep` would be asked for it.
-    pub fn request(&self) -> crate::ensemble::spec::SweepRequest {
-        crate::ensemble::spec::SweepRequest {
-            psi: self.psi.map(str::to_string),
-            preset: Some(self.preset.to_string()),
-            seed: Some(self.seed),
-            set: self.set.iter().map(|s| s.to_string()).collect(),
-            ..Default::default()
-        }
-    }
-}
-
-/// C9 at v_n = 0.01c, where the 8R wall holds every impact.
-pub const FIXED_VN_SLOW: ExtraRun = ExtraRun {
-    dir: "fixed-vn-slow",
-    preset: "fixed-vn",
-    psi: None,
-    set: &["speed=0.01"],
-    seed: SEED_BASE,
+pub use crate::claims::runs::{
+    ExtraRun, FIXED_VN_SLOW, HERTZ_RUNS, REAR_CONFIRM, SEED_BASE, VARIANTS,
 };
-
-/// C13 on fresh disks: the main preset at normal incidence, seeds 101–200.
-pub const REAR_CONFIRM: ExtraRun = ExtraRun {
-    dir: "c13-confirm",
-    preset: "main",
-    psi: Some("0"),
-    set: &[],
-    seed: 101,
-};
-
-/// C21: normal incidence at the impact speeds besides `slow`'s 0.01c and `main`'s 0.1c.
-pub const HERTZ_RUNS: [ExtraRun; 4] = [
-    ExtraRun {
-        dir: "hertz/v0.005",
-        preset: "main",
-        psi: Some("0"),
-        set: &["speed=0.005"],
-        seed: SEED_BASE,
-    },
-    ExtraRun {
-        dir: "hertz/v0.02",
-        preset: "main",
-        psi: Some("0"),
-        set: &["speed=0.02"],
-        seed: SEED_BASE,
-    },
-    ExtraRun {
-        dir: "hertz/v0.05",
-        preset: "main",
-        psi: Some("0"),
-        set: &["speed=0.05"],
-        seed: SEED_BASE,
-    },
-    ExtraRun {
-        dir: "hertz/v0.2",
-        preset: "main",
-        psi: Some("0"),
-        set: &["speed=0.2"],
-        seed: SEED_BASE,
-    },
-];
 
 /// Errors of the reproduction.
 #[derive(Debug, thiserror::Error)]
@@ -303,7 +224,9 @@ fn part(name: &str, dir: &Path) -> Result<Option<(SweepPart, Sweep)>, ReproduceE
     )))
 }
 
-/// Runs the reproduction and writes the report; returns it.
+/// Runs the reproduction and writes `reproduction.json`; returns it. The Markdown reports
+/// (REPRODUCTION.md, FINDINGS.md, the README's blocks) are written from it by
+/// [`crate::claims::reproduction_md::write_reports`].
 pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError> {
     std::fs::create_dir_all(&opts.out).map_err(WriteError::at(&opts.out))?;
     let (main_name, main_dir) = if opts.full {
@@ -548,45 +471,6 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
             .expect("serialisable")
             .as_bytes(),
     )?;
-    write_atomic(
-        &opts.out.join("REPRODUCTION.md"),
-        crate::claims::reproduction_md::markdown(&rep).as_bytes(),
-    )?;
-    if opts.full {
-        use crate::claims::findings;
-        write_atomic(
-            &opts.out.join("FINDINGS.md"),
-            findings::markdown(&rep).as_bytes(),
-        )?;
-        if let Some(path) = &opts.readme {
-            let text = std::fs::read_to_string(path).map_err(|source| ReproduceError::Read {
-                path: path.display().to_string(),
-                source,
-            })?;
-            let blocks = [
-                (
-                    "<!-- BEGIN CLAIMS -->",
-                    "<!-- END CLAIMS -->",
-                    findings::readme_claims(&rep),
-                ),
-                (
-                    "<!-- BEGIN SUMMARY -->",
-                    "<!-- END SUMMARY -->",
-                    findings::readme_summary(&rep),
-                ),
-            ];
-            let mut text = text;
-            for (a, b, block) in blocks {
-                text = findings::replace_block(&text, a, b, &block).ok_or_else(|| {
-                    ReproduceError::Missing {
-                        what: format!("the markers {a} … {b} in {}", path.display()),
-                        command: "add them around the README's block".into(),
-                    }
-                })?;
-            }
-            write_atomic(path, text.as_bytes())?;
-        }
-    }
     Ok(rep)
 }
 

@@ -7,8 +7,11 @@ use crate::claims::mechanism_report as mechanism;
 use crate::claims::paired_report;
 use crate::claims::range_report;
 use crate::claims::report;
-use crate::claims::reproduce::{Reproduction, DECIDING_DIR, TRANSITION_PSI_MAX};
+use crate::claims::reproduce::{
+    ReproduceError, ReproduceOptions, Reproduction, DECIDING_DIR, TRANSITION_PSI_MAX,
+};
 use crate::ensemble::transition;
+use crate::files::write_atomic;
 use crate::theory::refit;
 use std::fmt::Write as _;
 
@@ -231,4 +234,49 @@ pub fn markdown(r: &Reproduction) -> String {
         serde_json::to_string_pretty(&r.params).unwrap_or_default()
     );
     s
+}
+
+/// Writes the Markdown reports of `rep` into `opts.out`: REPRODUCTION.md, and in full mode
+/// FINDINGS.md and the marked blocks of `opts.readme`.
+pub fn write_reports(rep: &Reproduction, opts: &ReproduceOptions) -> Result<(), ReproduceError> {
+    write_atomic(
+        &opts.out.join("REPRODUCTION.md"),
+        crate::claims::reproduction_md::markdown(&rep).as_bytes(),
+    )?;
+    if opts.full {
+        use crate::claims::findings;
+        write_atomic(
+            &opts.out.join("FINDINGS.md"),
+            findings::markdown(&rep).as_bytes(),
+        )?;
+        if let Some(path) = &opts.readme {
+            let text = std::fs::read_to_string(path).map_err(|source| ReproduceError::Read {
+                path: path.display().to_string(),
+                source,
+            })?;
+            let blocks = [
+                (
+                    "<!-- BEGIN CLAIMS -->",
+                    "<!-- END CLAIMS -->",
+                    findings::readme_claims(&rep),
+                ),
+                (
+                    "<!-- BEGIN SUMMARY -->",
+                    "<!-- END SUMMARY -->",
+                    findings::readme_summary(&rep),
+                ),
+            ];
+            let mut text = text;
+            for (a, b, block) in blocks {
+                text = findings::replace_block(&text, a, b, &block).ok_or_else(|| {
+                    ReproduceError::Missing {
+                        what: format!("the markers {a} … {b} in {}", path.display()),
+                        command: "add them around the README's block".into(),
+                    }
+                })?;
+            }
+            write_atomic(path, text.as_bytes())?;
+        }
+    }
+    Ok(())
 }

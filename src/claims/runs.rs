@@ -15,6 +15,89 @@ use crate::ensemble::spec::SweepRequest;
 use serde::Serialize;
 use std::path::Path;
 
+/// Seed of disk 0 in every sweep of the report (disk k uses seed + k).
+pub const SEED_BASE: u64 = 1;
+
+/// Presets of the paper's variants, in the order of the report.
+pub const VARIANTS: [&str; 5] = ["hard-wall", "fixed-vn", "slow", "small", "smooth"];
+
+/// A run behind a verdict that is a preset with changes: its directory under `paper/results/`
+/// and the sweep it is (the ledger's command for it says the same; tests/ledger.rs).
+#[derive(Clone, Copy, Debug)]
+pub struct ExtraRun {
+    pub dir: &'static str,
+    pub preset: &'static str,
+    /// The angle grid, where it is not the preset's.
+    pub psi: Option<&'static str>,
+    /// `--set` changes.
+    pub set: &'static [&'static str],
+    /// The seed of disk 0.
+    pub seed: u64,
+}
+
+impl ExtraRun {
+    /// The sweep as `restitution sweep` would be asked for it.
+    pub fn request(&self) -> crate::ensemble::spec::SweepRequest {
+        crate::ensemble::spec::SweepRequest {
+            psi: self.psi.map(str::to_string),
+            preset: Some(self.preset.to_string()),
+            seed: Some(self.seed),
+            set: self.set.iter().map(|s| s.to_string()).collect(),
+            ..Default::default()
+        }
+    }
+}
+
+/// C9 at v_n = 0.01c, where the 8R wall holds every impact.
+pub const FIXED_VN_SLOW: ExtraRun = ExtraRun {
+    dir: "fixed-vn-slow",
+    preset: "fixed-vn",
+    psi: None,
+    set: &["speed=0.01"],
+    seed: SEED_BASE,
+};
+
+/// C13 on fresh disks: the main preset at normal incidence, seeds 101–200.
+pub const REAR_CONFIRM: ExtraRun = ExtraRun {
+    dir: "c13-confirm",
+    preset: "main",
+    psi: Some("0"),
+    set: &[],
+    seed: 101,
+};
+
+/// C21: normal incidence at the impact speeds besides `slow`'s 0.01c and `main`'s 0.1c.
+pub const HERTZ_RUNS: [ExtraRun; 4] = [
+    ExtraRun {
+        dir: "hertz/v0.005",
+        preset: "main",
+        psi: Some("0"),
+        set: &["speed=0.005"],
+        seed: SEED_BASE,
+    },
+    ExtraRun {
+        dir: "hertz/v0.02",
+        preset: "main",
+        psi: Some("0"),
+        set: &["speed=0.02"],
+        seed: SEED_BASE,
+    },
+    ExtraRun {
+        dir: "hertz/v0.05",
+        preset: "main",
+        psi: Some("0"),
+        set: &["speed=0.05"],
+        seed: SEED_BASE,
+    },
+    ExtraRun {
+        dir: "hertz/v0.2",
+        preset: "main",
+        psi: Some("0"),
+        set: &["speed=0.2"],
+        seed: SEED_BASE,
+    },
+];
+
 /// One run directory behind one or more verdicts.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct RunState {

@@ -417,8 +417,8 @@ pub fn rear_extent(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerErro
         .and_then(|r| Some((r.estimate, r.interval()?)));
     let beside = format!(
         "main run (seeds {}–{}, where the reading was chosen) {} R; its mean over the oblique angles {}",
-        crate::claims::reproduce::SEED_BASE,
-        crate::claims::reproduce::SEED_BASE + n_main as u64 - 1,
+        crate::claims::runs::SEED_BASE,
+        crate::claims::runs::SEED_BASE + n_main as u64 - 1,
         plan.text(&selected, 3),
         mean_oblique.map_or("–".into(), |(m, (lo, hi))| format!(
             "{m:.3} R (95% [{lo:.3}, {hi:.3}])"
@@ -435,7 +435,7 @@ pub fn rear_extent(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerErro
             Verdict::Inconclusive,
             format!(
                 "the reading at the largest compression was chosen after the main run's value was seen; it is judged on fresh disks (`{}`), not run",
-                crate::claims::reproduce::REAR_CONFIRM.dir
+                crate::claims::runs::REAR_CONFIRM.dir
             ),
         ));
     };
@@ -448,8 +448,8 @@ pub fn rear_extent(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerErro
         format!(
             "x_c − x_a at Ψ1 = {} (the largest compression), fresh disks (seeds {}–{}) = {} R; {beside}",
             p.psi1,
-            crate::claims::reproduce::REAR_CONFIRM.seed,
-            crate::claims::reproduce::REAR_CONFIRM.seed + n as u64 - 1,
+            crate::claims::runs::REAR_CONFIRM.seed,
+            crate::claims::runs::REAR_CONFIRM.seed + n as u64 - 1,
             plan.text(&est, 3),
         ),
         o.into(),

@@ -50,6 +50,8 @@ pub fn run(args: ReproduceArgs) -> Result<(), Failure> {
         readme: (full && out.is_none()).then(|| PathBuf::from("README.md")),
     };
     let rep = reproduce::reproduce(&opts).map_err(|e| Failure::Run(e.to_string()))?;
+    restitution::claims::reproduction_md::write_reports(&rep, &opts)
+        .map_err(|e| Failure::Run(e.to_string()))?;
     print!(
         "{}",
         restitution::claims::report::markdown_table(
