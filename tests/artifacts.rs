@@ -111,16 +111,21 @@ fn the_sensitivity_distances_use_the_judges_peaks() {
                 assert!((0.0..=1.0).contains(&p), "{path} {name} {id}: {peak}");
                 // The verdict's text names the same peak ("… Ψ1 = 9.5 with 95% interval …").
                 let ours = c["ours"][id].as_str().unwrap();
-                let named: f64 = ours
-                    .split("Ψ1 = ")
-                    .nth(1)
-                    .unwrap()
-                    .split(' ')
-                    .next()
-                    .unwrap()
-                    .parse()
-                    .unwrap();
-                assert!((named - psi).abs() < 5e-3, "{path} {name} {id}: {ours}");
+                // A cell with too few disks at some angle names no peak: its verdict is open.
+                if ours.ends_with("disks at the thinnest angle") {
+                    assert_eq!(c["verdicts"][id], "inconclusive", "{path} {name} {id}");
+                } else {
+                    let named: f64 = ours
+                        .split("Ψ1 = ")
+                        .nth(1)
+                        .unwrap()
+                        .split(' ')
+                        .next()
+                        .unwrap()
+                        .parse()
+                        .unwrap();
+                    assert!((named - psi).abs() < 5e-3, "{path} {name} {id}: {ours}");
+                }
                 let d = &c["distance"];
                 assert_eq!(
                     d[psi_key]["ours"].as_f64().unwrap(),
