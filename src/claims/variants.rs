@@ -1,7 +1,6 @@
-//! The rules of the claims judged on the paper's variant sweeps, each beside the main run where
-//! the claim compares them: C8 (hard wall), C9 (fixed v_n), C11 (the smaller system), C12 and
-//! C18 (smooth surfaces), C19 (soft against hard wall), C21 (the contact time against the impact
-//! speed, at normal incidence).
+//! The rules judged on the paper's variant sweeps, beside the main run where the claim compares
+//! them: C8 (hard wall), C9 (fixed v_n), C11 (the smaller system), C12 and C18 (smooth surfaces),
+//! C19 (soft against hard wall), C21 (τc against the impact speed, at normal incidence).
 //!
 //! Sweeps of the same seeds are the same disks (the variants change the walls, the surfaces or
 //! the speed, not the lattices), so they are resampled together; the small system is another
