@@ -4,8 +4,9 @@
 
 use restitution::claims::evidence::ClaimInputs;
 use restitution::claims::mechanism::{ledger_claim, rotated_normal};
-use restitution::claims::mechanism_report::{evaluate, markdown};
-use std::path::PathBuf;
+use restitution::ensemble::stored::Run;
+use restitution::report::mechanism::{evaluate, markdown};
+use std::path::{Path, PathBuf};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -19,8 +20,16 @@ fn main() {
             std::process::exit(2);
         })
     });
-    match evaluate(&PathBuf::from(dir), nu, &PathBuf::from(out)) {
-        Ok(Some((m, files))) => {
+    if !Run::exists(Path::new(dir)) {
+        eprintln!("{dir} holds no run");
+        std::process::exit(1);
+    }
+    let run = Run::read(Path::new(dir)).unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(1);
+    });
+    match evaluate(&run, nu, &PathBuf::from(out)) {
+        Ok((m, files)) => {
             let claim = ledger_claim().expect("the ledger has C17");
             let inputs = ClaimInputs {
                 alpha: Some(m.rows.clone()),
@@ -34,10 +43,6 @@ fn main() {
             for f in files {
                 eprintln!("wrote {}", f.display());
             }
-        }
-        Ok(None) => {
-            eprintln!("{dir} holds no run");
-            std::process::exit(1);
         }
         Err(e) => {
             eprintln!("{e}");

@@ -5,7 +5,9 @@
 //! Data flow, one folder a stage, one way: [`model`] (parameters → lattice → system → forces →
 //! integrator → one impact) → [`ensemble`] (sweeps of many impacts, their records and per-angle
 //! statistics) → [`theory`] (the paper's equations and the fits of their parameters) →
-//! [`claims`] (the verdict on each claim, and the reproduction that runs every stage).
+//! [`claims`] (the verdict on each claim, by rules that read and write no file) → [`report`]
+//! (the documents: the reproduction that runs or reuses every stage, each run directory read
+//! once, and every Markdown, JSON and figure file the verdicts go into).
 //! Beside them: [`validation`] checks the model against the paper (elastic constants, energy
 //! conservation, integrator order, the units reading); [`plot`] draws Figs. 2 and 4 and the
 //! collision picture; [`files`] writes output files atomically; [`stats`] holds the one mean/sd rule.
@@ -26,6 +28,7 @@ pub mod format;
 pub mod model;
 pub mod plot;
 pub mod record;
+pub mod report;
 pub mod stats;
 pub mod theory;
 pub mod validation;

@@ -5,8 +5,8 @@
 use restitution::claims::evidence::ClaimInputs;
 use restitution::claims::judge::judge;
 use restitution::claims::ledger::Verdict;
-use restitution::claims::report::validation_verdicts_md;
 use restitution::model::params::{ContactForm, ModelParams, UnitsReading};
+use restitution::report::tables::validation_verdicts_md;
 use restitution::validation::audit::{
     pulse_sound_speed, run_audit, sound_speed, tau_c_formula, AuditSpec, Variant,
 };

@@ -16,8 +16,7 @@
 //! (MODEL.md §6).
 
 use crate::claims::cells::{self, CellResult, MatchScore, SensitivityError};
-use crate::claims::report::SecondColumn;
-use crate::ensemble::spec::RunSpec;
+use crate::ensemble::stored::Runs;
 use crate::model::params::{ContactForm, ModelParams};
 use crate::theory;
 use crate::validation::validate::{headline, ValidationReport, PAPER_E};
@@ -56,10 +55,20 @@ pub struct Optimism {
 }
 
 /// The seeds of a cell's disks, "1–100".
-fn seeds_of(dir: &str, disks: usize) -> String {
-    RunSpec::load(Path::new(dir)).map_or("?".into(), |s| {
+fn seeds_of(runs: &Runs, dir: &str, disks: usize) -> String {
+    runs.get(Path::new(dir)).map_or("?".into(), |r| {
+        let s = &r.spec;
         format!("{}–{}", s.seed_base, s.seed_base + disks as u64 - 1)
     })
+}
+
+/// A second verdict column: its heading's name, and per claim id the verdict and what was
+/// measured (claims it does not decide are absent).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SecondColumn {
+    pub name: String,
+    pub verdicts: BTreeMap<String, String>,
+    pub ours: BTreeMap<String, String>,
 }
 
 /// The paper's stated numbers a cell may depart from: σ = 0.03R, Δτ = 10⁻³ R/c, 100 disks per
@@ -251,6 +260,7 @@ pub fn departures(
 /// [`tensions`] of the complete `cells`, each cell's E from its run's parameters and the
 /// validation's E per unit k_a.
 pub fn tensions_of(
+    runs: &Runs,
     cells: &[CellResult],
     v: &ValidationReport,
 ) -> Result<Vec<String>, SensitivityError> {
@@ -258,7 +268,9 @@ pub fn tensions_of(
         .iter()
         .filter(|c| c.complete)
         .map(|c| {
-            let e = RunSpec::load(Path::new(&c.dir)).map(|s| stiffness(&s.params, v).1);
+            let e = runs
+                .get(Path::new(&c.dir))
+                .map(|r| stiffness(&r.spec.params, v).1);
             e.map(|e| (c, e))
         })
         .collect::<Result<_, _>>()?;
@@ -318,6 +330,7 @@ pub fn tensions(cells: &[(&CellResult, f64)]) -> Vec<String> {
 /// confirmation disks in [`CONFIRM_DIR`] where they exist; `def` the default run's parameters and
 /// disks. `None` when no scan has a complete cell.
 pub fn best_column(
+    runs: &Runs,
     def: &ModelParams,
     def_disks: usize,
     v: &ValidationReport,
@@ -326,7 +339,7 @@ pub fn best_column(
     for d in SCAN_DIRS {
         let dir = Path::new(d);
         if dir.is_dir() && !cells::cell_dirs(dir)?.is_empty() {
-            scans.push(cells::analyse(dir)?);
+            scans.push(cells::analyse(runs, dir)?);
         }
     }
     // A cell the refinement repeats with more disks stands for the scan's copy.
@@ -336,7 +349,7 @@ pub fn best_column(
     };
     let confirm_dir = Path::new(CONFIRM_DIR);
     let confirmations = if confirm_dir.is_dir() && !cells::cell_dirs(confirm_dir)?.is_empty() {
-        cells::analyse(confirm_dir)?.cells
+        cells::analyse(runs, confirm_dir)?.cells
     } else {
         Vec::new()
     };
@@ -347,10 +360,10 @@ pub fn best_column(
             Some(Optimism {
                 name: c.name.clone(),
                 selection_disks: s.disks,
-                selection_seeds: seeds_of(&s.dir, s.disks),
+                selection_seeds: seeds_of(runs, &s.dir, s.disks),
                 selection_distance: s.score.mean_distance,
                 confirmation_disks: c.disks,
-                confirmation_seeds: seeds_of(&c.dir, c.disks),
+                confirmation_seeds: seeds_of(runs, &c.dir, c.disks),
                 confirmation_distance: c.score.mean_distance,
                 confirmation_complete: c.complete,
             })
@@ -358,7 +371,8 @@ pub fn best_column(
         .collect();
     let confirmed = confirmations.iter().find(|c| c.name == pick.name);
     let judged = confirmed.unwrap_or(pick);
-    let spec = RunSpec::load(Path::new(&judged.dir))?;
+    let judged_run = runs.get(Path::new(&judged.dir))?;
+    let spec = &judged_run.spec;
     Ok(Some(BestColumn {
         name: pick.name.clone(),
         dir: judged.dir.clone(),
@@ -370,7 +384,7 @@ pub fn best_column(
             "selection"
         }
         .into(),
-        seeds: seeds_of(&judged.dir, judged.disks),
+        seeds: seeds_of(runs, &judged.dir, judged.disks),
         complete: judged.complete,
         selected_by: SELECTION_RULE.into(),
         selection_dir: pick.dir.clone(),
@@ -385,7 +399,7 @@ pub fn best_column(
             .iter()
             .map(|s| format!("`{}`: {}", s.scan_dir, s.answer))
             .collect(),
-        tensions: tensions_of(&complete, v)?,
+        tensions: tensions_of(runs, &complete, v)?,
         pairing_changes: scans
             .iter()
             .map(|s| {

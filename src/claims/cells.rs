@@ -3,21 +3,21 @@
 //! cell is from the paper, and which cell matches it best.
 //!
 //! For each cell directory under the scan folder (a sweep directory with `run.json`) it reads
-//! the evidence ([`crate::claims::evidence::read_sweep`]), judges every claim a single sweep can
+//! the evidence ([`crate::claims::evidence::run_evidence`]), judges every claim a single sweep can
 //! decide ([`SWEEP_CLAIMS`]) through one adapter ([`judge_sweep`]), locates the peaks of e and μ
 //! as C4's and C5's rules do (the whole-disk interval of the peak, [`crate::claims::peaks`];
 //! `peaks` of each cell), and measures the cell's distance from the paper on τc(0) (the formula before eq. (10),
 //! π √ln(4c/v_n) R/c, C15), e(0) (e_α = 0.95, C16), the peak of μ (position against C5's Ψ1 = 3,
 //! value against the paper's eq. (11) curve) and the peak of e (position against C4's Ψ1 = 6,
-//! value against eqs. (4)–(9) fed with eq. (11)'s μ). [`crate::claims::sensitivity`] writes the
+//! value against eqs. (4)–(9) fed with eq. (11)'s μ). [`crate::report::sensitivity`] writes the
 //! report from it.
 
-use crate::claims::evidence::{alpha_rows, read_sweep, AlphaRow, ClaimInputs, Sweep};
+use crate::claims::evidence::{alpha_rows, run_evidence, AlphaRow, ClaimInputs, Sweep};
 use crate::claims::judge::judge;
 use crate::claims::ledger::{claims, find, ClaimResult, LedgerError, Verdict};
 use crate::claims::mechanism::C17Rule;
 use crate::claims::peaks::{independent_verdict, judged_peak, window, PeakFinding, PeakOf};
-use crate::ensemble::summary;
+use crate::ensemble::stored::{Run, Runs};
 use crate::ensemble::EnsembleError;
 use crate::plot::PlotError;
 use crate::theory;
@@ -25,6 +25,7 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::rc::Rc;
 
 /// Claims one sweep can decide (those of the ledger are judged; C17 once it is there).
 pub const SWEEP_CLAIMS: [&str; 9] = ["C3", "C4", "C5", "C6", "C7", "C13", "C15", "C16", "C17"];
@@ -316,10 +317,11 @@ pub struct CellPeaks {
     pub mu: Option<PeakFinding>,
 }
 
-fn judge_cell(dir: &Path, ids: &[String]) -> Result<(CellResult, Sweep), SensitivityError> {
-    let (spec, sweep, _) = read_sweep(dir)?;
+fn judge_cell(run: &Run, ids: &[String]) -> Result<(CellResult, Sweep), SensitivityError> {
+    let (spec, sweep, _) = run_evidence(run)?;
+    let dir = run.dir.as_path();
     let rows = &sweep.rows;
-    let s = summary::load(dir)?;
+    let s = run.summary();
     let speed = spec.params.speed;
     let mut verdicts = BTreeMap::new();
     let mut ours = BTreeMap::new();
@@ -337,12 +339,12 @@ fn judge_cell(dir: &Path, ids: &[String]) -> Result<(CellResult, Sweep), Sensiti
         .iter()
         .map(|r| PerAngle {
             psi1: r.psi1,
-            e_mean: r.e.checked_mean(),
-            e_se: r.e.checked_sem(),
-            mu_mean: r.mu.checked_mean(),
-            mu_se: r.mu.checked_sem(),
-            tau_c_mean: r.tau_c.checked_mean(),
-            tau_c_se: r.tau_c.checked_sem(),
+            e_mean: r.stat.e.checked_mean(),
+            e_se: r.stat.e.checked_sem(),
+            mu_mean: r.stat.mu.checked_mean(),
+            mu_se: r.stat.mu.checked_sem(),
+            tau_c_mean: r.stat.tau_c.checked_mean(),
+            tau_c_se: r.stat.tau_c.checked_sem(),
             n_ok: r.n_ok,
             n_failed: r.n_failed,
         })
@@ -352,8 +354,10 @@ fn judge_cell(dir: &Path, ids: &[String]) -> Result<(CellResult, Sweep), Sensiti
     let (_, e_peak_paper) =
         theory::paper_curve_peak(|p| theory::paper_e(p, theory::paper_mu(p, speed)));
     let peaks = judged_peaks(&sweep)?;
-    let half_grip =
-        crate::ensemble::transition::half_grip(&crate::ensemble::transition::read(dir)?.1);
+    let half_grip = crate::ensemble::transition::half_grip(&crate::ensemble::transition::rows(
+        &run.spec,
+        &run.records.records,
+    ));
     let ledger = claims();
     let mut independent = BTreeMap::new();
     for (id, of) in [("C4", PeakOf::E), ("C5", PeakOf::Mu)] {
@@ -377,7 +381,8 @@ fn judge_cell(dir: &Path, ids: &[String]) -> Result<(CellResult, Sweep), Sensiti
         picked.insert(k.to_string(), params[k].clone());
     }
     let complete = s.rows.iter().all(|r| r.n_ok + r.n_failed >= spec.disks);
-    let core_seconds = crate::ensemble::records::read_records(dir, &spec)?
+    let core_seconds = run
+        .records
         .records
         .iter()
         .map(|r| r.wall_seconds)
@@ -430,22 +435,22 @@ fn cell_order(p: &crate::model::params::ModelParams) -> (f64, f64, String) {
     (s, p.roughness, format!("{:?}", p.contact_form))
 }
 
-/// Judges every cell of `scan_dir`.
-pub fn analyse(scan_dir: &Path) -> Result<Sensitivity, SensitivityError> {
+/// Judges every cell of `scan_dir`, each read once through `runs`.
+pub fn analyse(runs: &Runs, scan_dir: &Path) -> Result<Sensitivity, SensitivityError> {
     let mut dirs = cell_dirs(scan_dir)?;
     // Softest to stiffest, then by roughness and contact law: the grid's own order.
     let mut keyed = dirs
         .drain(..)
-        .map(|d| crate::ensemble::spec::RunSpec::load(&d).map(|s| (cell_order(&s.params), d)))
+        .map(|d| runs.get(&d).map(|r| (cell_order(&r.spec.params), r)))
         .collect::<Result<Vec<_>, _>>()?;
     keyed.sort_by(|a, b| {
         a.0 .0
             .total_cmp(&b.0 .0)
             .then(a.0 .1.total_cmp(&b.0 .1))
             .then(a.0 .2.cmp(&b.0 .2))
-            .then(a.1.cmp(&b.1))
+            .then(a.1.dir.cmp(&b.1.dir))
     });
-    let dirs: Vec<PathBuf> = keyed.into_iter().map(|(_, d)| d).collect();
+    let dirs: Vec<Rc<Run>> = keyed.into_iter().map(|(_, d)| d).collect();
     if dirs.is_empty() {
         return Err(SensitivityError::Empty(scan_dir.display().to_string()));
     }
@@ -482,11 +487,8 @@ pub fn analyse(scan_dir: &Path) -> Result<Sensitivity, SensitivityError> {
     // Every field that differs between cells joins the params shown.
     let specs: Vec<serde_json::Value> = dirs
         .iter()
-        .map(|d| {
-            crate::ensemble::spec::RunSpec::load(d)
-                .map(|s| serde_json::to_value(&s.params).expect("serialisable"))
-        })
-        .collect::<Result<_, _>>()?;
+        .map(|d| serde_json::to_value(&d.spec.params).expect("serialisable"))
+        .collect();
     if let Some(first) = specs.first().and_then(|v| v.as_object()) {
         for key in first.keys() {
             if specs.iter().any(|s| s[key] != first[key]) {

@@ -9,9 +9,10 @@
 //! rules use the pairwise rule of [`crate::stats::paired`] and each table counts the cells it
 //! leaves empty; the per-angle rows count the failures by angle.
 
-use crate::ensemble::records::{read_records, ImpactRecord};
+use crate::ensemble::records::ImpactRecord;
 use crate::ensemble::spec::RunSpec;
-use crate::ensemble::summary::{self, AngleSummary};
+use crate::ensemble::stored::Run;
+use crate::ensemble::summary::AngleSummary;
 use crate::ensemble::EnsembleError;
 use crate::model::params::{IntegratorKind, ModelParams};
 use crate::stats::paired::{DiskTable, PairedError, SAME_ANGLE};
@@ -253,17 +254,6 @@ pub struct ClaimInputs {
 /// A run's spec, its evidence and its failures counted by status.
 pub type RunEvidence = (RunSpec, Sweep, BTreeMap<String, usize>);
 
-/// Every record of a run directory, finished or failed, as a [`DiskImpact`], with the spec and
-/// the failures counted by status.
-fn impacts_of(
-    dir: &Path,
-) -> Result<(RunSpec, Vec<DiskImpact>, BTreeMap<String, usize>), EnsembleError> {
-    let spec = RunSpec::load(dir)?;
-    let records = read_records(dir, &spec)?.records;
-    let (impacts, failed) = disk_impacts(&records);
-    Ok((spec, impacts, failed))
-}
-
 /// The sweep of `records` on the angles of `spec` (records read already, or made by hand).
 pub fn sweep_of(spec: &RunSpec, records: &[ImpactRecord]) -> Result<Sweep, PairedError> {
     Sweep::from_impacts(&spec.angles, &disk_impacts(records).0)
@@ -314,26 +304,27 @@ fn corrupt(dir: &Path, e: PairedError) -> EnsembleError {
     }
 }
 
-/// The evidence of a run directory: every record, finished or failed, as a [`DiskImpact`].
-pub fn read_sweep(dir: &Path) -> Result<RunEvidence, EnsembleError> {
-    let (spec, impacts, failed) = impacts_of(dir)?;
-    let sweep = Sweep::from_impacts(&spec.angles, &impacts).map_err(|e| corrupt(dir, e))?;
-    Ok((spec, sweep, failed))
+/// The evidence of a run (read once, [`crate::ensemble::stored::Run`]): every record, finished
+/// or failed, as a [`DiskImpact`], with the failures counted by status.
+pub fn run_evidence(run: &Run) -> Result<RunEvidence, EnsembleError> {
+    let (impacts, failed) = disk_impacts(&run.records.records);
+    let sweep =
+        Sweep::from_impacts(&run.spec.angles, &impacts).map_err(|e| corrupt(&run.dir, e))?;
+    Ok((run.spec.clone(), sweep, failed))
 }
 
-/// Several run directories of the same disks on disjoint angle grids (a sweep and its extension
-/// past Ψ1 = 10) as one sweep: the seeds pair across the directories as they do across angles.
-/// The caller checks that the directories differ in their angles only.
-pub fn read_joined(dirs: &[&Path]) -> Result<Sweep, EnsembleError> {
+/// Several runs of the same disks on disjoint angle grids (a sweep and its extension past
+/// Ψ1 = 10) as one sweep: the seeds pair across the runs as they do across angles. The caller
+/// checks that the runs differ in their angles only.
+pub fn joined(runs: &[&Run]) -> Result<Sweep, EnsembleError> {
     let mut angles = Vec::new();
     let mut impacts = Vec::new();
-    for dir in dirs {
-        let (spec, i, _) = impacts_of(dir)?;
-        angles.extend(spec.angles);
-        impacts.extend(i);
+    for run in runs {
+        angles.extend(run.spec.angles.iter().copied());
+        impacts.extend(disk_impacts(&run.records.records).0);
     }
     angles.sort_by(f64::total_cmp);
-    let first = dirs.first().copied().unwrap_or(Path::new("."));
+    let first = runs.first().map_or(Path::new("."), |r| r.dir.as_path());
     Sweep::from_impacts(&angles, &impacts).map_err(|e| corrupt(first, e))
 }
 
@@ -402,18 +393,21 @@ pub fn alpha_rows(rows: &[AngleSummary], nu_lattice: f64, sign_se: f64) -> Vec<A
     let e_alpha = rows
         .iter()
         .find(|r| r.psi1 == 0.0)
-        .and_then(|r| r.e.checked_mean());
+        .and_then(|r| r.stat.e.checked_mean());
     rows.iter()
         .map(|r| {
             let eq5 = |nu: f64| -> Option<f64> {
-                let (mu, xc) = (r.mu.checked_mean()?, r.xc_minus_xa.checked_mean()?);
+                let (mu, xc) = (
+                    r.stat.mu.checked_mean()?,
+                    r.stat.xc_minus_xa.checked_mean()?,
+                );
                 let t = theory::tan_alpha(theory::theta(nu, mu), xc, TanAlphaSign::AsPrinted);
                 t.is_finite().then_some(t)
             };
             let e_th = |s: &Stat| -> Option<f64> {
                 let e = theory::restitution_at_tan_alpha(
                     r.psi1,
-                    r.mu.checked_mean()?,
+                    r.stat.mu.checked_mean()?,
                     e_alpha?,
                     s.checked_mean()?,
                     MuAlphaForm::AsPrinted,
@@ -421,38 +415,32 @@ pub fn alpha_rows(rows: &[AngleSummary], nu_lattice: f64, sign_se: f64) -> Vec<A
                 e.is_finite().then_some(e)
             };
             // The tilt C17 judges (the displacement's where measured, AlphaRow::tilt).
-            let judged = if r.tan_alpha_deform_fit.n > 0 {
-                &r.tan_alpha_deform_fit
+            let judged = if r.stat.tan_alpha_deform_fit.n > 0 {
+                &r.stat.tan_alpha_deform_fit
             } else {
-                &r.tan_alpha_fit
+                &r.stat.tan_alpha_fit
             };
             let e_theory_fit = e_th(judged);
             let explained = (|| {
-                let (ea, e, th) = (e_alpha?, r.e.checked_mean()?, e_theory_fit?);
+                let (ea, e, th) = (e_alpha?, r.stat.e.checked_mean()?, e_theory_fit?);
                 let rise = e - ea;
-                (rise.abs() > sign_se * r.e.checked_sem()?).then(|| (th - ea) / rise)
+                (rise.abs() > sign_se * r.stat.e.checked_sem()?).then(|| (th - ea) / rise)
             })();
             AlphaRow {
                 psi1: r.psi1,
-                e: r.e,
-                mu: r.mu,
-                tan_alpha_chord: r.tan_alpha_chord,
-                tan_alpha_fit: r.tan_alpha_fit,
-                xc_minus_xa: r.xc_minus_xa,
-                tan_alpha_deform_chord: r.tan_alpha_deform_chord,
-                tan_alpha_deform_fit: r.tan_alpha_deform_fit,
+                e: r.stat.e,
+                mu: r.stat.mu,
+                tan_alpha_chord: r.stat.tan_alpha_chord,
+                tan_alpha_fit: r.stat.tan_alpha_fit,
+                xc_minus_xa: r.stat.xc_minus_xa,
+                tan_alpha_deform_chord: r.stat.tan_alpha_deform_chord,
+                tan_alpha_deform_fit: r.stat.tan_alpha_deform_fit,
                 eq5_lattice: eq5(nu_lattice),
                 eq5_paper: eq5(NU_PAPER),
                 e_theory_fit,
-                e_theory_chord: e_th(&r.tan_alpha_chord),
+                e_theory_chord: e_th(&r.stat.tan_alpha_chord),
                 explained,
             }
         })
         .collect()
-}
-
-/// The per-angle summaries of a run directory (for [`alpha_rows`]).
-pub fn angle_summaries(dir: &Path) -> Result<(RunSpec, Vec<AngleSummary>), EnsembleError> {
-    let s = summary::load(dir)?;
-    Ok((s.spec, s.rows))
 }

@@ -17,7 +17,7 @@ use crate::claims::{mechanism, peaks, suite, sweeps, variants};
 /// the judged claim out; an error only when the ledger entry cannot be applied as written.
 pub type Rule = fn(&Claim, &ClaimInputs) -> Result<ClaimResult, LedgerError>;
 
-/// Every claim's judge, by ledger id, in ledger order. `tests/report.rs` checks that every
+/// Every claim's judge, by ledger id, in ledger order. `tests/suite/report.rs` checks that every
 /// ledger id has exactly one judge here and every judge a ledger entry.
 pub const JUDGES: &[(&str, Rule)] = &[
     ("C1", suite::poisson_ratio),

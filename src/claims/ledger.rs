@@ -18,7 +18,7 @@ pub const CLAIMS_TOML: &str = include_str!("../../paper/claims.toml");
 #[derive(Debug, thiserror::Error)]
 pub enum LedgerError {
     #[error("paper/claims.toml is not a valid ledger: {0}")]
-    Toml(String),
+    Toml(#[from] toml::de::Error),
     #[error("claim {id}: the numbers of its rule are invalid: {message}")]
     Numbers { id: String, message: String },
     #[error("claim {id}: its paper_value (and paper_uncertainty) must be numbers for this rule")]
@@ -302,7 +302,7 @@ struct LedgerFile {
 /// Reads a ledger from its TOML text: the claims in order, each id once, each carrying the
 /// ledger's evidence plan.
 pub fn parse(text: &str) -> Result<Vec<Claim>, LedgerError> {
-    let ledger: LedgerFile = toml::from_str(text).map_err(|e| LedgerError::Toml(e.to_string()))?;
+    let ledger: LedgerFile = toml::from_str(text)?;
     let plan = ledger.evidence;
     plan.bootstrap()
         .check()
@@ -332,7 +332,7 @@ pub fn find<'a>(ledger: &'a [Claim], id: &str) -> Result<&'a Claim, LedgerError>
 
 /// The claims of the compiled-in ledger, in order.
 pub fn claims() -> Vec<Claim> {
-    parse(CLAIMS_TOML).expect("paper/claims.toml is a valid ledger (tests/report.rs)")
+    parse(CLAIMS_TOML).expect("paper/claims.toml is a valid ledger (tests/suite/report.rs)")
 }
 
 /// What the evidence says about a claim.
@@ -510,5 +510,5 @@ pub fn detex(tex: &str) -> String {
 pub fn evidence_plan() -> EvidencePlan {
     claims()[0]
         .evidence
-        .expect("parse sets the plan on every claim (tests/report.rs)")
+        .expect("parse sets the plan on every claim (tests/suite/report.rs)")
 }

@@ -18,7 +18,7 @@
 //! 95% interval lies outside ([`crate::stats::decide`]). A precise null (r ≈ 0) is a miss. The
 //! per-angle table ([`crate::claims::evidence::alpha_rows`]: means, SEs, eq. (5) with the lattice's
 //! and the paper's ν, e_theory at the measured tilt) and the signs found at each angle
-//! ([`sign_finding`]) are description; the report stage ([`crate::claims::mechanism_report`])
+//! ([`sign_finding`]) are description; the report stage ([`crate::report::mechanism`])
 //! writes them and draws `fig_alpha.{svg,png}`.
 
 use crate::claims::evidence::{AlphaRow, ClaimInputs, Sweep};

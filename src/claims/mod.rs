@@ -10,30 +10,21 @@
 //!    C19, C21), [`mechanism`] (C17); [`bounds`] holds the tests they share;
 //! 4. [`judge`]: every claim by its registered rule;
 //! 5. [`cells`]: the scan cells judged, their distances from the paper, the best cell;
-//! 6. the reports: [`report`] (the verdict table), [`sensitivity`] (`SENSITIVITY.md`),
-//!    [`best`] (the report's second column), [`mechanism_report`] (C17's section and figure),
-//!    [`paired_report`] (what the paired rule changed), [`range_report`] (past Ψ1 = 10);
-//! 7. [`reproduce`]: runs or reuses every stage and writes `REPRODUCTION.md`.
+//! 6. [`best`]: the best cell's second column, chosen by a stated rule.
+//!
+//! Nothing here reads or writes a run directory's files: the rules take the evidence as values,
+//! and the report layer ([`crate::report`]) reads each run once and writes every document.
 
 pub mod best;
 pub mod bounds;
 pub mod cells;
 pub mod evidence;
 pub mod family;
-pub mod findings;
 pub mod judge;
 pub mod ledger;
 pub mod mechanism;
-pub mod mechanism_report;
-pub mod own_run;
-pub mod paired_report;
 pub mod peaks;
-pub mod range_report;
-pub mod report;
-pub mod reproduce;
-pub mod reproduction_md;
 pub mod runs;
-pub mod sensitivity;
 pub mod suite;
 pub mod sweeps;
 pub mod variants;

@@ -6,12 +6,13 @@
 //! results version, or not made at all gives a verdict that can change when the run is
 //! completed. The report lists every such run with the command that completes it, and marks the
 //! verdicts that rest on it as **provisional** (`ClaimResult::pending`). The state is the one
-//! `restitution sweep … --dry-run` prints for the same command (tests/ledger.rs checks that the
+//! `restitution sweep … --dry-run` prints for the same command (tests/suite/ledger.rs checks that the
 //! two agree).
 
 use crate::claims::ledger::{Claim, ClaimResult};
-use crate::ensemble::run::{plan_in, DirPlan};
+use crate::ensemble::run::{plan_of, DirPlan};
 use crate::ensemble::spec::SweepRequest;
+use crate::ensemble::stored::Runs;
 use serde::Serialize;
 use std::path::Path;
 
@@ -22,7 +23,7 @@ pub const SEED_BASE: u64 = 1;
 pub const VARIANTS: [&str; 5] = ["hard-wall", "fixed-vn", "slow", "small", "smooth"];
 
 /// A run behind a verdict that is a preset with changes: its directory under `paper/results/`
-/// and the sweep it is (the ledger's command for it says the same; tests/ledger.rs).
+/// and the sweep it is (the ledger's command for it says the same; tests/suite/ledger.rs).
 #[derive(Clone, Copy, Debug)]
 pub struct ExtraRun {
     pub dir: &'static str,
@@ -133,6 +134,7 @@ pub fn sweep_outs(command: &str) -> Vec<(String, String)> {
 /// holds (the reproduction's own list of sweeps); a directory it does not know is reported as
 /// such.
 pub fn states(
+    runs: &Runs,
     claims: &[Claim],
     request_of: impl Fn(&str) -> Option<SweepRequest>,
 ) -> Vec<RunState> {
@@ -148,7 +150,10 @@ pub fn states(
             let (state, complete) = match request_of(&dir).map(|r| r.spec()) {
                 None => ("not a sweep the reproduction reads".to_string(), false),
                 Some(Err(e)) => (format!("its sweep cannot be built: {e}"), false),
-                Some(Ok(spec)) => match plan_in(Path::new(&dir), &spec) {
+                Some(Ok(spec)) => match runs
+                    .find(Path::new(&dir))
+                    .and_then(|r| r.map_or(Ok(DirPlan::New), |r| plan_of(&r, &spec)))
+                {
                     Ok(plan) => {
                         let complete =
                             matches!(plan, DirPlan::Same { done, pairs } if done >= pairs);

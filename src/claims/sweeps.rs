@@ -103,7 +103,7 @@ pub fn e_rises_past_one(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledge
         return Ok(c.missing("the main sweep"));
     };
     // The slope over the whole measured range: a window chosen on the data (up to the largest
-    // mean) would favour a rise on a flat curve (tests/error_rate.rs).
+    // mean) would favour a rise on a flat curve (tests/suite/error_rate.rs).
     let slope = plan
         .bootstrap()
         .replicate_one(&[&sweep.e], |cv| slope_of(&cv[0], f64::INFINITY));

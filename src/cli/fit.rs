@@ -48,7 +48,9 @@ pub fn run(args: FitArgs) -> Result<(), Failure> {
             )
         }
         (Some(run), None) => {
-            let data = refit::fit_input(run).map_err(|e| Failure::Input(e.to_string()))?;
+            let read = restitution::ensemble::stored::Run::read(run)
+                .map_err(|e| Failure::Input(e.to_string()))?;
+            let data = refit::fit_input(&read.summary());
             (
                 data.points,
                 Some(data.samples),

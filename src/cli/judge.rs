@@ -1,7 +1,7 @@
 //! `restitution judge DIR`: the verdicts of one's own run directory.
 
 use super::Failure;
-use restitution::claims::own_run::{self, Against};
+use restitution::report::own_run::{self, Against};
 use std::path::PathBuf;
 
 /// `restitution judge`: options as typed on the command line.

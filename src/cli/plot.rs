@@ -58,10 +58,12 @@ pub fn run_trace_figure(args: TraceFigureArgs) -> Result<(), Failure> {
 /// The `plot` command: Figs. 2 and 4 of a run directory.
 pub fn run(args: PlotArgs) -> Result<(), Failure> {
     let windows = restitution::claims::peaks::paper_windows().ok();
+    let run = restitution::ensemble::stored::Run::read(&args.dir)
+        .map_err(|e| plot_failure(plot::PlotError::from(e)))?;
     let files = plot::figures(
-        &args.dir,
+        &run.summary(),
         args.theory.as_deref(),
-        args.out.as_deref(),
+        args.out.as_deref().unwrap_or(&args.dir),
         windows,
     )
     .map_err(plot_failure)?;

@@ -36,7 +36,7 @@ pub fn run(args: ReproduceArgs) -> Result<(), Failure> {
         threads,
         quiet,
     } = args;
-    use restitution::claims::reproduce::{self, ReproduceOptions};
+    use restitution::report::reproduce::{self, ReproduceOptions};
     let opts = ReproduceOptions {
         full,
         reuse,
@@ -50,11 +50,11 @@ pub fn run(args: ReproduceArgs) -> Result<(), Failure> {
         readme: (full && out.is_none()).then(|| PathBuf::from("README.md")),
     };
     let rep = reproduce::reproduce(&opts).map_err(|e| Failure::Run(e.to_string()))?;
-    restitution::claims::reproduction_md::write_reports(&rep, &opts)
+    restitution::report::reproduction_md::write_reports(&rep, &opts)
         .map_err(|e| Failure::Run(e.to_string()))?;
     print!(
         "{}",
-        restitution::claims::report::markdown_table(
+        restitution::report::tables::markdown_table(
             &rep.claims,
             rep.best.as_ref().map(|b| b.column()).as_ref()
         )

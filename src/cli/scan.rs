@@ -148,7 +148,7 @@ pub fn run_sensitivity(args: SensitivityArgs) -> Result<(), Failure> {
     }
     let validation = if args.validation.is_file() {
         Some(
-            restitution::claims::reproduce::read_validation(&args.validation)
+            restitution::report::reproduce::read_validation(&args.validation)
                 .map_err(|e| Failure::Run(e.to_string()))?,
         )
     } else {
@@ -158,7 +158,7 @@ pub fn run_sensitivity(args: SensitivityArgs) -> Result<(), Failure> {
         );
         None
     };
-    let rep = restitution::claims::sensitivity::write_report(
+    let rep = restitution::report::sensitivity::write_report(
         &args.scan_dir,
         &args.out,
         validation.as_ref(),

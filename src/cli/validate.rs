@@ -5,8 +5,8 @@ use super::Failure;
 use restitution::claims::evidence::ClaimInputs;
 use restitution::claims::judge::judge;
 use restitution::claims::ledger::LedgerError;
-use restitution::claims::report::validation_verdicts_md;
 use restitution::claims::suite::VALIDATION_CLAIMS;
+use restitution::report::tables::validation_verdicts_md;
 use restitution::validation::markdown::write_report;
 use restitution::validation::validate::{
     case_label, headline, json_summary, rerun_referee, run_validation, Plan, ValidateError,
@@ -62,7 +62,7 @@ pub fn run(opts: &ValidateOptions) -> Result<(), ValidateCommandError> {
             path: path.display().to_string(),
             reason,
         };
-        let mut report = restitution::claims::reproduce::read_validation(&path)
+        let mut report = restitution::report::reproduce::read_validation(&path)
             .map_err(|e| bad(e.to_string()))?;
         if report.mode != "full" {
             return Err(bad(format!("it is a {} run", report.mode)));
@@ -174,7 +174,7 @@ pub fn run_validate(args: ValidateArgs) -> Result<(), Failure> {
 
 pub fn run_elastic_protocols(args: ElasticProtocolsArgs) -> Result<(), Failure> {
     let ElasticProtocolsArgs { out, validation } = args;
-    let v = restitution::claims::reproduce::read_validation(&validation)
+    let v = restitution::report::reproduce::read_validation(&validation)
         .map_err(|e| Failure::Input(e.to_string()))?;
     let params = restitution::model::params::ModelParams::default();
     let rows = restitution::validation::protocols::protocol_table(&params, &v, params.reading)

@@ -42,17 +42,20 @@
 //! [`spec`] (the spec, the angle grid, shards), [`run`] (the pool, the progress bar, the sweep),
 //! [`lanes`] (how many impacts of a disk run together, `--lanes auto` measured),
 //! [`records`] (`impacts.jsonl` and `results.csv`), [`merge`], [`summary`] (per-angle
-//! statistics, `summary.csv`), [`presets`] (the paper's sweeps), [`lock`] (one writer per run
-//! directory) and [`scan`] (a grid of sweeps over model parameters).
+//! statistics, `summary.csv`), [`stored`] (a run directory read once, for the reports),
+//! [`presets`] (the paper's sweeps), [`lock`] (one writer per run directory) and [`scan`] (a
+//! grid of sweeps over model parameters).
 
 pub mod lanes;
 pub mod lock;
 pub mod merge;
+pub mod observables;
 pub mod presets;
 pub mod records;
 pub mod run;
 pub mod scan;
 pub mod spec;
+pub mod stored;
 pub mod summary;
 pub mod transition;
 

@@ -183,8 +183,16 @@ pub fn plan_in(dir: &Path, spec: &RunSpec) -> Result<DirPlan, EnsembleError> {
     if !dir.join(SPEC_JSON).exists() {
         return Ok(DirPlan::New);
     }
-    let old = RunSpec::load(dir)?;
-    if grows(&old, spec) {
+    plan_of(&crate::ensemble::stored::Run::read(dir)?, spec)
+}
+
+/// [`DirPlan`] of `spec` against a run already read.
+pub fn plan_of(
+    run: &crate::ensemble::stored::Run,
+    spec: &RunSpec,
+) -> Result<DirPlan, EnsembleError> {
+    let (dir, old) = (run.dir.as_path(), &run.spec);
+    if grows(old, spec) {
         return Ok(DirPlan::Grows { from: old.disks });
     }
     let diff = old.differences(spec);
@@ -199,7 +207,8 @@ pub fn plan_in(dir: &Path, spec: &RunSpec) -> Result<DirPlan, EnsembleError> {
         });
     }
     let share = spec.share();
-    let done = read_records(dir, spec)?
+    let done = run
+        .records
         .records
         .iter()
         .filter(|r| share.contains(&r.pair))

@@ -12,9 +12,8 @@
 //! [`load`] returns the rows and the per-disk samples (Ψ1, e, μ) that the fitter uses;
 //! `restitution summarize` prints the rows and writes `summary.csv` and `summary.json`.
 
-use crate::ensemble::records::{
-    num, opt as num_opt, read_records, ImpactRecord, Observables, GRIP_RATIO,
-};
+use crate::ensemble::observables::{Summarised, SUMMARISED_NAMES};
+use crate::ensemble::records::{num, opt as num_opt, read_records, ImpactRecord, GRIP_RATIO};
 use crate::ensemble::spec::RunSpec;
 use crate::ensemble::EnsembleError;
 use crate::stats::Stat;
@@ -50,71 +49,21 @@ pub struct AngleSummary {
     /// Failed impacts per status word.
     pub failures: BTreeMap<String, usize>,
     pub failed: Vec<FailedImpact>,
-    pub e: Stat,
-    pub mu: Stat,
-    pub omega: Stat,
-    pub tau_c: Stat,
-    pub slide_length: Stat,
-    pub energy_error: Stat,
-    /// Measured tan α at maximum compression (chord and fit, [`crate::model::tilt`]) and the
-    /// signed x_c − x_a (R); n = 0 for records made before these were measured.
-    pub tan_alpha_chord: Stat,
-    pub tan_alpha_fit: Stat,
-    pub xc_minus_xa: Stat,
-    /// tan α of the surface's displacement under load (chord, fit); n = 0 for records made
-    /// before it was measured.
-    pub tan_alpha_deform_chord: Stat,
-    pub tan_alpha_deform_fit: Stat,
-    /// The slip v_t + ωR at release (c) and its ratio to v_t(0) ([`Observables::slip`]).
-    pub slip: Stat,
-    pub slip_ratio: Stat,
+    /// Mean, sd and SE of every averaged observable ([`crate::ensemble::observables`]); n = 0
+    /// for one that records made before it was measured lack.
+    pub stat: Summarised,
     /// Finished impacts whose slip ratio is below [`GRIP_RATIO`] (gripped: the contact stopped
     /// sliding forward, reversal included) and below −[`GRIP_RATIO`] (reversed).
     pub gripped: usize,
     pub reversed: usize,
 }
 
-/// Names of the summarised observables, in column order.
-pub const OBSERVABLES: [&str; 13] = [
-    "e",
-    "mu",
-    "omega",
-    "tau_c",
-    "slide_length",
-    "energy_error",
-    "tan_alpha_chord",
-    "tan_alpha_fit",
-    "xc_minus_xa",
-    "tan_alpha_deform_chord",
-    "tan_alpha_deform_fit",
-    "slip",
-    "slip_ratio",
-];
-
 impl AngleSummary {
-    fn stats(&self) -> [(&'static str, &Stat); 13] {
-        [
-            ("e", &self.e),
-            ("mu", &self.mu),
-            ("omega", &self.omega),
-            ("tau_c", &self.tau_c),
-            ("slide_length", &self.slide_length),
-            ("energy_error", &self.energy_error),
-            ("tan_alpha_chord", &self.tan_alpha_chord),
-            ("tan_alpha_fit", &self.tan_alpha_fit),
-            ("xc_minus_xa", &self.xc_minus_xa),
-            ("tan_alpha_deform_chord", &self.tan_alpha_deform_chord),
-            ("tan_alpha_deform_fit", &self.tan_alpha_deform_fit),
-            ("slip", &self.slip),
-            ("slip_ratio", &self.slip_ratio),
-        ]
-    }
-
     /// The share of the impacts with a slip ratio that gripped (and that reversed), if any has
     /// one (none at normal incidence).
     pub fn grip_shares(&self) -> Option<(f64, f64)> {
-        let n = self.slip_ratio.n as f64;
-        (self.slip_ratio.n > 0).then(|| (self.gripped as f64 / n, self.reversed as f64 / n))
+        let n = self.stat.slip_ratio.n as f64;
+        (self.stat.slip_ratio.n > 0).then(|| (self.gripped as f64 / n, self.reversed as f64 / n))
     }
 
     /// A flat JSON object: psi1, n_ok, n_failed, n_missing, then `<x>_mean`, `<x>_sd`,
@@ -130,7 +79,7 @@ impl AngleSummary {
         m.insert("n_ok".into(), self.n_ok.into());
         m.insert("n_failed".into(), self.n_failed.into());
         m.insert("n_missing".into(), self.n_missing.into());
-        for (name, s) in self.stats() {
+        for (name, s) in self.stat.named() {
             m.insert(format!("{name}_mean"), opt(s.checked_mean()));
             m.insert(format!("{name}_sd"), opt(s.checked_sd()));
             m.insert(format!("{name}_sem"), opt(s.checked_sem()));
@@ -221,7 +170,6 @@ pub fn summarize_records(spec: &RunSpec, records: &[ImpactRecord]) -> EnsembleSu
                     mu: o.mu,
                 });
             }
-            let stat = |f: fn(&Observables) -> f64| Stat::of(ok.iter().map(|(_, o)| f(o)));
             let (n_ok, n_failed) = (ok.len(), failed.len());
             AngleSummary {
                 psi1: spec.angles[a],
@@ -231,19 +179,7 @@ pub fn summarize_records(spec: &RunSpec, records: &[ImpactRecord]) -> EnsembleSu
                 n_missing: expected[a].saturating_sub(n_ok + n_failed),
                 failures,
                 failed,
-                e: stat(|o| o.e),
-                mu: stat(|o| o.mu),
-                omega: stat(|o| o.omega),
-                tau_c: stat(|o| o.tau_c),
-                slide_length: stat(|o| o.slide_length),
-                energy_error: stat(|o| o.energy_error),
-                tan_alpha_chord: stat(|o| o.tan_alpha_chord.unwrap_or(f64::NAN)),
-                tan_alpha_fit: stat(|o| o.tan_alpha_fit.unwrap_or(f64::NAN)),
-                xc_minus_xa: stat(|o| o.xc_minus_xa.unwrap_or(f64::NAN)),
-                tan_alpha_deform_chord: stat(|o| o.tan_alpha_deform_chord.unwrap_or(f64::NAN)),
-                tan_alpha_deform_fit: stat(|o| o.tan_alpha_deform_fit.unwrap_or(f64::NAN)),
-                slip: stat(|o| o.slip.unwrap_or(f64::NAN)),
-                slip_ratio: stat(|o| o.slip_ratio.unwrap_or(f64::NAN)),
+                stat: Summarised::of(ok.iter().map(|(_, o)| *o)),
                 gripped: ok
                     .iter()
                     .filter(|(_, o)| o.slip_ratio.is_some_and(|r| r < GRIP_RATIO))
@@ -281,7 +217,7 @@ pub fn summary_csv(rows: &[AngleSummary]) -> Vec<u8> {
         "n_failed".into(),
         "n_missing".into(),
     ];
-    for name in OBSERVABLES {
+    for name in SUMMARISED_NAMES {
         for s in ["mean", "sd", "sem", "n"] {
             header.push(format!("{name}_{s}"));
         }
@@ -298,7 +234,7 @@ pub fn summary_csv(rows: &[AngleSummary]) -> Vec<u8> {
             r.n_failed.to_string(),
             r.n_missing.to_string(),
         ];
-        for (_, s) in r.stats() {
+        for (_, s) in r.stat.named() {
             row.extend([
                 num_opt(s.checked_mean()),
                 num_opt(s.checked_sd()),
@@ -382,11 +318,11 @@ pub fn summary_text(summary: &EnsembleSummary) -> String {
             r.n_ok,
             r.n_failed,
             r.n_missing,
-            three(&r.e),
-            three(&r.mu),
-            pm(&r.omega, 17, 4),
-            pm(&r.tau_c, 13, 1),
-            cell(r.slide_length.checked_mean(), 7, 2),
+            three(&r.stat.e),
+            three(&r.stat.mu),
+            pm(&r.stat.omega, 17, 4),
+            pm(&r.stat.tau_c, 13, 1),
+            cell(r.stat.slide_length.checked_mean(), 7, 2),
             cell(r.grip_shares().map(|g| g.0), 5, 2),
         );
     }

@@ -10,7 +10,7 @@
 /// identified by it, not by the crate's version, so a release that keeps every bit (a faster
 /// kernel, a new report) resumes and grows the run directories of the one before. Bump it, to
 /// the crate version of the release, with any change that alters an impact's bits; the golden
-/// digests (`tests/golden.rs`) fail on such a change and name this constant.
+/// digests (`tests/suite/golden.rs`) fail on such a change and name this constant.
 pub const RESULTS_VERSION: &str = "0.3.1";
 
 pub mod batch;

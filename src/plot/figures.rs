@@ -5,7 +5,7 @@
 use super::{
     draw_then_write, psi_chart, register_fonts, write_err, PlotError, FAMILY, FIGURE_SIZE,
 };
-use crate::ensemble::summary::{self, AngleSummary};
+use crate::ensemble::summary::{AngleSummary, EnsembleSummary};
 use crate::stats::Stat;
 use crate::theory;
 use plotters::coord::Shift;
@@ -241,20 +241,17 @@ fn mean_sd(rows: &[AngleSummary], pick: fn(&AngleSummary) -> Stat) -> Vec<(f64, 
 pub const FIG2: &str = "fig2_e";
 pub const FIG4: &str = "fig4_mu";
 
-/// Draws Fig. 2 (e against Ψ1) and Fig. 4 (μ against Ψ1) of the run in `dir` into `out`
-/// (default: `dir`) as `fig2_e.{svg,png}` and `fig4_mu.{svg,png}`; returns the files written.
+/// Draws Fig. 2 (e against Ψ1) and Fig. 4 (μ against Ψ1) of a run's summary into `out` as `fig2_e.{svg,png}` and `fig4_mu.{svg,png}`; returns the files written.
 pub fn figures(
-    dir: &Path,
+    s: &EnsembleSummary,
     theory: Option<&Path>,
-    out: Option<&Path>,
+    out: &Path,
     windows: Option<PeakWindows>,
 ) -> Result<Vec<PathBuf>, PlotError> {
     let theory = theory.map(read_theory).transpose()?.unwrap_or_default();
-    let s = summary::load(dir)?;
     if s.samples.is_empty() {
         return Err(PlotError::NoData);
     }
-    let out = out.unwrap_or(dir);
     std::fs::create_dir_all(out).map_err(write_err(out))?;
     let failed: usize = s.rows.iter().map(|r| r.n_failed).sum();
     let (lo, hi) = s
@@ -300,7 +297,7 @@ pub fn figures(
     let fig2 = Figure {
         title: format!("Fig. 2: e against Ψ1 ({about})"),
         y_label: "e = −v(τc)·n / v(0)·n",
-        points: mean_sd(&s.rows, |r| r.e),
+        points: mean_sd(&s.rows, |r| r.stat.e),
         unit_line: true,
         theory: curve(|t| t.e),
         theory_label: "eqs. (4)–(9) refitted (e_α), with our μ",
@@ -311,7 +308,7 @@ pub fn figures(
     let fig4 = Figure {
         title: format!("Fig. 4: μ against Ψ1 ({about})"),
         y_label: "μ = |J·t| / |J·n|",
-        points: mean_sd(&s.rows, |r| r.mu),
+        points: mean_sd(&s.rows, |r| r.stat.mu),
         unit_line: false,
         theory: curve(|t| t.mu),
         theory_label: "eq. (11) refitted (η0ρR, β), with our e",

@@ -381,7 +381,7 @@ impl Replicates {
     /// the bootstrap SE, rescaled by √(n/(n − 1)) (a resample of n disks has the spread of a
     /// sample of n with divisor n, not n − 1), with Student-t intervals of n − 1 degrees of
     /// freedom ([`Estimate::normal`]). At 20 disks the percentile interval of a mean undercovers
-    /// by about this much (tests/error_rate.rs); the percentile interval stays the description of
+    /// by about this much (tests/suite/error_rate.rs); the percentile interval stays the description of
     /// statistics with a few discrete values (a peak's position). `None` without two values.
     pub fn estimate_at(&self, narrow: f64, wide: f64, disks: usize) -> Option<Estimate> {
         let n = disks.max(2) as f64;

@@ -58,7 +58,7 @@ pub struct Refit {
     pub points: usize,
 }
 
-/// The inputs of a refit read from a sweep's run directory.
+/// The inputs of a refit, taken from a sweep's summary.
 #[derive(Clone, Debug)]
 pub struct FitInput {
     /// Per-angle means and standard errors (angles with at least two finished impacts).
@@ -69,19 +69,19 @@ pub struct FitInput {
     pub speed: f64,
 }
 
-/// Reads a run directory's finished impacts as fit input.
-pub fn fit_input(dir: &Path) -> Result<FitInput, crate::ensemble::EnsembleError> {
-    let summary = crate::ensemble::summary::load(dir)?;
+/// A run's finished impacts, summarised ([`crate::ensemble::stored::Run::summary`]), as fit
+/// input.
+pub fn fit_input(summary: &crate::ensemble::summary::EnsembleSummary) -> FitInput {
     let points = summary
         .rows
         .iter()
         .filter(|r| r.n_ok >= 2)
         .map(|r| AnglePoint {
             psi1: r.psi1,
-            e: r.e.mean,
-            e_err: r.e.checked_sem(),
-            mu: r.mu.mean,
-            mu_err: r.mu.checked_sem(),
+            e: r.stat.e.mean,
+            e_err: r.stat.e.checked_sem(),
+            mu: r.stat.mu.mean,
+            mu_err: r.stat.mu.checked_sem(),
         })
         .collect();
     let samples = summary
@@ -94,11 +94,11 @@ pub fn fit_input(dir: &Path) -> Result<FitInput, crate::ensemble::EnsembleError>
             mu: s.mu,
         })
         .collect();
-    Ok(FitInput {
+    FitInput {
         points,
         samples,
         speed: summary.spec.params.speed,
-    })
+    }
 }
 
 /// Fits both models to `points`; with per-disk `samples` (at least `plan.min_disks` at every

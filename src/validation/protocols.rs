@@ -70,12 +70,25 @@ pub fn csv(rows: &[ProtocolRow]) -> Vec<u8> {
     w.into_inner().expect("in-memory CSV")
 }
 
+/// A protocol table that cannot be read back.
+#[derive(Debug, thiserror::Error)]
+#[error("{path}: {source}")]
+pub struct ProtocolsError {
+    pub path: String,
+    #[source]
+    pub source: csv::Error,
+}
+
 /// The table read back from its CSV.
-pub fn read_csv(path: &std::path::Path) -> Result<Vec<ProtocolRow>, String> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+pub fn read_csv(path: &std::path::Path) -> Result<Vec<ProtocolRow>, ProtocolsError> {
+    let err = |source| ProtocolsError {
+        path: path.display().to_string(),
+        source,
+    };
+    let mut r = csv::Reader::from_path(path).map_err(err)?;
     r.deserialize()
         .collect::<Result<Vec<ProtocolRow>, _>>()
-        .map_err(|e| format!("{}: {e}", path.display()))
+        .map_err(err)
 }
 
 /// The aspect ratio at which the linear interpolation of ν between neighbouring aspects of one

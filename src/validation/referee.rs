@@ -8,7 +8,7 @@
 //!
 //! The mirror test (x → −x of both lattices and of v(0): e, μ equal, ω opposite) builds on
 //! [`crate::model::lattice::Lattice::mirrored`]; it and reduced-size versions of these checks are in
-//! `tests/referee.rs`; `validate --full` runs these at paper size.
+//! `tests/suite/referee.rs`; `validate --full` runs these at paper size.
 
 use crate::model::impact::{run_impact, ImpactError, ImpactOutcome};
 use crate::model::params::{ContactForm, IntegratorKind, ModelParams};

@@ -24,7 +24,7 @@ use crate::validation::elastic::{survey, CaseResult, ElasticError, Protocol, Sur
 use crate::validation::Progress;
 use serde::{Deserialize, Serialize};
 
-/// Paper: ν = (7.50 ± 0.11)×10⁻², as the ledger's C1 `paper_value` (tests/report.rs checks they
+/// Paper: ν = (7.50 ± 0.11)×10⁻², as the ledger's C1 `paper_value` (tests/suite/report.rs checks they
 /// agree); shown beside our values and used to express E relative to the paper's, never to rule.
 pub const PAPER_NU: (f64, f64) = (theory::NU_PAPER, theory::NU_PAPER_SD);
 /// Paper: E = (9.54 ± 0.231)×10³ m c²/R², as the ledger's C2 `paper_value` (likewise).

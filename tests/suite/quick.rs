@@ -47,10 +47,10 @@ fn quick_preset_summary_and_figures() {
                 "n_ok": r.n_ok,
                 "n_failed": r.n_failed,
                 "failures": r.failures,
-                "e_mean": round(r.e.mean),
-                "e_sd": round(r.e.sd),
-                "mu_mean": round(r.mu.mean),
-                "mu_sd": round(r.mu.sd),
+                "e_mean": round(r.stat.e.mean),
+                "e_sd": round(r.stat.e.sd),
+                "mu_mean": round(r.stat.mu.mean),
+                "mu_sd": round(r.stat.mu.sd),
             })
         })
         .collect();
@@ -61,13 +61,13 @@ fn quick_preset_summary_and_figures() {
         "points": [spec.params.disk_points, spec.params.wall_points],
         "rows": rows,
     });
-    insta::with_settings!({snapshot_path => "../snapshots"}, {
-        insta::assert_json_snapshot!("quick_summary", snapshot);
+    insta::with_settings!({snapshot_path => "../../snapshots", prepend_module_to_snapshot => false}, {
+        insta::assert_json_snapshot!("quick__quick_summary", snapshot);
     });
 
     // The fits and the verdicts on the quick run (no validation inputs: C1, C2, C14 are
     // inconclusive here). Fitted values to 3 decimals, as e and μ.
-    let input = restitution::theory::refit::fit_input(&run).unwrap();
+    let input = restitution::theory::refit::fit_input(&summary::load(&run).unwrap());
     let fit = restitution::theory::refit::refit(
         &input.points,
         None,
@@ -81,14 +81,17 @@ fn quick_preset_summary_and_figures() {
         "{}",
         fit.mu_fit.termination
     );
-    let (_, stats, _) = restitution::claims::evidence::read_sweep(&run).unwrap();
+    let (_, stats, _) = restitution::claims::evidence::run_evidence(
+        &restitution::ensemble::stored::Run::read(&run).unwrap(),
+    )
+    .unwrap();
     let verdicts = restitution::claims::judge::judge(&restitution::claims::evidence::ClaimInputs {
         main: Some(stats),
         speed: spec.params.speed,
         ..Default::default()
     })
     .expect("the ledger's numbers are valid");
-    // C17 is judged on the run directory's tilt columns (tests/mechanism.rs); these inputs have
+    // C17 is judged on the run directory's tilt columns (tests/suite/mechanism.rs); these inputs have
     // none, so it is inconclusive, and the snapshot holds the table of C1–C16.
     let c17 = verdicts.iter().find(|v| v.id == "C17").unwrap();
     assert_eq!(
@@ -107,11 +110,12 @@ fn quick_preset_summary_and_figures() {
         "chi2_reduced": round(fit.chi2_reduced),
         "verdicts": table,
     });
-    insta::with_settings!({snapshot_path => "../snapshots"}, {
-        insta::assert_json_snapshot!("quick_fit_and_verdicts", fitted);
+    insta::with_settings!({snapshot_path => "../../snapshots", prepend_module_to_snapshot => false}, {
+        insta::assert_json_snapshot!("quick__quick_fit_and_verdicts", fitted);
     });
 
-    let files = restitution::plot::figures(&run, None, None, None).unwrap();
+    let files =
+        restitution::plot::figures(&summary::load(&run).unwrap(), None, &run, None).unwrap();
     assert_eq!(files.len(), 4);
     for f in files {
         let len = std::fs::metadata(&f).unwrap().len();

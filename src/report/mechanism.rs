@@ -7,7 +7,7 @@
 use crate::claims::evidence::{alpha_rows, AlphaRow};
 use crate::claims::ledger::{ClaimResult, LedgerError};
 use crate::claims::mechanism::{sign_finding, C17Rule, SignFinding};
-use crate::ensemble::summary;
+use crate::ensemble::stored::Run;
 use crate::plot::alpha::{fig_alpha, AlphaCurve, AlphaFigure};
 use crate::plot::PlotError;
 use crate::stats::Stat;
@@ -106,26 +106,23 @@ pub fn figure(m: &Mechanism, about: &str) -> AlphaFigure {
     }
 }
 
-/// Reads the run in `dir`, judges C17, and draws `fig_alpha.{svg,png}` into `out` when the run
-/// has measured tilts. `nu_measured` is the validation suite's ν (the ledger's `nu_lattice` is
-/// used without it). None when `dir` holds no run.
+/// Judges C17 on `run`, and draws `fig_alpha.{svg,png}` into `out` when the run has measured
+/// tilts. `nu_measured` is the validation suite's ν (the ledger's `nu_lattice` is used without
+/// it).
 pub fn evaluate(
-    dir: &Path,
+    run: &Run,
     nu_measured: Option<f64>,
     out: &Path,
-) -> Result<Option<(Mechanism, Vec<PathBuf>)>, MechanismError> {
-    if !dir.join("run.json").exists() {
-        return Ok(None);
-    }
+) -> Result<(Mechanism, Vec<PathBuf>), MechanismError> {
     let rule = C17Rule::from_ledger()?;
-    let s = summary::load(dir).map_err(PlotError::from)?;
+    let s = run.summary();
     let (nu, nu_source) = match nu_measured {
         Some(nu) => (nu, "measured by the validation suite".to_string()),
         None => (rule.nu_lattice, "the ledger's nu_lattice".to_string()),
     };
     let rows = alpha_rows(&s.rows, nu, rule.sign_se);
     let m = Mechanism {
-        dir: dir.display().to_string(),
+        dir: run.shown(),
         e_alpha: rows
             .iter()
             .find(|r| r.psi1 == 0.0)
@@ -148,7 +145,7 @@ pub fn evaluate(
         })?;
         files = fig_alpha(&figure(&m, &about), &out.join(FIG_ALPHA))?;
     }
-    Ok(Some((m, files)))
+    Ok((m, files))
 }
 
 fn pm(s: &Stat, d: usize) -> String {

@@ -3,7 +3,7 @@
 //! the step at which a lane ends or the way it ends (measured, captured, slid off, energy bound,
 //! an invalid angle), and a lane that takes the next angle when its impact ends.
 
-mod common;
+use crate::common;
 
 use restitution::model::batch::{run_angles, LANE_CHOICES};
 use restitution::model::impact::{run_impact, ImpactOutcome, RunEnd};

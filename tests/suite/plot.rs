@@ -1,7 +1,7 @@
 //! Pictures are drawn with the bundled font (no system font needed): the collision picture of a
 //! tiny impact and the figures with a theory curve read from CSV.
 
-mod common;
+use crate::common;
 
 use common::tiny;
 use restitution::model::impact::{run_impact_with, RunOptions};

@@ -5,7 +5,7 @@
 //! beside it on the same ensembles; the intervals do not depend on the order in which the
 //! impacts or seeds come, and the same plan gives the same bits.
 
-mod synthetic;
+use crate::synthetic;
 
 use restitution::claims::evidence::{DiskImpact, Observed, Sweep};
 use restitution::claims::ledger::{evidence_plan, EvidencePlan};

@@ -1,14 +1,14 @@
 //! The sensitivity scan end to end on a tiny grid (2 × 2 cells, 3 angles, 2 disks, 40/200
 //! points), `--set`, one writer per run directory, and messages that name the failed write.
 
-use restitution::claims::sensitivity;
 use restitution::ensemble::lock::RunLock;
 use restitution::ensemble::scan::{self, ScanGrid, ScanOptions};
 use restitution::ensemble::RESULTS_FILE;
+use restitution::report::sensitivity;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The tiny lattice of tests/ensemble.rs, as a `[params]` table.
+/// The tiny lattice of tests/suite/ensemble.rs, as a `[params]` table.
 const TINY_PARAMS: &str =
     "disk_points = 40\nwall_points = 200\nwall_width = 4.0\nwall_height = 1.0\n";
 
@@ -107,7 +107,7 @@ fn a_tiny_scan_runs_resumes_and_is_judged_cell_by_cell() {
     let paper = root.join("paper");
     // The quick validation's moduli convert each cell's k_a into E.
     let validation =
-        restitution::claims::reproduce::read_validation(Path::new("paper/quick/validation.json"))
+        restitution::report::reproduce::read_validation(Path::new("paper/quick/validation.json"))
             .unwrap();
     let written = sensitivity::write_report(&out, &paper, Some(&validation)).unwrap();
     for f in &written.files {

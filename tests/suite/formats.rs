@@ -383,3 +383,79 @@ fn impact_json_fields_are_documented() {
         &keys(&outcome["max_compression"]),
     );
 }
+
+const OBSERVABLES_BEGIN: &str = "<!-- BEGIN OBSERVABLES (src/ensemble/observables.rs) -->";
+const OBSERVABLES_END: &str = "<!-- END OBSERVABLES -->";
+
+/// The observables' table in FORMATS.md is the one the declaration makes
+/// (`restitution::ensemble::observables::formats_table`); `RESTITUTION_BLESS=1` rewrites it.
+#[test]
+fn the_observables_table_is_generated_from_their_declaration() {
+    let text = formats();
+    let block = format!(
+        "{OBSERVABLES_BEGIN}\n{}{OBSERVABLES_END}",
+        restitution::ensemble::observables::formats_table()
+    );
+    let (a, b) = (
+        text.find(OBSERVABLES_BEGIN)
+            .expect("FORMATS.md has the observables block"),
+        text.find(OBSERVABLES_END)
+            .expect("FORMATS.md ends the observables block"),
+    );
+    let current = &text[a..b + OBSERVABLES_END.len()];
+    if std::env::var_os("RESTITUTION_BLESS").is_some() {
+        let new = format!(
+            "{}{block}{}",
+            &text[..a],
+            &text[b + OBSERVABLES_END.len()..]
+        );
+        std::fs::write(FORMATS, new).unwrap();
+        return;
+    }
+    assert_eq!(
+        current, block,
+        "{FORMATS}'s observables table is stale: rewrite it with `RESTITUTION_BLESS=1 cargo test --test suite formats::`"
+    );
+}
+
+/// Every observable of the declaration is a column of `results.csv` and a key of the record,
+/// and every averaged one has its four columns in `summary.csv`.
+#[test]
+fn one_declaration_makes_the_record_the_table_and_the_summary() {
+    use restitution::ensemble::observables::{OBSERVABLE_NAMES, SUMMARISED_NAMES};
+    let ok = ImpactRecord {
+        pair: 0,
+        psi_index: 0,
+        psi1: 0.0,
+        disk: 0,
+        seed: 1,
+        status: "ok".into(),
+        failure: None,
+        observables: Some(Observables::default()),
+        wall_seconds: 1.0,
+    };
+    let table = String::from_utf8(results_table(std::slice::from_ref(&ok))).unwrap();
+    let header: Vec<&str> = table.lines().next().unwrap().split(',').collect();
+    assert_eq!(&header[4..header.len() - 2], OBSERVABLE_NAMES);
+    let keys: Vec<String> = serde_json::to_value(Observables::default())
+        .unwrap()
+        .as_object()
+        .unwrap()
+        .keys()
+        .cloned()
+        .collect();
+    let mut names: Vec<String> = OBSERVABLE_NAMES.iter().map(|s| s.to_string()).collect();
+    let mut sorted = keys.clone();
+    sorted.sort();
+    names.sort();
+    assert_eq!(sorted, names);
+    let spec = full_spec();
+    let csv = String::from_utf8(summary_csv(&summarize_records(&spec, &[ok]).rows)).unwrap();
+    let columns: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    for name in SUMMARISED_NAMES {
+        for stat in ["mean", "sd", "sem", "n"] {
+            let col = format!("{name}_{stat}");
+            assert!(columns.contains(&col.as_str()), "summary.csv lacks {col}");
+        }
+    }
+}

@@ -344,9 +344,10 @@ pub fn write_report(
     out: &Path,
     validation: Option<&crate::validation::validate::ValidationReport>,
 ) -> Result<Written, SensitivityError> {
-    let mut r = analyse(scan_dir)?;
+    let runs = crate::ensemble::stored::Runs::new();
+    let mut r = analyse(&runs, scan_dir)?;
     if let Some(v) = validation {
-        r.tensions = crate::claims::best::tensions_of(&r.cells, v)?;
+        r.tensions = crate::claims::best::tensions_of(&runs, &r.cells, v)?;
     }
     std::fs::create_dir_all(out).map_err(crate::files::WriteError::at(out))?;
     let (fig_e, fig_mu) = (out.join(FIG_E), out.join(FIG_MU));

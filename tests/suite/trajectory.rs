@@ -4,7 +4,7 @@
 //! observed run gives the plain run's outcome, and a path that cannot be written gets one
 //! sentence that says the write failed.
 
-mod common;
+use crate::common;
 
 use common::tiny;
 use restitution::model::impact::{

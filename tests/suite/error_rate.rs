@@ -489,7 +489,7 @@ fn study() -> (String, Vec<String>) {
     (table, failures)
 }
 
-const BEGIN: &str = "<!-- BEGIN ERROR RATES (tests/error_rate.rs) -->";
+const BEGIN: &str = "<!-- BEGIN ERROR RATES (tests/suite/error_rate.rs) -->";
 const END: &str = "<!-- END ERROR RATES -->";
 
 #[test]
@@ -497,7 +497,7 @@ fn error_rate_of_every_rule_is_at_most_five_percent_either_way() {
     let (table, failures) = study();
     println!("{table}");
     let block = format!(
-        "{BEGIN}\nWritten by `RESTITUTION_BLESS=1 cargo test --test error_rate` \
+        "{BEGIN}\nWritten by `RESTITUTION_BLESS=1 cargo test --test suite error_rate::` \
          ({STUDY_RESAMPLES} resamples per interval, min_disks = {}; the largest accepted rate is \
          {:.3} at {EDGE_REPLICATIONS} replications, {:.3} at {FAR_REPLICATIONS}):\n\n{table}{END}",
         restitution::claims::ledger::evidence_plan().min_disks,

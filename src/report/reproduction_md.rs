@@ -3,15 +3,15 @@
 
 use crate::claims::best;
 use crate::claims::evidence::Measured;
-use crate::claims::mechanism_report as mechanism;
-use crate::claims::paired_report;
-use crate::claims::range_report;
-use crate::claims::report;
-use crate::claims::reproduce::{
-    ReproduceError, ReproduceOptions, Reproduction, DECIDING_DIR, TRANSITION_PSI_MAX,
-};
 use crate::ensemble::transition;
 use crate::files::write_atomic;
+use crate::report::mechanism;
+use crate::report::paired;
+use crate::report::range;
+use crate::report::reproduce::{
+    ReproduceError, ReproduceOptions, Reproduction, DECIDING_DIR, TRANSITION_PSI_MAX,
+};
+use crate::report::tables;
 use crate::theory::refit;
 use std::fmt::Write as _;
 
@@ -42,17 +42,17 @@ pub fn markdown(r: &Reproduction) -> String {
     let _ = writeln!(
         s,
         "## Claims\n\n{}",
-        report::markdown_table(&r.claims, r.best.as_ref().map(|b| b.column()).as_ref())
+        tables::markdown_table(&r.claims, r.best.as_ref().map(|b| b.column()).as_ref())
     );
     if !r.runs.is_empty() {
         s.push_str(&crate::claims::runs::markdown(&r.runs));
     }
-    s.push_str(&report::kinds_markdown(&r.claims));
-    s.push_str(&report::deciding_markdown(&r.claims));
+    s.push_str(&tables::kinds_markdown(&r.claims));
+    s.push_str(&tables::deciding_markdown(&r.claims));
     if let Some(p) = &r.previous {
-        s.push_str(&report::changes_markdown(p, &r.changes, &r.version));
+        s.push_str(&tables::changes_markdown(p, &r.changes, &r.version));
     }
-    s.push_str(&paired_report::markdown(
+    s.push_str(&paired::markdown(
         &r.paired,
         r.best.as_ref().map_or(&[][..], |b| &b.pairing_changes[..]),
     ));
@@ -132,7 +132,7 @@ pub fn markdown(r: &Reproduction) -> String {
         );
         let _ = writeln!(s, "![Fig. 2](fig2_e.svg)\n\n![Fig. 4](fig4_mu.svg)\n");
     }
-    s.push_str(&range_report::markdown(&r.extended));
+    s.push_str(&range::markdown(&r.extended));
     if !r.transitions.is_empty() {
         let _ = writeln!(
             s,
@@ -188,7 +188,7 @@ pub fn markdown(r: &Reproduction) -> String {
             );
         }
         let _ = writeln!(s);
-        s.push_str(&crate::claims::sensitivity::peaks_markdown(
+        s.push_str(&crate::report::sensitivity::peaks_markdown(
             &r.deciding,
             "###",
         ));
@@ -241,10 +241,10 @@ pub fn markdown(r: &Reproduction) -> String {
 pub fn write_reports(rep: &Reproduction, opts: &ReproduceOptions) -> Result<(), ReproduceError> {
     write_atomic(
         &opts.out.join("REPRODUCTION.md"),
-        crate::claims::reproduction_md::markdown(&rep).as_bytes(),
+        crate::report::reproduction_md::markdown(&rep).as_bytes(),
     )?;
     if opts.full {
-        use crate::claims::findings;
+        use crate::report::findings;
         write_atomic(
             &opts.out.join("FINDINGS.md"),
             findings::markdown(&rep).as_bytes(),

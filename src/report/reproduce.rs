@@ -15,19 +15,20 @@
 
 use crate::claims::best;
 use crate::claims::evidence::{
-    read_sweep, validation_inputs, AngleStats, ClaimInputs, Sweep, ValidationInputs,
+    run_evidence, validation_inputs, AngleStats, ClaimInputs, Sweep, ValidationInputs,
 };
 use crate::claims::judge::judge;
 use crate::claims::ledger::{evidence_plan, ClaimResult, LedgerError};
-use crate::claims::mechanism_report as mechanism;
-use crate::claims::paired_report::{self, PairedComparison};
-use crate::claims::range_report;
-use crate::claims::report::{self, validation_verdicts_md};
 use crate::ensemble::run::{sweep, SweepOptions};
 use crate::ensemble::spec::RunSpec;
+use crate::ensemble::stored::Runs;
 use crate::ensemble::transition::{self, TransitionRow};
 use crate::ensemble::EnsembleError;
 use crate::files::{write_atomic, WriteError};
+use crate::report::mechanism;
+use crate::report::paired::{self, PairedComparison};
+use crate::report::range;
+use crate::report::tables::{self, validation_verdicts_md};
 use crate::theory::refit;
 use crate::validation::validate::{self, ValidationReport};
 use serde::Serialize;
@@ -48,13 +49,21 @@ pub enum ReproduceError {
     #[error("plotting failed: {0}")]
     Plot(#[from] crate::plot::PlotError),
     #[error("validation failed: {0}")]
-    Validation(String),
+    Validation(#[from] crate::validation::validate::ValidateError),
+    #[error("the elastic-protocol table: {0}")]
+    Protocols(#[from] crate::validation::protocols::ProtocolsError),
+    #[error("{path} is not a validation report: {source}")]
+    BadValidation {
+        path: String,
+        #[source]
+        source: serde_json::Error,
+    },
     #[error(transparent)]
     Ledger(#[from] LedgerError),
     #[error("the best-matching scan cell: {0}")]
     Sensitivity(#[from] crate::claims::cells::SensitivityError),
     #[error("past Ψ1 = 10: {0}")]
-    Range(#[from] range_report::RangeError),
+    Range(#[from] range::RangeError),
     #[error("claim C17's report: {0}")]
     Mechanism(#[from] mechanism::MechanismError),
     #[error(transparent)]
@@ -124,15 +133,15 @@ pub struct Reproduction {
     /// The paired rule beside the independence rule it replaced (what changed, and why).
     pub paired: PairedComparison,
     /// The sweeps joined with their extensions past Ψ1 = 10 (full mode).
-    pub extended: Vec<range_report::Extended>,
+    pub extended: Vec<range::Extended>,
     /// The stick–slip transition of the main run, and of the small-angle grid where it is there
     /// ([`SMALL_ANGLE_DIR`]): (run directory, rows, Ψ1 where the grip share falls through 1/2).
     pub transitions: Vec<(String, Vec<TransitionRow>, Option<f64>)>,
     /// The cells of [`DECIDING_DIR`], judged (full mode; partial cells marked by `complete`).
     pub deciding: Vec<crate::claims::cells::CellResult>,
     /// The verdicts of the last report of another program version, and those that changed.
-    pub previous: Option<report::Previous>,
-    pub changes: Vec<report::Change>,
+    pub previous: Option<tables::Previous>,
+    pub changes: Vec<tables::Change>,
 }
 
 /// The small-angle grid of issue 22 (`paper/scan-small-angle.toml`): the s = 300, σ = 0.01R
@@ -202,11 +211,11 @@ fn sweep_request(
     Ok(())
 }
 
-fn part(name: &str, dir: &Path) -> Result<Option<(SweepPart, Sweep)>, ReproduceError> {
-    if !dir.join("run.json").exists() {
+fn part(runs: &Runs, name: &str, dir: &Path) -> Result<Option<(SweepPart, Sweep)>, ReproduceError> {
+    let Some(run) = runs.find(dir)? else {
         return Ok(None);
-    }
-    let (spec, sweep, failed) = read_sweep(dir)?;
+    };
+    let (spec, sweep, failed) = run_evidence(&run)?;
     let rows = sweep.rows.clone();
     Ok(Some((
         SweepPart {
@@ -226,7 +235,7 @@ fn part(name: &str, dir: &Path) -> Result<Option<(SweepPart, Sweep)>, ReproduceE
 
 /// Runs the reproduction and writes `reproduction.json`; returns it. The Markdown reports
 /// (REPRODUCTION.md, FINDINGS.md, the README's blocks) are written from it by
-/// [`crate::claims::reproduction_md::write_reports`].
+/// [`crate::report::reproduction_md::write_reports`].
 pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError> {
     std::fs::create_dir_all(&opts.out).map_err(WriteError::at(&opts.out))?;
     let (main_name, main_dir) = if opts.full {
@@ -238,9 +247,11 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
     if run_now {
         sweep_preset(&main_name, &main_dir, opts)?;
     }
+    // Every run directory is read once, after its sweep (if any) has finished, and shared.
+    let store = Runs::new();
     let mut sweeps = Vec::new();
     let mut main_sweep = None;
-    if let Some((p, s)) = part(&main_name, &main_dir)? {
+    if let Some((p, s)) = part(&store, &main_name, &main_dir)? {
         sweeps.push(p);
         main_sweep = Some(s);
     }
@@ -251,7 +262,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
             if run_now {
                 sweep_preset(name, &dir, opts)?;
             }
-            if let Some((p, s)) = part(name, &dir)? {
+            if let Some((p, s)) = part(&store, name, &dir)? {
                 variant_rows.insert(name, s);
                 sweeps.push(p);
             }
@@ -268,8 +279,8 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
             if run_now {
                 sweep_request(&run.request(), &dir, opts)?;
             }
-            if let Some((p, s)) = part(run.dir, &dir)? {
-                extra.insert(run.dir, (RunSpec::load(&dir)?, s));
+            if let Some((p, s)) = part(&store, run.dir, &dir)? {
+                extra.insert(run.dir, (store.get(&dir)?.spec.clone(), s));
                 sweeps.push(p);
             }
         }
@@ -278,8 +289,10 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
     // Fits and figures of the main run.
     let mut fit = None;
     let mut small_fit = None;
-    if main_dir.join("run.json").exists() {
-        let input = refit::fit_input(&main_dir)?;
+    let main_run = store.find(&main_dir)?;
+    if let Some(main) = &main_run {
+        let main_summary = main.summary();
+        let input = refit::fit_input(&main_summary);
         if input.points.len() > 3 {
             let r = refit::refit(
                 &input.points,
@@ -291,16 +304,20 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
             let rows = refit::curves(&input.points, &r)?;
             refit::write(&opts.out, &r, &rows)?;
             crate::plot::figures(
-                &main_dir,
+                &main_summary,
                 Some(&opts.out.join("curves.csv")),
-                Some(&opts.out),
+                &opts.out,
                 Some(crate::claims::peaks::paper_windows()?),
             )?;
             fit = Some(r);
         }
-        let small_dir = variant_dir("small");
-        if opts.full && small_dir.join("run.json").exists() {
-            let input = refit::fit_input(&small_dir)?;
+        let small = if opts.full {
+            store.find(&variant_dir("small"))?
+        } else {
+            None
+        };
+        if let Some(small) = small {
+            let input = refit::fit_input(&small.summary());
             if input.points.len() > 3 {
                 small_fit = refit::refit(
                     &input.points,
@@ -328,11 +345,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         recommended_reading: validation.audit.choice.reading.clone(),
     };
     // The parameters are the main run's own, as its run.json records them.
-    let main_spec = if main_dir.join(crate::ensemble::SPEC_JSON).exists() {
-        Some(RunSpec::load(&main_dir)?)
-    } else {
-        None
-    };
+    let main_spec = main_run.as_ref().map(|r| r.spec.clone());
     let speed = main_spec
         .as_ref()
         .map_or(crate::theory::V0_PAPER, |s| s.params.speed);
@@ -343,11 +356,9 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         .map(|(spec, s)| (spec.params.speed, s.clone()))
         .collect();
     if opts.full {
-        if let (Some(s), Ok(spec)) = (
-            variant_rows.get("slow"),
-            RunSpec::load(&variant_dir("slow")),
-        ) {
-            speeds.push((spec.params.speed, s.clone()));
+        if let (Some(s), Some(slow)) = (variant_rows.get("slow"), store.find(&variant_dir("slow"))?)
+        {
+            speeds.push((slow.spec.params.speed, s.clone()));
         }
         if let (Some(s), Some(spec)) = (main_sweep.as_ref(), main_spec.as_ref()) {
             speeds.push((spec.params.speed, s.clone()));
@@ -371,26 +382,29 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         alpha: None,
     };
     // C17's rows: the main run's measured tilt against eq. (5) with the validation's ν.
-    let mechanism =
-        mechanism::evaluate(&main_dir, v.poisson_ratio.map(|m| m.mean), &opts.out)?.map(|(m, _)| m);
+    let mechanism = main_run
+        .as_deref()
+        .map(|run| mechanism::evaluate(run, v.poisson_ratio.map(|m| m.mean), &opts.out))
+        .transpose()?
+        .map(|(m, _)| m);
     let inputs = ClaimInputs {
         alpha: mechanism.as_ref().map(|m| m.rows.clone()),
         ..inputs
     };
     let mut claims = judge(&inputs)?;
     let runs = if opts.full {
-        crate::claims::runs::states(&crate::claims::ledger::claims(), ledger_request)
+        crate::claims::runs::states(&store, &crate::claims::ledger::claims(), ledger_request)
     } else {
         Vec::new()
     };
     crate::claims::runs::mark_pending(&mut claims, &runs);
-    let paired = paired_report::compare(&inputs, &claims, fit.as_ref(), small_fit.as_ref())?;
+    let paired = paired::compare(&inputs, &claims, fit.as_ref(), small_fit.as_ref())?;
     let mut transitions = Vec::new();
     let small_angle = PathBuf::from(SMALL_ANGLE_DIR);
     for dir in [main_dir.clone(), small_angle] {
         if opts.full || dir == main_dir {
-            if dir.join("run.json").exists() {
-                let (_, rows) = transition::read(&dir)?;
+            if let Some(run) = store.find(&dir)? {
+                let rows = transition::rows(&run.spec, &run.records.records);
                 let rows: Vec<TransitionRow> = rows
                     .into_iter()
                     .filter(|r| r.psi1 <= TRANSITION_PSI_MAX)
@@ -401,16 +415,16 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         }
     }
     let deciding = if opts.full && Path::new(DECIDING_DIR).is_dir() {
-        crate::claims::cells::analyse(Path::new(DECIDING_DIR))?.cells
+        crate::claims::cells::analyse(&store, Path::new(DECIDING_DIR))?.cells
     } else {
         Vec::new()
     };
     // The second column: the best scan cell, against the main run's parameters.
     let best = match (opts.full, inputs.validation.as_deref()) {
-        (true, Some(v)) if main_dir.join("run.json").exists() => {
-            let main_spec = RunSpec::load(&main_dir)?;
-            best::best_column(&main_spec.params, main_spec.disks, v)?
-        }
+        (true, Some(v)) => match &main_spec {
+            Some(s) => best::best_column(&store, &s.params, s.disks, v)?,
+            None => None,
+        },
         _ => None,
     };
     // The validation report, headed by the same rulings as REPRODUCTION.md.
@@ -418,16 +432,14 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         let mut head = validation_verdicts_md(&claims);
         let protocols = Path::new(PROTOCOLS_CSV);
         if opts.full && protocols.is_file() {
-            let rows = crate::validation::protocols::read_csv(protocols)
-                .map_err(ReproduceError::Validation)?;
+            let rows = crate::validation::protocols::read_csv(protocols)?;
             head.push_str(&crate::validation::protocols::markdown(
                 &rows,
                 crate::validation::validate::PAPER_NU.0,
                 crate::validation::validate::PAPER_E.0,
             ));
         }
-        crate::validation::markdown::write_report(v, &opts.out, &head)
-            .map_err(|e| ReproduceError::Validation(e.to_string()))?;
+        crate::validation::markdown::write_report(v, &opts.out, &head)?;
     }
     let params = main_spec
         .as_ref()
@@ -436,9 +448,9 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
     let version = env!("CARGO_PKG_VERSION");
     let previous = std::fs::read_to_string(opts.out.join("reproduction.json"))
         .ok()
-        .and_then(|t| report::previous_of(&t, version));
+        .and_then(|t| tables::previous_of(&t, version));
     let changes = previous.as_ref().map_or(Vec::new(), |p| {
-        report::changes(p, &claims, &crate::claims::ledger::claims())
+        tables::changes(p, &claims, &crate::claims::ledger::claims())
     });
     let rep = Reproduction {
         program: env!("CARGO_PKG_NAME").into(),
@@ -456,7 +468,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         best,
         paired,
         extended: if opts.full {
-            range_report::extended()?
+            range::extended(&store)?
         } else {
             Vec::new()
         },
@@ -486,8 +498,10 @@ pub fn read_validation(path: &Path) -> Result<ValidationReport, ReproduceError> 
         path: path.display().to_string(),
         source,
     })?;
-    serde_json::from_str(&text)
-        .map_err(|e| ReproduceError::Validation(format!("{}: {e}", path.display())))
+    serde_json::from_str(&text).map_err(|source| ReproduceError::BadValidation {
+        path: path.display().to_string(),
+        source,
+    })
 }
 
 /// The validation behind the report: in quick mode the default (fast) plan, run now; in full
@@ -509,6 +523,5 @@ pub fn validation_for(opts: &ReproduceOptions) -> Result<ValidationReport, Repro
     } else {
         validate::Plan::default_run()
     };
-    validate::run_validation(&plan, opts.progress)
-        .map_err(|e| ReproduceError::Validation(e.to_string()))
+    Ok(validate::run_validation(&plan, opts.progress)?)
 }

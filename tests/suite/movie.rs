@@ -1,7 +1,7 @@
 //! The movie of an impact: a GIF of at least 30 frames of the promised size, ending on the final
 //! state; a path that cannot be written gets one sentence that says the write failed.
 
-mod common;
+use crate::common;
 
 use common::tiny;
 use restitution::model::impact::{run_impact_with, RunOptions};

@@ -1,14 +1,14 @@
 //! Past Ψ1 = 10 (issue 22, item 3), a report stage: does e have a maximum at all, and where?
 //! A sweep and its extension to Ψ1 = 11–14 run the same seeds with the same parameters, so they
-//! join into one sweep ([`crate::claims::evidence::read_joined`]) and e's peak is located over
+//! join into one sweep ([`crate::claims::evidence::joined`]) and e's peak is located over
 //! the whole range by C4's rule (the whole-disk interval, [`crate::claims::peaks::locate`]). The
 //! disks that slide off the paper's 8R wall, or stay on it, are counted per angle: the geometry
 //! is the paper's, and where most impacts fail the range it can test ends.
 
-use crate::claims::evidence::read_joined;
+use crate::claims::evidence::joined;
 use crate::claims::ledger::{claims, evidence_plan, find, LedgerError};
 use crate::claims::peaks::{locate, window, PeakFinding};
-use crate::ensemble::spec::RunSpec;
+use crate::ensemble::stored::Runs;
 use crate::ensemble::EnsembleError;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -58,8 +58,8 @@ pub enum RangeError {
     Mismatch(String),
 }
 
-/// The joined sweeps whose two directories both exist.
-pub fn extended() -> Result<Vec<Extended>, RangeError> {
+/// The joined sweeps whose two directories both exist, read through `runs`.
+pub fn extended(runs: &Runs) -> Result<Vec<Extended>, RangeError> {
     let ledger = claims();
     let c4 = find(&ledger, "C4")?;
     let plan = evidence_plan();
@@ -69,11 +69,12 @@ pub fn extended() -> Result<Vec<Extended>, RangeError> {
         if !(a.join("run.json").is_file() && b.join("run.json").is_file()) {
             continue;
         }
-        let (sa, sb) = (RunSpec::load(a)?, RunSpec::load(b)?);
+        let (ra, rb) = (runs.get(a)?, runs.get(b)?);
+        let (sa, sb) = (&ra.spec, &rb.spec);
         if sa.params != sb.params || sa.seed_base != sb.seed_base {
             return Err(RangeError::Mismatch(base.into()));
         }
-        let joined = read_joined(&[a, b])?;
+        let joined = joined(&[&ra, &rb])?;
         let testable_to = joined
             .rows
             .iter()

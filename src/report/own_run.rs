@@ -10,11 +10,12 @@
 //! once, fitted once (eq. (11) and eqs. (4)–(9), whole-disk bootstrap where it has the disks)
 //! and judged.
 
-use crate::claims::evidence::{alpha_rows, read_sweep, ClaimInputs, Sweep};
+use crate::claims::evidence::{alpha_rows, run_evidence, ClaimInputs, Sweep};
 use crate::claims::judge::judge;
 use crate::claims::ledger::{claims, evidence_plan, ClaimResult, LedgerError, Verdict};
 use crate::claims::mechanism::C17Rule;
 use crate::ensemble::spec::RunSpec;
+use crate::ensemble::stored::Run;
 use crate::ensemble::EnsembleError;
 use crate::theory::refit;
 use crate::validation::validate::ValidationReport;
@@ -131,8 +132,8 @@ fn need_of(id: &str) -> &'static str {
     }
 }
 
-fn fit_of(dir: &Path, speed: f64) -> Option<[(f64, f64); 2]> {
-    let input = refit::fit_input(dir).ok()?;
+fn fit_of(run: &Run, speed: f64) -> Option<[(f64, f64); 2]> {
+    let input = refit::fit_input(&run.summary());
     if input.points.len() <= 3 {
         return None;
     }
@@ -152,13 +153,14 @@ fn fit_of(dir: &Path, speed: f64) -> Option<[(f64, f64); 2]> {
 
 /// Judges the run in `dir` with the other inputs `against`; runs nothing.
 pub fn judge_run(dir: &Path, against: &[Against]) -> Result<OwnRun, OwnRunError> {
-    let (spec, sweep, _) = read_sweep(dir)?;
+    let run = Run::read(dir)?;
+    let (spec, sweep, _) = run_evidence(&run)?;
     let rule = C17Rule::from_ledger()?;
-    let summary = crate::ensemble::summary::load(dir)?;
+    let summary = run.summary();
     let alpha = alpha_rows(&summary.rows, rule.nu_lattice, rule.sign_se);
     let mut x = ClaimInputs {
         speed: spec.params.speed,
-        mu_fit_main: fit_of(dir, spec.params.speed),
+        mu_fit_main: fit_of(&run, spec.params.speed),
         alpha: Some(alpha),
         ..ClaimInputs::default()
     };
@@ -177,7 +179,8 @@ pub fn judge_run(dir: &Path, against: &[Against]) -> Result<OwnRun, OwnRunError>
             x.validation = Some(Box::new(v));
             continue;
         }
-        let (s, other, _) = read_sweep(&a.path)?;
+        let against_run = Run::read(&a.path)?;
+        let (s, other, _) = run_evidence(&against_run)?;
         match a.role.as_str() {
             "hard-wall" => x.hard_wall = Some(other),
             "fixed-vn" => x.fixed_vn_slow = Some(other),
@@ -186,7 +189,7 @@ pub fn judge_run(dir: &Path, against: &[Against]) -> Result<OwnRun, OwnRunError>
                 x.slow = Some(other);
             }
             "small" => {
-                x.mu_fit_small = fit_of(&a.path, s.params.speed);
+                x.mu_fit_small = fit_of(&against_run, s.params.speed);
                 x.small = Some(other);
             }
             "smooth" => x.smooth = Some(other),
@@ -261,7 +264,7 @@ pub fn text(r: &OwnRun) -> String {
         out.push_str(&format!("Against, as {role}: {dir}\n"));
     }
     out.push('\n');
-    out.push_str(&crate::claims::report::markdown_table(&r.judged, None));
+    out.push_str(&crate::report::tables::markdown_table(&r.judged, None));
     let decided = r
         .judged
         .iter()

@@ -4,14 +4,15 @@
 //! follows; drop one, the judge says which); and `REPRODUCTION.md` and `VALIDATION.md` rule alike
 //! on C1, C2 and C14 because both carry the same judged rows.
 
-mod synthetic;
+use crate::synthetic;
 
-use restitution::claims::evidence::{read_sweep, AngleStats, ClaimInputs, Sweep};
+use restitution::claims::evidence::{run_evidence, AngleStats, ClaimInputs, Sweep};
 use restitution::claims::judge::{judge, judge_with, JUDGES};
 use restitution::claims::ledger::{claims, parse, ClaimResult, LedgerError, Verdict, CLAIMS_TOML};
-use restitution::claims::report::{markdown_table, validation_verdicts_md};
-use restitution::claims::reproduce::read_validation;
 use restitution::claims::suite::VALIDATION_CLAIMS;
+use restitution::ensemble::stored::Run;
+use restitution::report::reproduce::read_validation;
+use restitution::report::tables::{markdown_table, validation_verdicts_md};
 use restitution::validation::elastic::Protocol;
 use restitution::validation::validate::{ValidationReport, PAPER_E, PAPER_NU};
 use std::collections::BTreeSet;
@@ -453,7 +454,7 @@ fn rows_of(markdown: &str, ids: &[&str]) -> Vec<String> {
 /// rules today on the committed inputs (the validation report and the main sweep).
 fn reports_agree(dir: &str, main: &str) {
     let validation = read_validation(&Path::new(dir).join("validation.json")).unwrap();
-    let (_, rows, _) = read_sweep(Path::new(main)).unwrap();
+    let (_, rows, _) = run_evidence(&Run::read(Path::new(main)).unwrap()).unwrap();
     let inputs = ClaimInputs {
         validation: Some(Box::new(validation)),
         main: Some(rows),

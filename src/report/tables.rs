@@ -9,14 +9,7 @@ use crate::claims::suite::VALIDATION_CLAIMS;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// A second verdict column: its heading's name, and per claim id the verdict and what was
-/// measured (claims it does not decide are absent).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct SecondColumn {
-    pub name: String,
-    pub verdicts: BTreeMap<String, String>,
-    pub ours: BTreeMap<String, String>,
-}
+pub use crate::claims::best::SecondColumn;
 
 /// The verdict table as Markdown; with `second`, two more columns: its verdict and what it
 /// measured ("–" for claims it does not decide).

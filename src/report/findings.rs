@@ -5,8 +5,8 @@
 //! them is a field of [`Reproduction`]; no sentence here carries a number of its own.
 
 use crate::claims::ledger::{ClaimKind, ClaimResult, Verdict};
-use crate::claims::reproduce::Reproduction;
 use crate::format::fixed;
+use crate::report::reproduce::Reproduction;
 use std::fmt::Write as _;
 
 fn claim<'a>(r: &'a Reproduction, id: &str) -> Option<&'a ClaimResult> {
@@ -254,7 +254,7 @@ pub fn readme_claims(r: &Reproduction) -> String {
          on its confirmation disks.\n\n{}",
         r.program,
         r.version,
-        crate::claims::report::markdown_table(&r.claims, r.best.as_ref().map(|b| b.column()).as_ref())
+        crate::report::tables::markdown_table(&r.claims, r.best.as_ref().map(|b| b.column()).as_ref())
     )
 }
 

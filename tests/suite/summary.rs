@@ -57,11 +57,11 @@ fn mean_sd_sem_and_counts_per_angle() {
     let a = &s.rows[0];
     assert_eq!((a.n_ok, a.n_failed, a.n_missing), (4, 0, 0));
     // e = 1, 2, 3, 4: mean 2.5, sd = √(5/3), sem = sd/2.
-    assert!(close(a.e.mean, 2.5));
-    assert!(close(a.e.sd, (5.0f64 / 3.0).sqrt()));
-    assert!(close(a.e.sem(), (5.0f64 / 3.0).sqrt() / 2.0));
-    assert_eq!(a.e.n, 4);
-    assert!(close(a.mu.mean, 0.25) && close(a.omega.mean, -2.5) && close(a.tau_c.mean, 25.0));
+    assert!(close(a.stat.e.mean, 2.5));
+    assert!(close(a.stat.e.sd, (5.0f64 / 3.0).sqrt()));
+    assert!(close(a.stat.e.sem(), (5.0f64 / 3.0).sqrt() / 2.0));
+    assert_eq!(a.stat.e.n, 4);
+    assert!(close(a.stat.mu.mean, 0.25) && close(a.stat.omega.mean, -2.5) && close(a.stat.tau_c.mean, 25.0));
 
     let b = &s.rows[1];
     assert_eq!((b.n_ok, b.n_failed, b.n_missing), (2, 1, 1));
@@ -69,7 +69,7 @@ fn mean_sd_sem_and_counts_per_angle() {
     assert_eq!(b.failed.len(), 1);
     assert_eq!((b.failed[0].disk, b.failed[0].seed), (1, 8));
     assert_eq!(b.failed[0].step, Some(1234));
-    assert!(close(b.e.mean, 1.0) && close(b.e.sd, 0.5f64.sqrt()));
+    assert!(close(b.stat.e.mean, 1.0) && close(b.stat.e.sd, 0.5f64.sqrt()));
 
     assert_eq!(s.samples.len(), 6, "every successful impact is a sample");
     assert!(s.samples.iter().all(|x| close(x.mu, x.e / 10.0)));
@@ -109,11 +109,11 @@ fn one_sample_has_a_mean_but_no_spread_and_none_has_nothing() {
         record(&spec, 1, 1, None),
     ];
     let s = summarize_records(&spec, &recs);
-    assert_eq!(s.rows[0].e.mean, 0.9);
-    assert!(s.rows[0].e.checked_sd().is_none() && s.rows[0].e.checked_sem().is_none());
+    assert_eq!(s.rows[0].stat.e.mean, 0.9);
+    assert!(s.rows[0].stat.e.checked_sd().is_none() && s.rows[0].stat.e.checked_sem().is_none());
     assert_eq!(s.rows[0].n_missing, 1);
     assert_eq!((s.rows[1].n_ok, s.rows[1].n_failed), (0, 2));
-    assert!(s.rows[1].e.checked_mean().is_none());
+    assert!(s.rows[1].stat.e.checked_mean().is_none());
     assert!(
         summary_json(&s.rows)[1]["e_mean"].is_null(),
         "NaN is written as null"

@@ -3,7 +3,7 @@
 //! 0.2.0) and under the default `respa-forest-ruth` (500 outer steps): any change in the
 //! floating point operations of the simulator changes them. Bitwise determinism is what lets every number in
 //! the report be traced to a command; a deliberate change of the physics regenerates this
-//! snapshot (`INSTA_UPDATE=always cargo test --test golden`), bumps
+//! snapshot (`INSTA_UPDATE=always cargo test --test suite golden::`), bumps
 //! `restitution::model::RESULTS_VERSION` (the identity of every run directory) and the report.
 
 use restitution::model::forces::use_kernel;
@@ -18,7 +18,7 @@ fn a_short_paper_size_trajectory_is_bitwise_reproducible() {
         integrator: IntegratorKind::ForestRuth,
         ..ModelParams::default()
     };
-    insta::with_settings!({snapshot_path => "../snapshots", prepend_module_to_snapshot => false}, {
+    insta::with_settings!({snapshot_path => "../../snapshots", prepend_module_to_snapshot => false}, {
         insta::assert_snapshot!("golden_trajectory_digest", digest_after(&reference, 2.0));
         insta::assert_snapshot!(
             "golden_trajectory_digest_respa",

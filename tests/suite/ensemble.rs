@@ -5,12 +5,12 @@
 //! an impact) at Ψ1 ∈ {0, 1, 2} with 3 disks: the table mixes successful impacts and typed
 //! failures (slid-off at Ψ1 = 2), so both kinds of record go through every path.
 
+use crate::common;
 use restitution::ensemble::merge::merge;
 use restitution::ensemble::records::read_records;
 use restitution::ensemble::run::{sweep, SweepOptions};
 use restitution::ensemble::spec::{RunSpec, Shard};
 use restitution::ensemble::{EnsembleError, RECORDS_FILE, RESULTS_FILE, SPEC_JSON, SPEC_TOML};
-mod common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
