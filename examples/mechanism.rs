@@ -5,7 +5,7 @@
 use restitution::claims::evidence::ClaimInputs;
 use restitution::claims::mechanism::{ledger_claim, rotated_normal};
 use restitution::ensemble::stored::Run;
-use restitution::report::mechanism::{evaluate, markdown};
+use restitution::report::mechanism::{about, draw, evaluate, markdown};
 use std::path::{Path, PathBuf};
 
 fn main() {
@@ -28,7 +28,10 @@ fn main() {
         eprintln!("{e}");
         std::process::exit(1);
     });
-    match evaluate(&run, nu, &PathBuf::from(out)) {
+    match evaluate(&run, nu).and_then(|m| {
+        let files = draw(&m, &about(&run.spec), &PathBuf::from(out))?;
+        Ok((m, files))
+    }) {
         Ok((m, files)) => {
             let claim = ledger_claim().expect("the ledger has C17");
             let inputs = ClaimInputs {

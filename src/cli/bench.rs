@@ -119,15 +119,7 @@ pub fn parse_lanes(s: &str) -> Result<usize, String> {
     }
 }
 
-/// Parses `verlet`, `forest-ruth`, `pefrl` or `respa-forest-ruth`.
+/// Parses an integrator's name ([`IntegratorKind`]'s `FromStr`: the names of the config file).
 fn parse_integrator(s: &str) -> Result<IntegratorKind, String> {
-    match s {
-        "verlet" => Ok(IntegratorKind::Verlet),
-        "forest-ruth" => Ok(IntegratorKind::ForestRuth),
-        "pefrl" => Ok(IntegratorKind::Pefrl),
-        "respa-forest-ruth" => Ok(IntegratorKind::RespaForestRuth),
-        other => Err(format!(
-            "unknown integrator {other:?}: use verlet, forest-ruth, pefrl or respa-forest-ruth"
-        )),
-    }
+    s.parse()
 }

@@ -38,18 +38,10 @@ pub struct SweepArgs {
     /// Seed base: disk k uses realisation seed BASE + k at every angle (default 1).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// TOML file of model parameters; omitted fields keep the paper's values. A preset's
-    /// changes are applied on top.
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Units reading: literal, lattice-sound, wall-sound or scale:<s>; overrides config and
-    /// preset.
-    #[arg(long)]
-    pub reading: Option<String>,
-    /// Set any model parameter, KEY=VALUE (repeatable; e.g. --set roughness=0.01 --set
-    /// contact_form=gradient), checked as in a config file and applied last; recorded in run.toml.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+    /// The model's parameters: --config (a preset's changes are applied on top of it), then
+    /// --reading and each --set, applied last and recorded in run.toml.
+    #[command(flatten)]
+    pub model: super::ModelArgs,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -69,9 +61,9 @@ impl SweepArgs {
             shard: self.shard.clone(),
             threads: self.threads,
             seed: self.seed,
-            config: self.config.clone(),
-            reading: self.reading.clone(),
-            set: self.set.clone(),
+            config: self.model.config.clone(),
+            reading: self.model.reading.clone(),
+            set: self.model.set.clone(),
         }
     }
 }

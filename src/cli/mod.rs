@@ -22,7 +22,7 @@ use restitution::plot::PlotError;
 use std::path::PathBuf;
 
 /// Options shared by every command that runs the model.
-#[derive(clap::Args, Clone)]
+#[derive(clap::Args, Clone, Debug)]
 pub struct ModelArgs {
     /// TOML file of model parameters; omitted fields keep the paper's values.
     #[arg(long)]

@@ -49,7 +49,11 @@ pub fn run(args: ReproduceArgs) -> Result<(), Failure> {
         // The repository's README, when the report is the repository's own (full, into paper/).
         readme: (full && out.is_none()).then(|| PathBuf::from("README.md")),
     };
-    let rep = reproduce::reproduce(&opts).map_err(|e| Failure::Run(e.to_string()))?;
+    let run = |e: reproduce::ReproduceError| Failure::Run(e.to_string());
+    // The validation first: a --reuse without paper/validation.json stops before any reading.
+    let validation = reproduce::validation_for(&opts).map_err(run)?;
+    let (rep, drawn) = reproduce::reproduce(&opts, validation).map_err(run)?;
+    reproduce::write(&rep, &drawn, &opts.out).map_err(run)?;
     restitution::report::reproduction_md::write_reports(&rep, &opts)
         .map_err(|e| Failure::Run(e.to_string()))?;
     print!(

@@ -12,11 +12,41 @@
 //! summaries average it), plus the measurement in the model. Units: lengths R, times R/c, speeds
 //! c, energies m c², spring constants m c²/R², spins c/R; `–` for a pure number.
 
-use crate::ensemble::records::{nullable, num, opt};
 use crate::model::impact::{ImpactOutcome, MaxCompression};
 use crate::model::tilt::ContactEnd;
 use crate::stats::Stat;
 use serde::{Deserialize, Serialize};
+
+/// Serialises f64 as a JSON number, or `null` when not finite; reads `null` back as NaN.
+pub(crate) mod nullable {
+    use serde::{Deserialize, Deserializer, Serializer};
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if v.is_finite() {
+            s.serialize_f64(*v)
+        } else {
+            s.serialize_none()
+        }
+    }
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    }
+}
+
+/// A CSV cell of a number: Rust's shortest round-trip form (the same bits always give the same
+/// text), empty for a non-finite value.
+pub fn num(v: f64) -> String {
+    // Rust's shortest round-trip form: the same bits always give the same text.
+    if v.is_finite() {
+        format!("{v:?}")
+    } else {
+        String::new()
+    }
+}
+
+/// An absent measurement is an empty cell.
+pub fn opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), num)
+}
 
 /// One observable as the formats document describes it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

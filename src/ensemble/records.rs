@@ -12,22 +12,8 @@ use std::fs;
 use std::path::Path;
 use std::time::Instant;
 
-/// Serialises f64 as a JSON number, or `null` when not finite; reads `null` back as NaN.
-pub(crate) mod nullable {
-    use serde::{Deserialize, Deserializer, Serializer};
-    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
-        if v.is_finite() {
-            s.serialize_f64(*v)
-        } else {
-            s.serialize_none()
-        }
-    }
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
-    }
-}
-
-pub use crate::ensemble::observables::{Observables, GRIP_RATIO};
+use crate::ensemble::observables::nullable;
+pub use crate::ensemble::observables::{num, opt, Observables, GRIP_RATIO};
 
 /// Why an impact gave no observables: the step it stopped at and the full message.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -262,22 +248,6 @@ pub fn results_header() -> Vec<&'static str> {
     h.extend_from_slice(crate::ensemble::observables::OBSERVABLE_NAMES);
     h.extend(["failure_step", "failure_message"]);
     h
-}
-
-/// A CSV cell of a number: Rust's shortest round-trip form (the same bits always give the same
-/// text), empty for a non-finite value.
-pub(crate) fn num(v: f64) -> String {
-    // Rust's shortest round-trip form: the same bits always give the same text.
-    if v.is_finite() {
-        format!("{v:?}")
-    } else {
-        String::new()
-    }
-}
-
-/// An absent measurement is an empty cell.
-pub(crate) fn opt(v: Option<f64>) -> String {
-    v.map_or(String::new(), num)
 }
 
 /// The table `results.csv`: one row per record, in the order given (sorted by pair), no timings.

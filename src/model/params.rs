@@ -201,6 +201,30 @@ pub enum IntegratorKind {
 }
 
 impl IntegratorKind {
+    /// The integrator's name, as a config file and `--set integrator=…` spell it (its serde name).
+    pub fn name(self) -> String {
+        serde_json::to_value(self)
+            .ok()
+            .and_then(|v| v.as_str().map(String::from))
+            .expect("a unit variant serialises as its name")
+    }
+}
+
+impl FromStr for IntegratorKind {
+    type Err = String;
+    /// The names are the serde names, declared once by the enum's `rename_all`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        IntegratorKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<String> = IntegratorKind::ALL.iter().map(|k| k.name()).collect();
+                format!("unknown integrator {s:?}: use {}", names.join(", "))
+            })
+    }
+}
+
+impl IntegratorKind {
     /// Every integrator, in the order the validation tables list them.
     pub const ALL: [IntegratorKind; 4] = [
         Self::ForestRuth,
@@ -532,5 +556,23 @@ pub fn validate_psi1(psi1: f64) -> Result<(), ParamsError> {
             psi1,
             "Ψ1 = tan γ must be a finite number in [0, 100]",
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_integrator_is_parsed_from_the_name_a_config_file_gives_it() {
+        for k in IntegratorKind::ALL {
+            let toml_name = toml::Value::try_from(k).unwrap();
+            assert_eq!(toml_name.as_str(), Some(k.name().as_str()));
+            assert_eq!(k.name().parse::<IntegratorKind>(), Ok(k));
+        }
+        assert!("euler"
+            .parse::<IntegratorKind>()
+            .unwrap_err()
+            .contains("respa-forest-ruth"));
     }
 }

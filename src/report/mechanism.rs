@@ -7,6 +7,7 @@
 use crate::claims::evidence::{alpha_rows, AlphaRow};
 use crate::claims::ledger::{ClaimResult, LedgerError};
 use crate::claims::mechanism::{sign_finding, C17Rule, SignFinding};
+use crate::ensemble::spec::RunSpec;
 use crate::ensemble::stored::Run;
 use crate::plot::alpha::{fig_alpha, AlphaCurve, AlphaFigure};
 use crate::plot::PlotError;
@@ -106,14 +107,9 @@ pub fn figure(m: &Mechanism, about: &str) -> AlphaFigure {
     }
 }
 
-/// Judges C17 on `run`, and draws `fig_alpha.{svg,png}` into `out` when the run has measured
-/// tilts. `nu_measured` is the validation suite's ν (the ledger's `nu_lattice` is used without
-/// it).
-pub fn evaluate(
-    run: &Run,
-    nu_measured: Option<f64>,
-    out: &Path,
-) -> Result<(Mechanism, Vec<PathBuf>), MechanismError> {
+/// Judges C17 on `run`. `nu_measured` is the validation suite's ν (the ledger's `nu_lattice`
+/// is used without it).
+pub fn evaluate(run: &Run, nu_measured: Option<f64>) -> Result<Mechanism, MechanismError> {
     let rule = C17Rule::from_ledger()?;
     let s = run.summary();
     let (nu, nu_source) = match nu_measured {
@@ -121,7 +117,7 @@ pub fn evaluate(
         None => (rule.nu_lattice, "the ledger's nu_lattice".to_string()),
     };
     let rows = alpha_rows(&s.rows, nu, rule.sign_se);
-    let m = Mechanism {
+    Ok(Mechanism {
         dir: run.shown(),
         e_alpha: rows
             .iter()
@@ -132,20 +128,24 @@ pub fn evaluate(
         nu_lattice: nu,
         nu_source,
         rows,
-    };
-    let mut files = Vec::new();
-    if m.rows.iter().any(|r| r.tilt().n > 0) {
-        let about = format!(
-            "{}+{} points, {} disks/angle",
-            s.spec.params.disk_points, s.spec.params.wall_points, s.spec.disks
-        );
-        std::fs::create_dir_all(out).map_err(|e| PlotError::Draw {
-            path: out.display().to_string(),
-            message: e.to_string(),
-        })?;
-        files = fig_alpha(&figure(&m, &about), &out.join(FIG_ALPHA))?;
-    }
-    Ok((m, files))
+    })
+}
+
+/// The figure's subtitle for a run: its size and disks.
+pub fn about(spec: &RunSpec) -> String {
+    format!(
+        "{}+{} points, {} disks/angle",
+        spec.params.disk_points, spec.params.wall_points, spec.disks
+    )
+}
+
+/// Draws `fig_alpha.{svg,png}` of `m` into `out` (created if missing); returns the files.
+pub fn draw(m: &Mechanism, about: &str, out: &Path) -> Result<Vec<PathBuf>, MechanismError> {
+    std::fs::create_dir_all(out).map_err(|e| PlotError::Draw {
+        path: out.display().to_string(),
+        message: e.to_string(),
+    })?;
+    Ok(fig_alpha(&figure(m, about), &out.join(FIG_ALPHA))?)
 }
 
 fn pm(s: &Stat, d: usize) -> String {

@@ -233,20 +233,60 @@ fn part(runs: &Runs, name: &str, dir: &Path) -> Result<Option<(SweepPart, Sweep)
     )))
 }
 
-/// Runs the reproduction and writes `reproduction.json`; returns it. The Markdown reports
-/// (REPRODUCTION.md, FINDINGS.md, the README's blocks) are written from it by
-/// [`crate::report::reproduction_md::write_reports`].
-pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError> {
-    std::fs::create_dir_all(&opts.out).map_err(WriteError::at(&opts.out))?;
+/// The runs behind C9, C13 and C21 (presets with changes), in the order they are made.
+fn extra_runs() -> impl Iterator<Item = &'static ExtraRun> {
+    [&FIXED_VN_SLOW, &REAR_CONFIRM]
+        .into_iter()
+        .chain(HERTZ_RUNS.iter())
+}
+
+/// Every sweep the reproduction makes, before anything is read: the main run (the quick preset
+/// in quick mode), and in full mode each variant and extra run. Each resumes its directory.
+fn run_sweeps(
+    opts: &ReproduceOptions,
+    main_name: &str,
+    main_dir: &Path,
+) -> Result<(), ReproduceError> {
+    sweep_preset(main_name, main_dir, opts)?;
+    if opts.full {
+        for name in VARIANTS {
+            sweep_preset(name, &variant_dir(name), opts)?;
+        }
+        for run in extra_runs() {
+            sweep_request(&run.request(), &variant_dir(run.dir), opts)?;
+        }
+    }
+    Ok(())
+}
+
+/// What the report's files other than `reproduction.json` are drawn from, kept until [`write`].
+#[derive(Clone, Debug, Default)]
+pub struct Drawn {
+    /// The main run's summary (Figs. 2 and 4) and the fitted curves drawn over it.
+    pub main_summary: Option<crate::ensemble::summary::EnsembleSummary>,
+    pub curves: Vec<refit::CurvesRow>,
+    /// C17's figure's subtitle, when the main run has measured tilts.
+    pub mechanism_about: Option<String>,
+    /// The validation report, and the verdicts that head VALIDATION.md.
+    pub validation: Option<(ValidationReport, String)>,
+}
+
+/// Runs (or, with `--reuse`, only reads) every sweep and judges every claim against
+/// `validation` (the report [`validation_for`] gives); writes nothing ([`write`] does, and
+/// [`crate::report::reproduction_md::write_reports`] the Markdown).
+pub fn reproduce(
+    opts: &ReproduceOptions,
+    validation: ValidationReport,
+) -> Result<(Reproduction, Drawn), ReproduceError> {
     let (main_name, main_dir) = if opts.full {
         ("main".to_string(), variant_dir("main"))
     } else {
         ("quick".to_string(), opts.out.join("runs/quick"))
     };
-    let run_now = !(opts.full && opts.reuse);
-    if run_now {
-        sweep_preset(&main_name, &main_dir, opts)?;
+    if !(opts.full && opts.reuse) {
+        run_sweeps(opts, &main_name, &main_dir)?;
     }
+    let mut drawn = Drawn::default();
     // Every run directory is read once, after its sweep (if any) has finished, and shared.
     let store = Runs::new();
     let mut sweeps = Vec::new();
@@ -258,11 +298,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
     let mut variant_rows: BTreeMap<&str, Sweep> = BTreeMap::new();
     if opts.full {
         for name in VARIANTS {
-            let dir = variant_dir(name);
-            if run_now {
-                sweep_preset(name, &dir, opts)?;
-            }
-            if let Some((p, s)) = part(&store, name, &dir)? {
+            if let Some((p, s)) = part(&store, name, &variant_dir(name))? {
                 variant_rows.insert(name, s);
                 sweeps.push(p);
             }
@@ -271,14 +307,8 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
     // The runs behind C9 and C21 (presets with changes).
     let mut extra: BTreeMap<&str, (RunSpec, Sweep)> = BTreeMap::new();
     if opts.full {
-        for run in [&FIXED_VN_SLOW, &REAR_CONFIRM]
-            .into_iter()
-            .chain(HERTZ_RUNS.iter())
-        {
+        for run in extra_runs() {
             let dir = variant_dir(run.dir);
-            if run_now {
-                sweep_request(&run.request(), &dir, opts)?;
-            }
             if let Some((p, s)) = part(&store, run.dir, &dir)? {
                 extra.insert(run.dir, (store.get(&dir)?.spec.clone(), s));
                 sweeps.push(p);
@@ -301,14 +331,8 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
                 input.speed,
                 &resampling,
             )?;
-            let rows = refit::curves(&input.points, &r)?;
-            refit::write(&opts.out, &r, &rows)?;
-            crate::plot::figures(
-                &main_summary,
-                Some(&opts.out.join("curves.csv")),
-                &opts.out,
-                Some(crate::claims::peaks::paper_windows()?),
-            )?;
+            drawn.curves = refit::curves(&input.points, &r)?;
+            drawn.main_summary = Some(main_summary);
             fit = Some(r);
         }
         let small = if opts.full {
@@ -330,7 +354,6 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
             }
         }
     }
-    let validation = validation_for(opts)?;
     let v = validation_inputs(&validation);
 
     let pair = |f: &refit::Refit| {
@@ -384,9 +407,13 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
     // C17's rows: the main run's measured tilt against eq. (5) with the validation's ν.
     let mechanism = main_run
         .as_deref()
-        .map(|run| mechanism::evaluate(run, v.poisson_ratio.map(|m| m.mean), &opts.out))
-        .transpose()?
-        .map(|(m, _)| m);
+        .map(|run| mechanism::evaluate(run, v.poisson_ratio.map(|m| m.mean)))
+        .transpose()?;
+    if let (Some(m), Some(run)) = (&mechanism, &main_run) {
+        if m.rows.iter().any(|r| r.tilt().n > 0) {
+            drawn.mechanism_about = Some(mechanism::about(&run.spec));
+        }
+    }
     let inputs = ClaimInputs {
         alpha: mechanism.as_ref().map(|m| m.rows.clone()),
         ..inputs
@@ -439,7 +466,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
                 crate::validation::validate::PAPER_E.0,
             ));
         }
-        crate::validation::markdown::write_report(v, &opts.out, &head)?;
+        drawn.validation = Some((v.clone(), head));
     }
     let params = main_spec
         .as_ref()
@@ -477,13 +504,36 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Reproduction, ReproduceError
         previous,
         changes,
     };
+    Ok((rep, drawn))
+}
+
+/// Writes the reproduction's files into `out`: `reproduction.json`, the fit (`fit.json`,
+/// `curves.csv`), Figs. 2 and 4, C17's `fig_alpha` and the validation report
+/// (`validation.json`, `VALIDATION.md`).
+pub fn write(rep: &Reproduction, drawn: &Drawn, out: &Path) -> Result<(), ReproduceError> {
+    std::fs::create_dir_all(out).map_err(WriteError::at(out))?;
+    if let (Some(fit), Some(summary)) = (&rep.fit, &drawn.main_summary) {
+        refit::write(out, fit, &drawn.curves)?;
+        crate::plot::figures(
+            summary,
+            Some(&out.join("curves.csv")),
+            out,
+            Some(crate::claims::peaks::paper_windows()?),
+        )?;
+    }
+    if let (Some(m), Some(about)) = (&rep.mechanism, &drawn.mechanism_about) {
+        mechanism::draw(m, about, out)?;
+    }
+    if let Some((v, head)) = &drawn.validation {
+        crate::validation::markdown::write_report(v, out, head)?;
+    }
     write_atomic(
-        &opts.out.join("reproduction.json"),
-        serde_json::to_string_pretty(&rep)
+        &out.join("reproduction.json"),
+        serde_json::to_string_pretty(rep)
             .expect("serialisable")
             .as_bytes(),
     )?;
-    Ok(rep)
+    Ok(())
 }
 
 /// The table of `restitution elastic-protocols`, shown in VALIDATION.md when present.

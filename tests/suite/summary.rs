@@ -61,7 +61,11 @@ fn mean_sd_sem_and_counts_per_angle() {
     assert!(close(a.stat.e.sd, (5.0f64 / 3.0).sqrt()));
     assert!(close(a.stat.e.sem(), (5.0f64 / 3.0).sqrt() / 2.0));
     assert_eq!(a.stat.e.n, 4);
-    assert!(close(a.stat.mu.mean, 0.25) && close(a.stat.omega.mean, -2.5) && close(a.stat.tau_c.mean, 25.0));
+    assert!(
+        close(a.stat.mu.mean, 0.25)
+            && close(a.stat.omega.mean, -2.5)
+            && close(a.stat.tau_c.mean, 25.0)
+    );
 
     let b = &s.rows[1];
     assert_eq!((b.n_ok, b.n_failed, b.n_missing), (2, 1, 1));
