@@ -3,11 +3,11 @@
 //! from and by how much, and which stated numbers cannot hold at once.
 //!
 //! **Exploration, then confirmation** (issue 29). The scan, its refinement and the deciding cells
-//! ([`SCAN_DIRS`], seeds 1–100) are exploration: the cell that matches the paper best is picked
+//! (the scan folders, seeds 1–100) are exploration: the cell that matches the paper best is picked
 //! on their disks by a rule stated before the confirmation ran ([`selected`]: the smallest mean
 //! distance from the paper's τc(0), e(0) and peaks, [`cells::MatchScore::mean_distance`], each
 //! cell's copy with the most disks), and it is judged again on fresh disks never used in the
-//! selection: the same cell at seeds 101 and up, 100 disks, every angle ([`CONFIRM_DIR`]). The
+//! selection: the same cell at seeds 101 and up, 100 disks, every angle (the confirmation folder). The
 //! column reports the confirmation disks only, labelled so; until they exist it says that it rests
 //! on the selection's own disks. The optimism, each confirmed cell's distance on its selection
 //! disks against its confirmation disks, is printed beside it.
@@ -24,20 +24,6 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
-
-/// Scan folders whose complete cells compete for the second column (full mode): the scan, its
-/// refinement, and the deciding cells grown to 100 disks (issue 22). A cell that a later folder
-/// repeats with more disks stands for the earlier copy ([`cells::most_disks_of_each`]), so the
-/// 50-disk refinement of a cell never outranks its own 100-disk growth.
-pub const SCAN_DIRS: [&str; 3] = [
-    "paper/results/scan",
-    "paper/results/scan-refine",
-    "paper/results/scan-decide",
-];
-
-/// The confirmation folder: the selected cell again at fresh seeds (101 and up), 100 disks, every
-/// angle of the paper's grid (`paper/scan-confirm.toml`).
-pub const CONFIRM_DIR: &str = "paper/results/scan-confirm";
 
 pub use crate::claims::cells::{selected, SELECTION_RULE};
 
@@ -110,7 +96,7 @@ pub struct BestColumn {
     pub selection_disks: usize,
     pub score: MatchScore,
     pub complete_cells: usize,
-    /// Each cell of [`CONFIRM_DIR`] on its selection and its confirmation disks.
+    /// Each cell of the confirmation folder on its selection and its confirmation disks.
     pub optimism: Vec<Optimism>,
     /// Claim id → verdict and what was measured, for the claims a sweep decides.
     pub verdicts: BTreeMap<String, String>,
@@ -326,18 +312,20 @@ pub fn tensions(cells: &[(&CellResult, f64)]) -> Vec<String> {
 }
 
 /// The second column: the cell [`selected`] from the complete cells of the scan folders
-/// [`SCAN_DIRS`] (relative to the working directory, the repository root), judged on its
-/// confirmation disks in [`CONFIRM_DIR`] where they exist; `def` the default run's parameters and
+/// `scans` (a cell that a later folder repeats with more disks stands for the earlier copy,
+/// [`cells::most_disks_of_each`], so a 50-disk refinement never outranks its own 100-disk growth),
+/// judged on its confirmation disks in `confirm` where they exist; `def` the default run's parameters and
 /// disks. `None` when no scan has a complete cell.
 pub fn best_column(
     runs: &Runs,
+    scan_dirs: &[std::path::PathBuf],
+    confirm: &Path,
     def: &ModelParams,
     def_disks: usize,
     v: &ValidationReport,
 ) -> Result<Option<BestColumn>, SensitivityError> {
     let mut scans = Vec::new();
-    for d in SCAN_DIRS {
-        let dir = Path::new(d);
+    for dir in scan_dirs {
         if dir.is_dir() && !cells::cell_dirs(dir)?.is_empty() {
             scans.push(cells::analyse(runs, dir)?);
         }
@@ -347,7 +335,7 @@ pub fn best_column(
     let Some(pick) = selected(&complete) else {
         return Ok(None);
     };
-    let confirm_dir = Path::new(CONFIRM_DIR);
+    let confirm_dir = confirm;
     let confirmations = if confirm_dir.is_dir() && !cells::cell_dirs(confirm_dir)?.is_empty() {
         cells::analyse(runs, confirm_dir)?.cells
     } else {

@@ -131,7 +131,7 @@ pub fn hard_wall_jump(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerE
     let widest = diffs.iter().map(|(_, e)| e.value.abs()).fold(0.0, f64::max);
     Ok(c.judged(
         format!(
-            "e ≈ {level:.3} for Ψ1 ≤ {}; the largest |difference| from it up to {} is {widest:.3}; first above 1 (family-wise) at {}",
+            "the level (mean e over Ψ1 ≤ {}) is {level:.3}; the largest |difference| from it up to {} is {widest:.3}; first above 1 (family-wise) at {}",
             p.level_psi_max,
             p.flat_psi_max,
             first.map_or("none".into(), |q| format!("Ψ1 = {}", crate::format::trimmed(q, 2)))
@@ -535,6 +535,7 @@ pub fn deformation_lifts_e(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Le
 #[serde(deny_unknown_fields)]
 struct ShapeNumbers {
     smooth_share_max: f64,
+    abrupt_share_min: f64,
     min_impacts: usize,
 }
 
@@ -552,9 +553,9 @@ fn largest_step_share(c: &Curve) -> Option<f64> {
     (rise > 0.0 && pts.len() >= 3).then(|| step.max(0.0) / rise)
 }
 
-/// C19: on the soft wall (main) e rises smoothly (no step carries more than
-/// `smooth_share_max` of the rise), and the hard wall's rise is more concentrated
-/// (J_hard − J_soft > 0), the two sweeps' seeds resampled together.
+/// C19: on the soft wall (main) e rises smoothly (no step carries more than `smooth_share_max`
+/// of the rise), and on the hard wall abruptly (one step carries at least `abrupt_share_min`),
+/// the two sweeps' seeds resampled together; J_hard − J_soft is shown beside.
 pub fn soft_wall_smooth_rise(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerError> {
     let p: ShapeNumbers = c.numbers()?;
     let plan = c.evidence()?;
@@ -570,13 +571,13 @@ pub fn soft_wall_smooth_rise(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, 
     }
     let r = plan.bootstrap().replicate(&[&soft.e, &hard.e], |cv| {
         let (s, h) = (largest_step_share(&cv[0])?, largest_step_share(&cv[1])?);
-        Some(vec![s, h - s, h])
+        Some(vec![s, h, h - s])
     });
     let Some(r) = r else {
         return Ok(c.missing("a rise of e on both walls"));
     };
     let failed = r[0].failed_share();
-    let (Some(js), Some(jd)) = (plan.estimate(&r[0], fewest), plan.estimate(&r[1], fewest)) else {
+    let (Some(js), Some(jh)) = (plan.estimate(&r[0], fewest), plan.estimate(&r[1], fewest)) else {
         return Ok(c.missing("resamples of both walls"));
     };
     if failed > plan.max_failed_share {
@@ -586,12 +587,10 @@ pub fn soft_wall_smooth_rise(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, 
             "one wall's e does not rise in too many resamples".into(),
         ));
     }
-    let smooth = Region::at_most(p.smooth_share_max);
-    let sharper = Region::Between {
-        lo: f64::MIN_POSITIVE,
-        hi: f64::INFINITY,
-    };
-    let parts = [(js, smooth), (jd, sharper)];
+    let parts = [
+        (js, Region::at_most(p.smooth_share_max)),
+        (jh, Region::at_least(p.abrupt_share_min)),
+    ];
     let outcomes: Vec<Outcome> = parts.iter().map(|(e, r)| e.against(r)).collect();
     let decide = parts
         .iter()
@@ -599,16 +598,17 @@ pub fn soft_wall_smooth_rise(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, 
         .reduce(DisksToDecide::max);
     Ok(c.judged(
         format!(
-            "largest one-step share of e's rise: soft wall {}, hard wall {:.3}; hard − soft {}",
+            "largest one-step share of e's rise: soft wall {}, hard wall {}; hard − soft {:.3}",
             plan.text(&js, 3),
-            r[2].estimate,
-            plan.text(&jd, 3)
+            plan.text(&jh, 3),
+            r[2].estimate
         ),
         all_of(&outcomes).into(),
         format!(
-            "soft wall smooth (share ≤ {}): {}; hard wall more abrupt: {}",
+            "soft wall smooth (share ≤ {}): {}; hard wall abrupt (share ≥ {}): {}",
             p.smooth_share_max,
             outcome_word(outcomes[0]),
+            p.abrupt_share_min,
             outcome_word(outcomes[1])
         ),
     )

@@ -12,17 +12,15 @@ use crate::ensemble::stored::Runs;
 use crate::ensemble::EnsembleError;
 use serde::Serialize;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::PathBuf;
 
-/// The sweeps and their extensions past Ψ1 = 10: (name, sweep, extension).
-pub const EXTENSIONS: [(&str, &str, &str); 2] = [
-    ("main", "paper/results/main", "paper/results/main-past10"),
-    (
-        "s300-r0.01-segment-sum",
-        "paper/results/scan-refine/s300-r0.01-segment-sum",
-        "paper/results/scan-past10/s300-r0.01-segment-sum",
-    ),
-];
+/// A sweep and its extension past Ψ1 = 10 (the same disks on the angles beyond).
+#[derive(Clone, Debug)]
+pub struct Extension {
+    pub name: String,
+    pub sweep: PathBuf,
+    pub extension: PathBuf,
+}
 
 /// One angle of the joined sweep.
 #[derive(Clone, Debug, Serialize)]
@@ -58,21 +56,19 @@ pub enum RangeError {
     Mismatch(String),
 }
 
-/// The joined sweeps whose two directories both exist, read through `runs`.
-pub fn extended(runs: &Runs) -> Result<Vec<Extended>, RangeError> {
+/// The joined `extensions` whose two directories both exist, read through `runs`.
+pub fn extended(runs: &Runs, extensions: &[Extension]) -> Result<Vec<Extended>, RangeError> {
     let ledger = claims();
     let c4 = find(&ledger, "C4")?;
     let plan = evidence_plan();
     let mut out = Vec::new();
-    for (name, base, ext) in EXTENSIONS {
-        let (a, b) = (Path::new(base), Path::new(ext));
-        if !(a.join("run.json").is_file() && b.join("run.json").is_file()) {
+    for x in extensions {
+        let (Some(ra), Some(rb)) = (runs.find(&x.sweep)?, runs.find(&x.extension)?) else {
             continue;
-        }
-        let (ra, rb) = (runs.get(a)?, runs.get(b)?);
+        };
         let (sa, sb) = (&ra.spec, &rb.spec);
         if sa.params != sb.params || sa.seed_base != sb.seed_base {
-            return Err(RangeError::Mismatch(base.into()));
+            return Err(RangeError::Mismatch(x.sweep.display().to_string()));
         }
         let joined = joined(&[&ra, &rb])?;
         let testable_to = joined
@@ -83,8 +79,11 @@ pub fn extended(runs: &Runs) -> Result<Vec<Extended>, RangeError> {
             .fold(None, |m: Option<f64>, p| Some(m.map_or(p, |m| m.max(p))));
         let peak = locate(&joined.with_min_impacts(2).e, &plan, window(c4)?);
         out.push(Extended {
-            name: name.into(),
-            dirs: [base.into(), ext.into()],
+            name: x.name.clone(),
+            dirs: [
+                x.sweep.display().to_string(),
+                x.extension.display().to_string(),
+            ],
             tail: joined
                 .rows
                 .iter()

@@ -92,6 +92,40 @@ pub struct ReproduceOptions {
     /// The README whose claims table and summary lines a full report rewrites (its marked
     /// blocks), if any.
     pub readme: Option<PathBuf>,
+    /// Where the full report finds its runs and stored files.
+    pub layout: Layout,
+}
+
+/// Where a full reproduction finds the runs and the stored files it reads, relative to the
+/// working directory. The binary gives the repository's own (`src/cli/reproduce.rs`); the
+/// library names no path of the repository.
+#[derive(Clone, Debug, Default)]
+pub struct Layout {
+    /// The folder of the ledger's runs: a preset's paper-size sweep, and each [`ExtraRun`], is
+    /// `<results>/<name>`.
+    pub results: PathBuf,
+    /// The report of the last `restitution validate --full`.
+    pub validation: PathBuf,
+    /// The table of `restitution elastic-protocols`, shown in VALIDATION.md when present.
+    pub protocols: PathBuf,
+    /// The small-angle grid of issue 22 (the s = 300, σ = 0.01R cell's 50 seeds at
+    /// Ψ1 = 0.1:0.1:1.5), whose stick–slip transition the report tabulates.
+    pub small_angle: PathBuf,
+    /// The deciding cells of issue 22 (100 disks each), whose peaks the report tabulates.
+    pub deciding: PathBuf,
+    /// The scan folders whose complete cells compete for the second column, and the folder of
+    /// the selected cell's confirmation on fresh seeds ([`crate::claims::best::best_column`]).
+    pub scans: Vec<PathBuf>,
+    pub confirm: PathBuf,
+    /// The sweeps and their extensions past Ψ1 = 10, joined ([`crate::report::range`]).
+    pub extensions: Vec<range::Extension>,
+}
+
+impl Layout {
+    /// The run directory of a ledger run: `<results>/<name>`.
+    pub fn run(&self, name: &str) -> PathBuf {
+        self.results.join(name)
+    }
 }
 
 /// One sweep's part of the report.
@@ -135,21 +169,15 @@ pub struct Reproduction {
     /// The sweeps joined with their extensions past Ψ1 = 10 (full mode).
     pub extended: Vec<range::Extended>,
     /// The stick–slip transition of the main run, and of the small-angle grid where it is there
-    /// ([`SMALL_ANGLE_DIR`]): (run directory, rows, Ψ1 where the grip share falls through 1/2).
+    /// ([`Layout::small_angle`]): (run directory, rows, Ψ1 where the grip share falls through 1/2).
     pub transitions: Vec<(String, Vec<TransitionRow>, Option<f64>)>,
-    /// The cells of [`DECIDING_DIR`], judged (full mode; partial cells marked by `complete`).
+    /// The cells of [`Layout::deciding`], judged (full mode; partial cells marked by `complete`).
     pub deciding: Vec<crate::claims::cells::CellResult>,
     /// The verdicts of the last report of another program version, and those that changed.
     pub previous: Option<tables::Previous>,
     pub changes: Vec<tables::Change>,
 }
 
-/// The small-angle grid of issue 22 (`paper/scan-small-angle.toml`): the s = 300, σ = 0.01R
-/// cell's 50 seeds at Ψ1 = 0.1:0.1:1.5.
-pub const SMALL_ANGLE_DIR: &str = "paper/results/scan-small-angle/s300-r0.01-segment-sum";
-
-/// The deciding cells of issue 22 (100 disks each), whose peaks the full report tabulates.
-pub const DECIDING_DIR: &str = "paper/results/scan-decide";
 /// The transition table shows the angles up to this Ψ1 (beyond it no disk of the committed runs
 /// grips).
 pub const TRANSITION_PSI_MAX: f64 = 4.0;
@@ -161,15 +189,13 @@ pub struct ValidationSummary {
     pub recommended_reading: String,
 }
 
-/// Run directory of a preset's paper-size sweep: `paper/results/<name>`.
-fn variant_dir(name: &str) -> PathBuf {
-    PathBuf::from(format!("paper/results/{name}"))
-}
-
-/// The sweep the full reproduction makes in a run directory (`paper/results/<dir>`): a preset's,
+/// The sweep the full reproduction makes in a run directory (`<results>/<name>`): a preset's,
 /// or one of the [`ExtraRun`]s.
-fn ledger_request(dir: &str) -> Option<crate::ensemble::spec::SweepRequest> {
-    let name = dir.strip_prefix("paper/results/")?;
+fn ledger_request(layout: &Layout, dir: &str) -> Option<crate::ensemble::spec::SweepRequest> {
+    let name = Path::new(dir)
+        .strip_prefix(&layout.results)
+        .ok()?
+        .to_str()?;
     if name == "main" || VARIANTS.contains(&name) {
         return Some(crate::ensemble::spec::SweepRequest {
             preset: Some(name.to_string()),
@@ -250,10 +276,10 @@ fn run_sweeps(
     sweep_preset(main_name, main_dir, opts)?;
     if opts.full {
         for name in VARIANTS {
-            sweep_preset(name, &variant_dir(name), opts)?;
+            sweep_preset(name, &opts.layout.run(name), opts)?;
         }
         for run in extra_runs() {
-            sweep_request(&run.request(), &variant_dir(run.dir), opts)?;
+            sweep_request(&run.request(), &opts.layout.run(run.dir), opts)?;
         }
     }
     Ok(())
@@ -279,7 +305,7 @@ pub fn reproduce(
     validation: ValidationReport,
 ) -> Result<(Reproduction, Drawn), ReproduceError> {
     let (main_name, main_dir) = if opts.full {
-        ("main".to_string(), variant_dir("main"))
+        ("main".to_string(), opts.layout.run("main"))
     } else {
         ("quick".to_string(), opts.out.join("runs/quick"))
     };
@@ -298,7 +324,7 @@ pub fn reproduce(
     let mut variant_rows: BTreeMap<&str, Sweep> = BTreeMap::new();
     if opts.full {
         for name in VARIANTS {
-            if let Some((p, s)) = part(&store, name, &variant_dir(name))? {
+            if let Some((p, s)) = part(&store, name, &opts.layout.run(name))? {
                 variant_rows.insert(name, s);
                 sweeps.push(p);
             }
@@ -308,7 +334,7 @@ pub fn reproduce(
     let mut extra: BTreeMap<&str, (RunSpec, Sweep)> = BTreeMap::new();
     if opts.full {
         for run in extra_runs() {
-            let dir = variant_dir(run.dir);
+            let dir = opts.layout.run(run.dir);
             if let Some((p, s)) = part(&store, run.dir, &dir)? {
                 extra.insert(run.dir, (store.get(&dir)?.spec.clone(), s));
                 sweeps.push(p);
@@ -336,7 +362,7 @@ pub fn reproduce(
             fit = Some(r);
         }
         let small = if opts.full {
-            store.find(&variant_dir("small"))?
+            store.find(&opts.layout.run("small"))?
         } else {
             None
         };
@@ -379,8 +405,10 @@ pub fn reproduce(
         .map(|(spec, s)| (spec.params.speed, s.clone()))
         .collect();
     if opts.full {
-        if let (Some(s), Some(slow)) = (variant_rows.get("slow"), store.find(&variant_dir("slow"))?)
-        {
+        if let (Some(s), Some(slow)) = (
+            variant_rows.get("slow"),
+            store.find(&opts.layout.run("slow"))?,
+        ) {
             speeds.push((slow.spec.params.speed, s.clone()));
         }
         if let (Some(s), Some(spec)) = (main_sweep.as_ref(), main_spec.as_ref()) {
@@ -420,14 +448,16 @@ pub fn reproduce(
     };
     let mut claims = judge(&inputs)?;
     let runs = if opts.full {
-        crate::claims::runs::states(&store, &crate::claims::ledger::claims(), ledger_request)
+        crate::claims::runs::states(&store, &crate::claims::ledger::claims(), |d| {
+            ledger_request(&opts.layout, d)
+        })
     } else {
         Vec::new()
     };
     crate::claims::runs::mark_pending(&mut claims, &runs);
     let paired = paired::compare(&inputs, &claims, fit.as_ref(), small_fit.as_ref())?;
     let mut transitions = Vec::new();
-    let small_angle = PathBuf::from(SMALL_ANGLE_DIR);
+    let small_angle = opts.layout.small_angle.clone();
     for dir in [main_dir.clone(), small_angle] {
         if opts.full || dir == main_dir {
             if let Some(run) = store.find(&dir)? {
@@ -441,15 +471,22 @@ pub fn reproduce(
             }
         }
     }
-    let deciding = if opts.full && Path::new(DECIDING_DIR).is_dir() {
-        crate::claims::cells::analyse(&store, Path::new(DECIDING_DIR))?.cells
+    let deciding = if opts.full && opts.layout.deciding.is_dir() {
+        crate::claims::cells::analyse(&store, &opts.layout.deciding)?.cells
     } else {
         Vec::new()
     };
     // The second column: the best scan cell, against the main run's parameters.
     let best = match (opts.full, inputs.validation.as_deref()) {
         (true, Some(v)) => match &main_spec {
-            Some(s) => best::best_column(&store, &s.params, s.disks, v)?,
+            Some(s) => best::best_column(
+                &store,
+                &opts.layout.scans,
+                &opts.layout.confirm,
+                &s.params,
+                s.disks,
+                v,
+            )?,
             None => None,
         },
         _ => None,
@@ -457,7 +494,7 @@ pub fn reproduce(
     // The validation report, headed by the same rulings as REPRODUCTION.md.
     if let Some(v) = inputs.validation.as_deref() {
         let mut head = validation_verdicts_md(&claims);
-        let protocols = Path::new(PROTOCOLS_CSV);
+        let protocols = opts.layout.protocols.as_path();
         if opts.full && protocols.is_file() {
             let rows = crate::validation::protocols::read_csv(protocols)?;
             head.push_str(&crate::validation::protocols::markdown(
@@ -495,7 +532,7 @@ pub fn reproduce(
         best,
         paired,
         extended: if opts.full {
-            range::extended(&store)?
+            range::extended(&store, &opts.layout.extensions)?
         } else {
             Vec::new()
         },
@@ -536,12 +573,6 @@ pub fn write(rep: &Reproduction, drawn: &Drawn, out: &Path) -> Result<(), Reprod
     Ok(())
 }
 
-/// The table of `restitution elastic-protocols`, shown in VALIDATION.md when present.
-pub const PROTOCOLS_CSV: &str = "paper/elastic-protocols.csv";
-
-/// Where a full reproduction finds the last `validate --full`.
-pub const STORED_VALIDATION: &str = "paper/validation.json";
-
 /// Reads a `validation.json` back into the typed report.
 pub fn read_validation(path: &Path) -> Result<ValidationReport, ReproduceError> {
     let text = std::fs::read_to_string(path).map_err(|source| ReproduceError::Read {
@@ -558,13 +589,13 @@ pub fn read_validation(path: &Path) -> Result<ValidationReport, ReproduceError> 
 /// mode `paper/validation.json` of the last `validate --full`, or a full run when it is missing.
 /// The caller writes the report beside REPRODUCTION.md once the claims are judged.
 pub fn validation_for(opts: &ReproduceOptions) -> Result<ValidationReport, ReproduceError> {
-    let stored = PathBuf::from(STORED_VALIDATION);
+    let stored = opts.layout.validation.clone();
     if opts.full && stored.exists() {
         return read_validation(&stored);
     }
     if opts.full && opts.reuse {
         return Err(ReproduceError::Missing {
-            what: STORED_VALIDATION.into(),
+            what: stored.display().to_string(),
             command: "restitution validate --full".into(),
         });
     }

@@ -9,11 +9,12 @@ use crate::report::mechanism;
 use crate::report::paired;
 use crate::report::range;
 use crate::report::reproduce::{
-    ReproduceError, ReproduceOptions, Reproduction, DECIDING_DIR, TRANSITION_PSI_MAX,
+    ReproduceError, ReproduceOptions, Reproduction, TRANSITION_PSI_MAX,
 };
 use crate::report::tables;
 use crate::theory::refit;
 use std::fmt::Write as _;
+use std::path::Path;
 
 use crate::format::fixed as fmt;
 
@@ -156,13 +157,16 @@ pub fn markdown(r: &Reproduction) -> String {
             );
         }
     }
-    if !r.deciding.is_empty() {
+    if let Some(first) = r.deciding.first() {
+        let deciding = Path::new(&first.dir)
+            .parent()
+            .map_or_else(String::new, |p| p.display().to_string());
         let _ = writeln!(
             s,
             "## The deciding cells\n\nThe cells where the scan found the paper's peak positions \
-             or its contact time within reach, grown to 100 disks (`{DECIDING_DIR}`; judged in \
+             or its contact time within reach, grown to 100 disks (`{deciding}`; judged in \
              full in `decide/SENSITIVITY.md`, made by `restitution sensitivity --scan-dir \
-             {DECIDING_DIR} --out paper/decide`). A cell still running is marked partial and \
+             {deciding} --out paper/decide`). A cell still running is marked partial and \
              rests on the impacts so far.\n\n| cell | disks (a partial cell: those done at its thinnest angle) | complete | C3 | C4 | C5 | C15 | C16 |\n\
              |---|---|---|---|---|---|---|---|"
         );

@@ -562,7 +562,7 @@ fn the_variant_claims_follow_their_rules() {
     let slow = |x: &mut ClaimInputs, v| x.slow = Some(v);
     let smooth = |x: &mut ClaimInputs, v| x.smooth = Some(v);
 
-    let c8 = judged(with(hard_wall, hard), "C8");
+    let c8 = judged(with(hard_wall, hard.clone()), "C8");
     assert_eq!(
         c8.verdict,
         Verdict::Reproduced,
@@ -572,6 +572,20 @@ fn the_variant_claims_follow_their_rules() {
     );
     assert_eq!(
         judged(with(hard_wall, climbing.clone()), "C8").verdict,
+        Verdict::NotReproduced
+    );
+    // C19: the soft wall's Gaussian rise is smooth (its largest step carries about 0.15 of the
+    // rise); a hard wall that jumps once is abrupt, one that climbs evenly is refuted.
+    let c19 = judged(with(hard_wall, hard.clone()), "C19");
+    assert_eq!(
+        c19.verdict,
+        Verdict::Reproduced,
+        "{} | {}",
+        c19.ours,
+        c19.reason
+    );
+    assert_eq!(
+        judged(with(hard_wall, climbing.clone()), "C19").verdict,
         Verdict::NotReproduced
     );
     assert_eq!(
