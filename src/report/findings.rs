@@ -32,14 +32,15 @@ pub fn summary_lines(r: &Reproduction) -> Vec<String> {
         .filter(|c| !c.pending.is_empty())
         .map(|c| c.id.as_str())
         .collect();
+    let open = count(ClaimKind::Finding, Some(Verdict::Inconclusive));
     out.push(format!(
-        "Of the paper's own findings, {} of {} are reproduced, {} are not and {} are open; the \
+        "Of the paper's own findings, {} of {} are reproduced, {} are not and {open} {} open; the \
          cited results, inputs, implied values and statements about the equations are counted \
          apart (REPRODUCTION.md).{}",
         count(ClaimKind::Finding, Some(Verdict::Reproduced)),
         count(ClaimKind::Finding, None),
         count(ClaimKind::Finding, Some(Verdict::NotReproduced)),
-        count(ClaimKind::Finding, Some(Verdict::Inconclusive)),
+        if open == 1 { "is" } else { "are" },
         if provisional.is_empty() {
             String::new()
         } else {
