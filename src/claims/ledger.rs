@@ -165,10 +165,7 @@ impl EvidencePlan {
     /// The three-way outcome of `estimate` against `region` at this plan's two levels, with the
     /// disks that would decide it when open ([`crate::stats::decide`]).
     pub fn decide(&self, estimate: &Estimate, region: &Region) -> (Outcome, Option<DisksToDecide>) {
-        (
-            estimate.against(region),
-            estimate.disks_to_decide(region, self.equivalence_level, self.level),
-        )
+        (estimate.against(region), estimate.disks_to_decide(region))
     }
 
     /// A bootstrapped statistic as an [`Estimate`] at this plan's two levels; `None` where it

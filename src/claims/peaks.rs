@@ -386,7 +386,7 @@ fn peak_in_window(c: &Claim, x: &ClaimInputs, of: PeakOf) -> Result<ClaimResult,
     };
     let decide = [&sh.lift, &sh.contrast]
         .iter()
-        .filter_map(|e| e.disks_to_decide(&up, plan.equivalence_level, plan.level))
+        .filter_map(|e| e.disks_to_decide(&up))
         .reduce(DisksToDecide::max);
     Ok(c.judged(ours, verdict, reason).deciding(decide))
 }
@@ -502,9 +502,8 @@ pub fn slow_peak_moves(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledger
             "the main sweep's largest mean sits at its last angle in the measured range: a move beyond it cannot be seen; it needs a sweep past that angle",
         ))
     } else {
-        plan.estimate(&r[0], disks).and_then(|e| {
-            e.disks_to_decide(&Region::at_least(need), plan.equivalence_level, plan.level)
-        })
+        plan.estimate(&r[0], disks)
+            .and_then(|e| e.disks_to_decide(&Region::at_least(need)))
     };
     Ok(c.judged(
         format!(

@@ -107,7 +107,7 @@ fn judge_constant(
         }
         Outcome::Open => Verdict::Inconclusive,
     };
-    let decide = d.disks_to_decide(&region, plan.equivalence_level, plan.level);
+    let decide = d.disks_to_decide(&region);
     Ok(c.judged(
         format!(
             "{:.*} ± {:.*} (sd, n = {})",

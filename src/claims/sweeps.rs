@@ -160,7 +160,7 @@ pub fn e_rises_past_one(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Ledge
             )
         }
     });
-    let slope_more = slope_est.disks_to_decide(&up, plan.equivalence_level, plan.level);
+    let slope_more = slope_est.disks_to_decide(&up);
     let decide = match (excess, slope_more) {
         (Some(a), Some(b)) => Some(a.max(b)),
         (a, b) => a.or(b),
@@ -280,7 +280,7 @@ pub fn rotated_normal_theory(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, 
         Outcome::Open
     };
     let verdict: Verdict = all_of(&[gap_o, trend]).into();
-    let decide = gap.disks_to_decide(&region, plan.equivalence_level, plan.level);
+    let decide = gap.disks_to_decide(&region);
     Ok(c.judged(
         format!(
             "mean e_sim − e_theory = {}; slopes sim {:.4}, theory {:.4}",

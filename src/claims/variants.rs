@@ -11,7 +11,7 @@
 
 use crate::claims::bounds::{against_level, per_angle, per_angle_groups, rms_relative};
 use crate::claims::evidence::{AngleStats, ClaimInputs, Sweep};
-use crate::claims::ledger::{Claim, ClaimResult, EvidencePlan, LedgerError, Verdict};
+use crate::claims::ledger::{Claim, ClaimResult, LedgerError, Verdict};
 use crate::claims::sweeps::{ok_sweep, outcome_word, too_few};
 use crate::stats::decide::{all_of, DisksToDecide, Estimate, Outcome, Region};
 use crate::stats::paired::{line_fit, Curve, SAME_ANGLE};
@@ -20,15 +20,11 @@ use serde::Deserialize;
 
 /// The outcome of estimates that must all lie in `region`, with the disks that would decide
 /// the open ones (the most any needs).
-fn every(
-    estimates: &[(f64, Estimate)],
-    region: &Region,
-    plan: &EvidencePlan,
-) -> (Outcome, Option<DisksToDecide>) {
+fn every(estimates: &[(f64, Estimate)], region: &Region) -> (Outcome, Option<DisksToDecide>) {
     let outcomes: Vec<Outcome> = estimates.iter().map(|(_, e)| e.against(region)).collect();
     let decide = estimates
         .iter()
-        .filter_map(|(_, e)| e.disks_to_decide(region, plan.equivalence_level, plan.level))
+        .filter_map(|(_, e)| e.disks_to_decide(region))
         .reduce(DisksToDecide::max);
     (all_of(&outcomes), decide)
 }
@@ -97,7 +93,7 @@ pub fn hard_wall_jump(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerE
         return Ok(c.missing(&format!("the hard-wall sweep at Ψ1 ≤ {}", p.level_psi_max)));
     };
     let band = Region::around(0.0, p.flat_margin);
-    let (flat, decide) = every(&diffs, &band, &plan);
+    let (flat, decide) = every(&diffs, &band);
     let first = jump.above.iter().copied().reduce(f64::min);
     let [w0, w1] = p.jump_window;
     // The jump, as the angle of the first excess would not show it: that angle is where the
@@ -320,7 +316,7 @@ pub fn small_system(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerErr
         return Ok(c.missing("common angles of the main and small sweeps"));
     };
     let e_region = Region::around(0.0, p.e_margin);
-    let (e_part, e_decide) = every(&diffs, &e_region, &plan);
+    let (e_part, e_decide) = every(&diffs, &e_region);
     let widest = diffs
         .iter()
         .max_by(|a, b| a.1.value.abs().total_cmp(&b.1.value.abs()))
@@ -360,7 +356,7 @@ pub fn small_system(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerErr
     outcomes.extend(parts.iter().map(|(e, r)| e.against(r)));
     let decide = parts
         .iter()
-        .filter_map(|(e, r)| e.disks_to_decide(r, plan.equivalence_level, plan.level))
+        .filter_map(|(e, r)| e.disks_to_decide(r))
         .chain(e_decide)
         .reduce(DisksToDecide::max);
     let t = |e: &Estimate| plan.text(e, 3);
@@ -440,7 +436,7 @@ pub fn smooth_no_spin(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, LedgerE
         return Ok(c.missing("common oblique angles with finished impacts"));
     };
     let region = Region::at_most(p.ratio_max);
-    let (o, decide) = every(&ratios, &region, &plan);
+    let (o, decide) = every(&ratios, &region);
     let worst = ratios
         .iter()
         .max_by(|a, b| a.1.value.total_cmp(&b.1.value))
@@ -594,7 +590,7 @@ pub fn soft_wall_smooth_rise(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, 
     let outcomes: Vec<Outcome> = parts.iter().map(|(e, r)| e.against(r)).collect();
     let decide = parts
         .iter()
-        .filter_map(|(e, r)| e.disks_to_decide(r, plan.equivalence_level, plan.level))
+        .filter_map(|(e, r)| e.disks_to_decide(r))
         .reduce(DisksToDecide::max);
     Ok(c.judged(
         format!(

@@ -193,17 +193,18 @@ impl Estimate {
     /// The disks at which this estimate, unchanged, would decide against `region`: the interval
     /// that decides (narrow if the estimate lies in the region, wide if not) shrinks as 1/√n
     /// until it clears the nearest edge. `None` for a decided outcome.
-    pub fn disks_to_decide(
-        &self,
-        region: &Region,
-        narrow_level: f64,
-        wide_level: f64,
-    ) -> Option<DisksToDecide> {
+    pub fn disks_to_decide(&self, region: &Region) -> Option<DisksToDecide> {
         if self.against(region) != Outcome::Open {
             return None;
         }
         let inside = region.holds_at(self.value);
-        let level = if inside { narrow_level } else { wide_level };
+        // The level of the interval that would decide it, as this estimate was built (a
+        // family-wise wide interval projects at its Bonferroni level, not at the plan's).
+        let level = if inside {
+            self.narrow_level
+        } else {
+            self.wide_level
+        };
         let gap = region.margin_from(self.value);
         // The t quantile depends on the disks it projects to: a few fixed-point steps settle it.
         let mut d = DisksToDecide::project(self.disks, self.se, two_sided_z(level), gap);
@@ -330,7 +331,7 @@ mod tests {
         // Estimate 0.5 with SE 0.5 at 100 disks: the narrow interval is open; it closes when
         // t·se(n) < 0.5, i.e. n > 100·(t·0.5/0.5)² ≈ 272 with t ≈ 1.651 at 270 degrees of freedom.
         let est = Estimate::normal(0.5, 0.5, 0.90, 0.95, 100);
-        let d = est.disks_to_decide(&r, 0.90, 0.95).unwrap();
+        let d = est.disks_to_decide(&r).unwrap();
         let n = d.disks.unwrap();
         assert!((271..=274).contains(&n), "{n}");
         let at = |n: usize| Estimate::normal(0.5, 0.5 * (100.0 / n as f64).sqrt(), 0.90, 0.95, n);
@@ -338,10 +339,31 @@ mod tests {
         assert_eq!(at(n - 2).against(&r), Outcome::Open);
         // A decided estimate needs none; one on the edge can never be decided.
         assert!(Estimate::normal(0.0, 0.1, 0.9, 0.95, 100)
-            .disks_to_decide(&r, 0.9, 0.95)
+            .disks_to_decide(&r)
             .is_none());
         let edge = Estimate::normal(1.0, 0.1, 0.9, 0.95, 100);
-        assert_eq!(edge.disks_to_decide(&r, 0.9, 0.95).unwrap().disks, None);
+        assert_eq!(edge.disks_to_decide(&r).unwrap().disks, None);
+    }
+
+    #[test]
+    fn a_family_wise_interval_projects_at_its_own_level() {
+        // 0.115 against "at most 0.1", SE 0.008 at 100 disks: open at both levels, refuted once
+        // the wide interval clears 0.1. At 95% that takes fewer disks than at the Bonferroni
+        // 99.75% of 20 angles.
+        let r = Region::at_most(0.1);
+        let plain = Estimate::normal(0.115, 0.008, 0.90, 0.95, 100);
+        let family = Estimate::normal(0.115, 0.008, 0.90, 1.0 - 0.05 / 20.0, 100);
+        let (np, nf) = (
+            plain.disks_to_decide(&r).unwrap().disks.unwrap(),
+            family.disks_to_decide(&r).unwrap().disks.unwrap(),
+        );
+        assert!(np < nf, "{np} {nf}");
+        let at =
+            |n: usize| Estimate::normal(0.115, 0.008 * (100.0 / n as f64).sqrt(), 0.90, 0.9975, n);
+        // At its own projection the family-wise interval decides; at the 95% projection, which
+        // the report gave before, it is still open.
+        assert_eq!(at(nf).against(&r), Outcome::Fails);
+        assert_eq!(at(np).against(&r), Outcome::Open);
     }
 
     #[test]
