@@ -11,7 +11,7 @@ use crate::ensemble::records::{read_records, Records};
 use crate::ensemble::spec::RunSpec;
 use crate::ensemble::summary::{summarize_records, EnsembleSummary};
 use crate::ensemble::{EnsembleError, SPEC_JSON};
-use std::cell::RefCell;
+use std::cell::{OnceCell, RefCell};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
@@ -24,6 +24,8 @@ pub struct Run {
     pub dir: PathBuf,
     pub spec: RunSpec,
     pub records: Records,
+    /// The summary of the records, computed the first time a stage asks for it.
+    summary: OnceCell<EnsembleSummary>,
 }
 
 impl Run {
@@ -35,6 +37,7 @@ impl Run {
             dir: dir.to_path_buf(),
             spec,
             records,
+            summary: OnceCell::new(),
         })
     }
 
@@ -43,9 +46,10 @@ impl Run {
         dir.join(SPEC_JSON).exists()
     }
 
-    /// The per-angle rows and per-disk samples of the run's records.
-    pub fn summary(&self) -> EnsembleSummary {
-        summarize_records(&self.spec, &self.records.records)
+    /// The per-angle rows and per-disk samples of the run's records (computed once).
+    pub fn summary(&self) -> &EnsembleSummary {
+        self.summary
+            .get_or_init(|| summarize_records(&self.spec, &self.records.records))
     }
 
     /// The directory as text, for reports.

@@ -358,7 +358,7 @@ pub fn reproduce(
                 &resampling,
             )?;
             drawn.curves = refit::curves(&input.points, &r)?;
-            drawn.main_summary = Some(main_summary);
+            drawn.main_summary = Some(main_summary.clone());
             fit = Some(r);
         }
         let small = if opts.full {
