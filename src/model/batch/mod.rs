@@ -125,8 +125,16 @@ impl<const L: usize> Batch<L> {
         }
         let (a, b) = spring_ranges(sys);
         let n = sys.len();
-        let column = |v: &[f64]| Column::from_values(v.iter().map(|&e| [e; L]));
-        let zero = Column::<[f64; L]>::zeros(n);
+        // Each column staggered apart from the others ([`Column::staggered`]); the spring sets'
+        // two come after these ten.
+        let column = |v: &[f64], k: usize| {
+            let mut c = Column::<[f64; L]>::staggered(v.len(), k);
+            for (c, &e) in c.iter_mut().zip(v) {
+                *c = [e; L];
+            }
+            c
+        };
+        let zero = |k: usize| Column::<[f64; L]>::staggered(n, k);
         let lanes = (0..L)
             .map(|_| LaneSlot {
                 sys: sys.clone(),
@@ -138,16 +146,16 @@ impl<const L: usize> Batch<L> {
             })
             .collect();
         Some(Self {
-            x: column(&sys.x),
-            y: column(&sys.y),
-            vx: column(&sys.vx),
-            vy: column(&sys.vy),
-            fx: zero.clone(),
-            fy: zero.clone(),
-            slow_fx: zero.clone(),
-            slow_fy: zero.clone(),
-            contact_fx: zero.clone(),
-            contact_fy: zero,
+            x: column(&sys.x, 0),
+            y: column(&sys.y, 1),
+            vx: column(&sys.vx, 2),
+            vy: column(&sys.vy, 3),
+            fx: zero(4),
+            fy: zero(5),
+            slow_fx: zero(6),
+            slow_fy: zero(7),
+            contact_fx: zero(8),
+            contact_fy: zero(9),
             inv_mass: sys.inv_mass.clone(),
             n_disk: sys.n_disk,
             disk: LaneSprings::new(&sys.disk_springs),

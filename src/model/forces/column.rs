@@ -7,6 +7,14 @@
 //! vector load and store of the passes touches two lines. A [`Column`] starts on a 64-byte
 //! boundary: at L = 8 each point is one cache line, at L = 4 two points share one. Only the
 //! addresses change, never a value or the order of the arithmetic, so the bits stay.
+//!
+//! Staggered. The allocator starts every large block at the same offset within its page, and
+//! a paper-size column at L = 8 (4,800 points, 64 bytes each) is exactly 75 pages long. So the
+//! same point of every column sat at the same address modulo 4096, and a load of one column
+//! just after a store to another at the same point was held back as if it read the stored
+//! bytes (a "4K alias"; the visit of a point stores its force and loads its velocity, and so
+//! on). [`Column::staggered`] starts column k of a batch k·320 bytes into its block, which sets
+//! twelve columns apart modulo 4096 (PERFORMANCE.md, part 4).
 
 use std::marker::PhantomData;
 use std::ops::{Deref, DerefMut};
@@ -32,6 +40,8 @@ unsafe impl<const L: usize> LaneData for [[f64; L]; 2] {}
 #[derive(Clone)]
 pub struct Column<T: LaneData> {
     lines: Vec<Line>,
+    /// The line the values start at.
+    start: usize,
     len: usize,
     _values: PhantomData<T>,
 }
@@ -39,9 +49,18 @@ pub struct Column<T: LaneData> {
 impl<T: LaneData> Column<T> {
     /// `len` zeros.
     pub fn zeros(len: usize) -> Self {
+        Self::staggered(len, 0)
+    }
+
+    /// `len` zeros, starting `k`·5 cache lines (k·320 bytes, modulo 4096) into the block, so
+    /// that the columns k = 0, 1, …, 12 of a batch lie apart modulo a page (see the module's
+    /// documentation).
+    pub fn staggered(len: usize, k: usize) -> Self {
+        let start = (5 * k) % 64;
         let bytes = std::mem::size_of::<T>() * len;
         Self {
-            lines: vec![Line([0; 64]); bytes.div_ceil(64)],
+            lines: vec![Line([0; 64]); start + bytes.div_ceil(64)],
+            start,
             len,
             _values: PhantomData,
         }
@@ -68,10 +87,12 @@ impl<T: LaneData> Deref for Column<T> {
     type Target = [T];
     #[inline(always)]
     fn deref(&self) -> &[T] {
-        // SAFETY: `lines` holds at least len · size_of::<T>() bytes, all initialised, from a
-        // 64-byte boundary (no less than T's alignment), and every bit pattern is a T
+        // SAFETY: `lines` holds at least len · size_of::<T>() bytes from `start`, all
+        // initialised, from a 64-byte boundary (no less than T's alignment), and every bit pattern is a T
         // (`LaneData`).
-        unsafe { std::slice::from_raw_parts(self.lines.as_ptr().cast::<T>(), self.len) }
+        unsafe {
+            std::slice::from_raw_parts(self.lines[self.start..].as_ptr().cast::<T>(), self.len)
+        }
     }
 }
 
@@ -79,7 +100,8 @@ impl<T: LaneData> DerefMut for Column<T> {
     #[inline(always)]
     fn deref_mut(&mut self) -> &mut [T] {
         // SAFETY: as in `deref`; `&mut self` makes the borrow unique.
-        unsafe { std::slice::from_raw_parts_mut(self.lines.as_mut_ptr().cast::<T>(), self.len) }
+        let lines = &mut self.lines[self.start..];
+        unsafe { std::slice::from_raw_parts_mut(lines.as_mut_ptr().cast::<T>(), self.len) }
     }
 }
 
@@ -97,6 +119,10 @@ mod tests {
     fn a_column_starts_on_a_cache_line_and_holds_its_values() {
         let c = Column::<[f64; 8]>::from_values((0..100).map(|k| [k as f64; 8]));
         assert_eq!(c.as_ptr() as usize % 64, 0);
+        let s = Column::<[f64; 8]>::staggered(100, 3);
+        assert_eq!(s.as_ptr() as usize % 64, 0);
+        assert_eq!(s.len(), 100);
+        assert!(s.iter().all(|v| *v == [0.0; 8]));
         assert_eq!(c.len(), 100);
         assert_eq!(c[37], [37.0; 8]);
         let mut z = Column::<[[f64; 2]; 2]>::zeros(3);
