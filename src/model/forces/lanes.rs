@@ -73,9 +73,9 @@ pub struct LaneSprings<const L: usize> {
     /// close), then a zero, then the overflow sums. R exceeds the farthest any slot is read
     /// after it is written (W plus the farthest a spring's first point lies before its second),
     /// so a ring of R·K slots holds every slot until its last read and stays in the
-    /// second-level cache, where a slot for every spring (K·N, 1.8 MB at L = 8) would be
-    /// written out to the next level each pass. One slot's x and y in every lane fill one cache
-    /// line at L = 4.
+    /// second-level cache, where a slot for every spring (K·N: 1.5 MB for the wall at L = 8)
+    /// would be written out to the next level each pass. One slot's x and y in every lane fill
+    /// one cache line at L = 4.
     g: Column<[[f64; L]; 2]>,
     /// Sum of each point's own slots (x, y).
     own: Column<[[f64; L]; 2]>,
