@@ -88,8 +88,8 @@ impl<T: LaneData> Deref for Column<T> {
     #[inline(always)]
     fn deref(&self) -> &[T] {
         // SAFETY: `lines` holds at least len · size_of::<T>() bytes from `start`, all
-        // initialised, from a 64-byte boundary (no less than T's alignment), and every bit pattern is a T
-        // (`LaneData`).
+        // initialised, from a 64-byte boundary (no less than T's alignment), and every bit
+        // pattern is a T (`LaneData`).
         unsafe {
             std::slice::from_raw_parts(self.lines[self.start..].as_ptr().cast::<T>(), self.len)
         }
