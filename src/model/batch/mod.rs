@@ -127,13 +127,7 @@ impl<const L: usize> Batch<L> {
         let n = sys.len();
         // Each column staggered apart from the others ([`Column::staggered`]); the spring sets'
         // two come after these ten.
-        let column = |v: &[f64], k: usize| {
-            let mut c = Column::<[f64; L]>::staggered(v.len(), k);
-            for (c, &e) in c.iter_mut().zip(v) {
-                *c = [e; L];
-            }
-            c
-        };
+        let column = |v: &[f64], k: usize| Column::from_values(v.iter().map(|&e| [e; L]), k);
         let zero = |k: usize| Column::<[f64; L]>::staggered(n, k);
         let lanes = (0..L)
             .map(|_| LaneSlot {

@@ -73,9 +73,9 @@ impl<T: LaneData> Column<T> {
         c
     }
 
-    /// The values of `values`, in order.
-    pub fn from_values(values: impl ExactSizeIterator<Item = T>) -> Self {
-        let mut c = Self::zeros(values.len());
+    /// The values of `values`, in order, as column `k` of a batch ([`Column::staggered`]).
+    pub fn from_values(values: impl ExactSizeIterator<Item = T>, k: usize) -> Self {
+        let mut c = Self::staggered(values.len(), k);
         for (slot, v) in c.iter_mut().zip(values) {
             *slot = v;
         }
@@ -117,7 +117,7 @@ mod tests {
 
     #[test]
     fn a_column_starts_on_a_cache_line_and_holds_its_values() {
-        let c = Column::<[f64; 8]>::from_values((0..100).map(|k| [k as f64; 8]));
+        let c = Column::<[f64; 8]>::from_values((0..100).map(|k| [k as f64; 8]), 0);
         assert_eq!(c.as_ptr() as usize % 64, 0);
         let s = Column::<[f64; 8]>::staggered(100, 3);
         assert_eq!(s.as_ptr() as usize % 64, 0);
