@@ -72,6 +72,22 @@ fn spring_sets_apart(sys: &System) -> bool {
     a.end <= b.start
 }
 
+/// [`Batch::contact_row`] for the lattice of `sys`: n (the zero row) but where the contact can
+/// push a point.
+fn contact_rows(sys: &System) -> Vec<u32> {
+    let n = sys.len();
+    let mut rows = vec![n as u32; n];
+    for &k in sys
+        .contact
+        .disk_points
+        .iter()
+        .chain(&sys.contact.wall_surface)
+    {
+        rows[k as usize] = k;
+    }
+    rows
+}
+
 /// One lane's own part: its system (which owns the lane's contact and is the copy the watch
 /// reads for its checks), and what the last contact evaluation found.
 #[derive(Clone)]
@@ -96,8 +112,16 @@ pub struct Batch<const L: usize> {
     pub fy: Column<[f64; L]>,
     slow_fx: Column<[f64; L]>,
     slow_fy: Column<[f64; L]>,
+    /// The contact's forces: a row for every point, then a zero row (row n).
     contact_fx: Column<[f64; L]>,
     contact_fy: Column<[f64; L]>,
+    /// The row of the contact's forces a force pass reads for each point: its own for the
+    /// points the contact can push (the disk's lower boundary, the wall's surface), the zero
+    /// row for every other. A point the contact never pushes has +0 in every lane of its own
+    /// row, as in the zero row, so the sum f = springs + contact has the same bits either way;
+    /// but the pass no longer streams two columns of zeros through the cache (at 8 lanes,
+    /// 128 bytes for each of the wall's 3,900 inner points).
+    contact_row: Vec<u32>,
     /// 1/m, the same in every lane.
     inv_mass: Vec<f64>,
     n_disk: usize,
@@ -148,8 +172,9 @@ impl<const L: usize> Batch<L> {
             fy: zero(5),
             slow_fx: zero(6),
             slow_fy: zero(7),
-            contact_fx: zero(8),
-            contact_fy: zero(9),
+            contact_fx: Column::staggered(n + 1, 8),
+            contact_fy: Column::staggered(n + 1, 9),
+            contact_row: contact_rows(sys),
             inv_mass: sys.inv_mass.clone(),
             n_disk: sys.n_disk,
             disk: LaneSprings::new(&sys.disk_springs),

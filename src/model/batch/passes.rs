@@ -87,6 +87,7 @@ impl<const L: usize> Batch<L> {
             fy,
             contact_fx,
             contact_fy,
+            contact_row,
             inv_mass,
             disk,
             wall,
@@ -104,6 +105,7 @@ impl<const L: usize> Batch<L> {
             fy,
             cx: contact_fx,
             cy: contact_fy,
+            contact_row,
             w: inv_mass,
         };
         let parts = Parts {
@@ -301,8 +303,10 @@ struct Visit<'a, const L: usize> {
     vy: &'a mut [[f64; L]],
     fx: &'a mut [[f64; L]],
     fy: &'a mut [[f64; L]],
+    /// The contact's forces, and the row of them each point reads ([`Batch`]'s `contact_row`).
     cx: &'a [[f64; L]],
     cy: &'a [[f64; L]],
+    contact_row: &'a [u32],
     w: &'a [f64],
 }
 
@@ -316,8 +320,10 @@ impl<const L: usize> Visit<'_, L> {
             self.fx.len(),
         ]
         .iter()
-        .chain(&[self.fy.len(), self.cx.len(), self.cy.len(), self.w.len()])
+        .chain(&[self.fy.len(), self.contact_row.len(), self.w.len()])
         .all(|&l| l == n)
+            && self.cx.len() == n + 1
+            && self.cy.len() == n + 1
     }
 
     /// [`System::compute_forces_and_kick`]'s visitor.
@@ -330,7 +336,8 @@ impl<const L: usize> Visit<'_, L> {
         h_d: f64,
     ) {
         let w = self.w[p];
-        let (cx, cy) = (&self.cx[p], &self.cy[p]);
+        let c = self.contact_row[p] as usize;
+        let (cx, cy) = (&self.cx[c], &self.cy[c]);
         let (fx, fy) = (&mut self.fx[p], &mut self.fy[p]);
         let (vx, vy) = (&mut self.vx[p], &mut self.vy[p]);
         let (x, y) = (&mut self.x[p], &mut self.y[p]);
@@ -361,7 +368,8 @@ impl<const L: usize> Visit<'_, L> {
         h_d: f64,
     ) {
         let w = self.w[p];
-        let (cx, cy) = (&self.cx[p], &self.cy[p]);
+        let c = self.contact_row[p] as usize;
+        let (cx, cy) = (&self.cx[c], &self.cy[c]);
         let (fx, fy) = (&mut self.fx[p], &mut self.fy[p]);
         let (vx, vy) = (&mut self.vx[p], &mut self.vy[p]);
         let (x, y) = (&mut self.x[p], &mut self.y[p]);
