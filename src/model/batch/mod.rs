@@ -120,7 +120,7 @@ pub struct Batch<const L: usize> {
     /// row for every other. A point the contact never pushes has +0 in every lane of its own
     /// row, as in the zero row, so the sum f = springs + contact has the same bits either way;
     /// but the pass no longer streams two columns of zeros through the cache (at 8 lanes,
-    /// 128 bytes for each of the wall's 3,900 inner points).
+    /// 128 bytes for each point below the wall's surface).
     contact_row: Vec<u32>,
     /// 1/m, the same in every lane.
     inv_mass: Vec<f64>,
