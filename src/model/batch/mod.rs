@@ -39,9 +39,9 @@ use std::ops::Range;
 const DRIFT_BLOCK: usize = 64;
 
 /// Lanes a batch takes when none is asked for and none is measured ([`calibrate`] measures
-/// them): 4, the fastest or as fast as any other count on every CPU measured so far (Zen 3 with
-/// AVX2; Zen 4 and an Ice Lake server with AVX-512, where 8 lanes are slower than 4;
-/// PERFORMANCE.md).
+/// them): 4, never slower than one impact at a time on any CPU measured so far, and the fastest
+/// count on Zen 3 (AVX2) and Zen 4 (AVX-512). On the Ice Lake server, 8 lanes have been faster
+/// since the staggered columns (PERFORMANCE.md, part 4), and the calibration picks them.
 pub const DEFAULT_LANES: usize = 4;
 
 /// The lane counts a batch is compiled for (1 runs the single-impact path).
