@@ -236,9 +236,23 @@ pub fn fixed_normal_speed(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Led
                 ),
             }
         } else {
-            DisksToDecide::never(
-                "a tested angle's mean lies above 1: more disks would show it above",
-            )
+            // A mean above 1: it decides the other way once the angle farthest above 1 clears
+            // c_hi SE, t = (ē − 1)/SE also growing as √n.
+            let t = rows
+                .iter()
+                .map(|r| (r.e_mean - 1.0) / r.e_sem())
+                .fold(f64::NEG_INFINITY, f64::max);
+            DisksToDecide {
+                disks: Some(
+                    (fewest as f64 * (level.bounds.c_hi / t).powi(2))
+                        .ceil()
+                        .max(fewest as f64 + 1.0) as usize,
+                ),
+                note: format!(
+                    "a tested angle's mean lies above 1: the one farthest above lies {t:.2} SE above it; {:.2} would show it above (not reproduced)",
+                    level.bounds.c_hi
+                ),
+            }
         }
     };
     Ok(c.judged(

@@ -259,6 +259,47 @@ fn a_fixed_normal_sweep_that_slides_off_is_untestable_not_reproduced() {
     assert_eq!(c9(above).verdict, Verdict::NotReproduced);
 }
 
+/// C9 over the whole range with one angle's mean 1.2 SE above 1: open at 100 disks, and the
+/// projection says how many disks would show it above (not "no number of disks"), a number at
+/// which the same means do refute it.
+#[test]
+fn a_fixed_normal_mean_above_one_projects_the_disks_that_refute_it() {
+    let at = |n: usize| -> Vec<AngleStats> {
+        (0..=20)
+            .map(|k| {
+                let p = 0.5 * k as f64;
+                let mut r = row(p, if p == 4.0 { 1.012 } else { 0.85 }, 0.1);
+                r.n = n;
+                r
+            })
+            .collect()
+    };
+    let c9 = |rows: Vec<AngleStats>| {
+        let x = ClaimInputs {
+            fixed_vn_slow: Some(paired(rows)),
+            ..ClaimInputs::default()
+        };
+        judge(&x)
+            .unwrap()
+            .into_iter()
+            .find(|r| r.id == "C9")
+            .unwrap()
+    };
+    let open = c9(at(100));
+    assert_eq!(open.verdict, Verdict::Inconclusive, "{}", open.reason);
+    let d = open.disks_to_decide.clone().unwrap();
+    assert!(d.note.contains("would show it above"), "{d:?}");
+    let disks = d.disks.expect("a number of disks decides it");
+    assert!(disks > 100, "{d:?}");
+    let refuted = c9(at(disks + disks / 10));
+    assert_eq!(
+        refuted.verdict,
+        Verdict::NotReproduced,
+        "{}",
+        refuted.reason
+    );
+}
+
 /// The quick configuration's committed validation report, read back typed.
 fn quick_validation() -> ValidationReport {
     read_validation(Path::new("paper/quick/validation.json")).expect("paper/quick/validation.json")
