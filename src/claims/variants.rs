@@ -218,41 +218,27 @@ pub fn fixed_normal_speed(c: &Claim, x: &ClaimInputs) -> Result<ClaimResult, Led
             "the tested range stops at Ψ1 = {to}: beyond it too few impacts finish, whatever the number of disks"
         ))
     } else {
-        // The angle nearest to 1 must clear c_lo SE below it: t = (1 − ē)/SE grows as √n.
-        let t = rows
-            .iter()
-            .map(|r| (1.0 - r.e_mean) / r.e_sem())
-            .fold(f64::INFINITY, f64::min);
-        if t > 0.0 {
-            DisksToDecide {
-                disks: Some(
-                    (fewest as f64 * (level.bounds.c_lo / t).powi(2))
-                        .ceil()
-                        .max(fewest as f64 + 1.0) as usize,
-                ),
-                note: format!(
-                    "the angle nearest to 1 lies {t:.2} SE below it; {:.2} are needed",
-                    level.bounds.c_lo
-                ),
-            }
+        // The angle nearest to 1 must clear c_lo SE below it; or, with a mean above 1, the one
+        // farthest above must clear c_hi SE above it (not reproduced). Either t grows as √n.
+        let t_of = |r: &&AngleStats| (1.0 - r.e_mean) / r.e_sem();
+        let below = rows.iter().map(t_of).fold(f64::INFINITY, f64::min);
+        let (t, c, note) = if below > 0.0 {
+            let c = level.bounds.c_lo;
+            let note =
+                format!("the angle nearest to 1 lies {below:.2} SE below it; {c:.2} are needed");
+            (below, c, note)
         } else {
-            // A mean above 1: it decides the other way once the angle farthest above 1 clears
-            // c_hi SE, t = (ē − 1)/SE also growing as √n.
-            let t = rows
-                .iter()
-                .map(|r| (r.e_mean - 1.0) / r.e_sem())
-                .fold(f64::NEG_INFINITY, f64::max);
-            DisksToDecide {
-                disks: Some(
-                    (fewest as f64 * (level.bounds.c_hi / t).powi(2))
-                        .ceil()
-                        .max(fewest as f64 + 1.0) as usize,
-                ),
-                note: format!(
-                    "a tested angle's mean lies above 1: the one farthest above lies {t:.2} SE above it; {:.2} would show it above (not reproduced)",
-                    level.bounds.c_hi
-                ),
-            }
+            let above = -below;
+            let c = level.bounds.c_hi;
+            let note = format!("a tested angle's mean lies above 1: the one farthest above lies {above:.2} SE above it; {c:.2} would show it above (not reproduced)");
+            (above, c, note)
+        };
+        let disks = (fewest as f64 * (c / t).powi(2))
+            .ceil()
+            .max(fewest as f64 + 1.0);
+        DisksToDecide {
+            disks: (t > 0.0 && disks < 1e7).then_some(disks as usize),
+            note,
         }
     };
     Ok(c.judged(
