@@ -201,6 +201,19 @@ fn a_peak_is_placed_by_the_pairing_of_the_disks() {
     assert!(offsets.ours.contains("Ψ1 = 6 "), "{}", offsets.ours);
 }
 
+/// C9 judged on a fixed-v_n sweep at 0.01c with these angles' statistics.
+fn c9(rows: Vec<AngleStats>) -> ClaimResult {
+    let x = ClaimInputs {
+        fixed_vn_slow: Some(paired(rows)),
+        ..ClaimInputs::default()
+    };
+    judge(&x)
+        .unwrap()
+        .into_iter()
+        .find(|r| r.id == "C9")
+        .unwrap()
+}
+
 /// With v_n fixed, the disks slide off the 8R wall once v_t is large: a sweep whose finished
 /// angles stop short of the paper's range cannot decide C9, and the verdict says why (no number
 /// of disks decides it there); a few survivors bouncing high at the sliding angles are a selected
@@ -217,17 +230,6 @@ fn a_fixed_normal_sweep_that_slides_off_is_untestable_not_reproduced() {
             r
         })
         .collect();
-    let c9 = |rows: Vec<AngleStats>| {
-        let x = ClaimInputs {
-            fixed_vn_slow: Some(paired(rows)),
-            ..ClaimInputs::default()
-        };
-        judge(&x)
-            .unwrap()
-            .into_iter()
-            .find(|r| r.id == "C9")
-            .unwrap()
-    };
     let r = c9(sliding.clone());
     assert_eq!(r.verdict, Verdict::Inconclusive, "{}", r.reason);
     assert!(r.reason.contains("reaches Ψ1 = 10: false"), "{}", r.reason);
@@ -273,17 +275,6 @@ fn a_fixed_normal_mean_above_one_projects_the_disks_that_refute_it() {
                 r
             })
             .collect()
-    };
-    let c9 = |rows: Vec<AngleStats>| {
-        let x = ClaimInputs {
-            fixed_vn_slow: Some(paired(rows)),
-            ..ClaimInputs::default()
-        };
-        judge(&x)
-            .unwrap()
-            .into_iter()
-            .find(|r| r.id == "C9")
-            .unwrap()
     };
     let open = c9(at(100));
     assert_eq!(open.verdict, Verdict::Inconclusive, "{}", open.reason);
