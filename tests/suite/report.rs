@@ -141,11 +141,7 @@ fn c3_is_inconclusive_when_e_is_not_shown_above_1_nor_below_it() {
             speed: 0.1,
             ..ClaimInputs::default()
         };
-        judge(&inputs)
-            .unwrap()
-            .into_iter()
-            .find(|r| r.id == "C3")
-            .unwrap()
+        claim_of(&inputs, "C3")
     };
     // SE = 0.1/√100 = 0.01: the largest mean, at Ψ1 = 10, is 1.005.
     let near = c3(rising(1.005));
@@ -178,11 +174,7 @@ fn a_peak_is_placed_by_the_pairing_of_the_disks() {
             speed: 0.1,
             ..ClaimInputs::default()
         };
-        judge(&inputs)
-            .unwrap()
-            .into_iter()
-            .find(|r| r.id == "C4")
-            .unwrap()
+        claim_of(&inputs, "C4")
     };
     let scrambled = c4(sweep(&bump, Pairing::Scrambled));
     assert_eq!(
@@ -201,17 +193,22 @@ fn a_peak_is_placed_by_the_pairing_of_the_disks() {
     assert!(offsets.ours.contains("Ψ1 = 6 "), "{}", offsets.ours);
 }
 
+/// Claim `id` as the judge rules it on `inputs`.
+fn claim_of(inputs: &ClaimInputs, id: &str) -> ClaimResult {
+    judge(inputs)
+        .unwrap()
+        .into_iter()
+        .find(|r| r.id == id)
+        .unwrap()
+}
+
 /// C9 judged on a fixed-v_n sweep at 0.01c with these angles' statistics.
 fn c9(rows: Vec<AngleStats>) -> ClaimResult {
     let x = ClaimInputs {
         fixed_vn_slow: Some(paired(rows)),
         ..ClaimInputs::default()
     };
-    judge(&x)
-        .unwrap()
-        .into_iter()
-        .find(|r| r.id == "C9")
-        .unwrap()
+    claim_of(&x, "C9")
 }
 
 /// With v_n fixed, the disks slide off the 8R wall once v_t is large: a sweep whose finished
@@ -333,11 +330,7 @@ fn constants_are_judged_against_the_papers_uncertainty() {
         validation: Some(Box::new(v)),
         ..ClaimInputs::default()
     };
-    let c1 = judge(&inputs)
-        .unwrap()
-        .into_iter()
-        .find(|r| r.id == "C1")
-        .unwrap();
+    let c1 = claim_of(&inputs, "C1");
     assert_eq!(c1.verdict, Verdict::Inconclusive, "{}", c1.reason);
     assert!(c1.reason.contains("does not name"), "{}", c1.reason);
 }
@@ -573,13 +566,6 @@ fn the_variant_claims_follow_their_rules() {
             })
             .collect()
     };
-    let judged = |inputs: ClaimInputs, id: &str| {
-        judge(&inputs)
-            .unwrap()
-            .into_iter()
-            .find(|r| r.id == id)
-            .unwrap()
-    };
     let with = |f: fn(&mut ClaimInputs, Sweep), v: Vec<AngleStats>| {
         let mut x = ClaimInputs {
             main: Some(paired(peaked_at(6.0))),
@@ -594,7 +580,7 @@ fn the_variant_claims_follow_their_rules() {
     let slow = |x: &mut ClaimInputs, v| x.slow = Some(v);
     let smooth = |x: &mut ClaimInputs, v| x.smooth = Some(v);
 
-    let c8 = judged(with(hard_wall, hard.clone()), "C8");
+    let c8 = claim_of(&with(hard_wall, hard.clone()), "C8");
     assert_eq!(
         c8.verdict,
         Verdict::Reproduced,
@@ -603,12 +589,12 @@ fn the_variant_claims_follow_their_rules() {
         c8.reason
     );
     assert_eq!(
-        judged(with(hard_wall, climbing.clone()), "C8").verdict,
+        claim_of(&with(hard_wall, climbing.clone()), "C8").verdict,
         Verdict::NotReproduced
     );
     // C19: the soft wall's Gaussian rise is smooth (its largest step carries about 0.15 of the
     // rise); a hard wall that jumps once is abrupt, one that climbs evenly is refuted.
-    let c19 = judged(with(hard_wall, hard.clone()), "C19");
+    let c19 = claim_of(&with(hard_wall, hard.clone()), "C19");
     assert_eq!(
         c19.verdict,
         Verdict::Reproduced,
@@ -617,12 +603,12 @@ fn the_variant_claims_follow_their_rules() {
         c19.reason
     );
     assert_eq!(
-        judged(with(hard_wall, climbing.clone()), "C19").verdict,
+        claim_of(&with(hard_wall, climbing.clone()), "C19").verdict,
         Verdict::NotReproduced
     );
     assert_eq!(
-        judged(
-            with(
+        claim_of(
+            &with(
                 fixed_vn,
                 peaked_at(6.0)
                     .iter()
@@ -635,17 +621,17 @@ fn the_variant_claims_follow_their_rules() {
         Verdict::Reproduced
     );
     assert_eq!(
-        judged(with(fixed_vn, climbing), "C9").verdict,
+        claim_of(&with(fixed_vn, climbing), "C9").verdict,
         Verdict::NotReproduced
     );
     // C10: a peak at 8 at 0.01c against one at 6 moved; one at 6 did not (the disks' offsets
     // are the same in both sweeps: the shift is exact).
     assert_eq!(
-        judged(with(slow, peaked_at(8.0)), "C10").verdict,
+        claim_of(&with(slow, peaked_at(8.0)), "C10").verdict,
         Verdict::Reproduced
     );
     assert_eq!(
-        judged(with(slow, peaked_at(6.0)), "C10").verdict,
+        claim_of(&with(slow, peaked_at(6.0)), "C10").verdict,
         Verdict::NotReproduced
     );
     // Main and slow runs that only rise have no peak to move: undecidable, and the report says
@@ -653,15 +639,15 @@ fn the_variant_claims_follow_their_rules() {
     // peak lies at 10 or beyond.)
     let mut x = with(slow, rising_line(0.8, 0.03));
     x.main = Some(paired(rising_line(0.8, 0.02)));
-    let c10 = judged(x, "C10");
+    let c10 = claim_of(&x, "C10");
     assert_eq!(c10.verdict, Verdict::Inconclusive);
     assert!(c10.reason.contains("censored"), "{}", c10.reason);
     assert_eq!(
-        judged(with(smooth, spin(0.05)), "C12").verdict,
+        claim_of(&with(smooth, spin(0.05)), "C12").verdict,
         Verdict::Reproduced
     );
     assert_eq!(
-        judged(with(smooth, spin(0.15)), "C12").verdict,
+        claim_of(&with(smooth, spin(0.15)), "C12").verdict,
         Verdict::NotReproduced
     );
 }
